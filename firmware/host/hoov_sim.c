@@ -1,0 +1,493 @@
+/* hoov_sim: the wristband firmware logic (firmware/core) on POSIX, with a FAKE LSM6DSOX register
+ * file playing motion at the IMU's true (trimmed) rate, streaming COBS frames to stdout, a new
+ * pseudo-terminal (--pty, prints the slave path) or an existing tty (--port PATH), and obeying
+ * haptic/config/ping commands read from the same link. Knocks are logged with their device times
+ * and PCM samples (--log). Device time is the simulator's clock in us since start (real time, or
+ * simulated sample time with --fast). */
+#include <errno.h>
+#include <fcntl.h>
+#include <inttypes.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "fake_lsm6dsox.h"
+#include "hoov/band.h"
+#include "hoov/protocol.h"
+
+#define FW_MAJOR 0
+#define FW_MINOR 1
+#define FW_PATCH 0
+#define AUDIO_BLOCK 8u          /* samples per simulated I2S block: 1 ms at 8 kHz */
+#define AUDIO_LATENCY_US 1000u  /* one block queued ahead of the one playing */
+#define HELLO_PERIOD_US 5000000u
+
+typedef struct {
+	double *v; /* n x 6: ax ay az (m/s^2) gx gy gz (rad/s) */
+	size_t n;
+} motion_t;
+
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+	(void)sig;
+	g_stop = 1;
+}
+
+static void usage(void)
+{
+	fprintf(stderr,
+		"usage: hoov_sim [--pty | --port PATH] [--duration S] [--fast] [--motion FILE.csv]\n"
+		"                [--log FILE] [--device-id N] [--freq-fine N] [--spf N] [--wait-host]\n"
+		"                [--stats FILE]\n"
+		"  --pty          create a pseudo-terminal, print its slave path on stdout, stream there\n"
+		"  --port PATH    stream to an existing tty/pty\n"
+		"  (neither)      stream to stdout, commands from stdin\n"
+		"  --duration S   stop after S seconds of device time (0 = until SIGINT/SIGTERM)\n"
+		"  --fast         as fast as possible (device time = simulated sample time)\n"
+		"  --motion FILE  CSV of SI samples at the device rate: ax,ay,az,gx,gy,gz per line\n"
+		"                 (m/s^2, rad/s; '#' comments; looped); default: built-in synthetic motion\n"
+		"  --wait-host    start streaming only after the host's first valid command (pty default)\n"
+		"  --stats FILE   write final counters as key=value lines\n");
+}
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int load_motion(const char *path, motion_t *m)
+{
+	FILE *f = fopen(path, "r");
+	char line[512];
+	size_t cap = 4096;
+	size_t lineno = 0;
+	if (f == NULL) {
+		fprintf(stderr, "hoov_sim: cannot open motion file %s: %s\n", path, strerror(errno));
+		return -1;
+	}
+	m->v = malloc(cap * 6 * sizeof(double));
+	m->n = 0;
+	while (m->v != NULL && fgets(line, sizeof(line), f) != NULL) {
+		double s[6];
+		char *p = line;
+		lineno++;
+		while (*p == ' ' || *p == '\t') {
+			p++;
+		}
+		if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0' || (*p >= 'a' && *p <= 'z')) {
+			continue; /* comment, blank or header line */
+		}
+		for (int k = 0; k < 6; k++) {
+			char *end = NULL;
+			s[k] = strtod(p, &end);
+			if (end == p || !isfinite(s[k])) {
+				fprintf(stderr, "hoov_sim: %s:%zu: expected 6 finite numbers\n", path, lineno);
+				fclose(f);
+				return -1;
+			}
+			p = end;
+			while (*p == ',' || *p == ' ' || *p == '\t') {
+				p++;
+			}
+		}
+		if (m->n == cap) {
+			cap *= 2;
+			double *nv = realloc(m->v, cap * 6 * sizeof(double));
+			if (nv == NULL) {
+				break;
+			}
+			m->v = nv;
+		}
+		memcpy(&m->v[m->n * 6], s, sizeof(s));
+		m->n++;
+	}
+	fclose(f);
+	if (m->v == NULL || m->n == 0) {
+		fprintf(stderr, "hoov_sim: motion file %s has no samples\n", path);
+		return -1;
+	}
+	return 0;
+}
+
+/* Built-in synthetic motion: the wrist rolls +-0.5 rad at 0.5 Hz under gravity, with a pinch-like
+ * acceleration transient (decaying 60 Hz burst, 12 m/s^2) every 2 s. */
+static void synthetic(uint64_t k, double rate, double acc[3], double gyro[3])
+{
+	const double t = (double)k / rate;
+	const double w = 2.0 * M_PI * 0.5;
+	const double phi = 0.5 * sin(w * t);
+	const double dphi = 0.5 * w * cos(w * t);
+	acc[0] = 0.0;
+	acc[1] = 9.80665 * sin(phi);
+	acc[2] = 9.80665 * cos(phi);
+	gyro[0] = dphi;
+	gyro[1] = 0.05 * sin(2.0 * M_PI * 0.13 * t);
+	gyro[2] = -0.03;
+	const double tp = fmod(t, 2.0) - 1.0;
+	if (tp >= 0.0 && tp < 0.05) {
+		acc[0] += 12.0 * exp(-tp / 0.01) * sin(2.0 * M_PI * 60.0 * tp);
+	}
+}
+
+static int write_all(int fd, const uint8_t *p, size_t n, uint64_t *bytes)
+{
+	while (n > 0) {
+		const ssize_t w = write(fd, p, n);
+		if (w < 0) {
+			if (errno == EINTR) {
+				continue;
+			}
+			if (errno == EAGAIN) {
+				struct pollfd pf = {fd, POLLOUT, 0};
+				(void)poll(&pf, 1, 100);
+				continue;
+			}
+			return -1;
+		}
+		p += w;
+		n -= (size_t)w;
+		*bytes += (uint64_t)w;
+	}
+	return 0;
+}
+
+static int send_msg(int fd, const hoov_msg_t *m, uint64_t *bytes, uint64_t *frames)
+{
+	uint8_t buf[HOOV_MAX_FRAME];
+	const int n = hoov_msg_frame_serial(m, buf, sizeof(buf));
+	if (n < 0) {
+		fprintf(stderr, "hoov_sim: cannot encode message type 0x%02x: %s\n", m->type, hoov_err_name(n));
+		return -1;
+	}
+	(*frames)++;
+	return write_all(fd, buf, (size_t)n, bytes);
+}
+
+static void set_raw(int fd)
+{
+	struct termios t;
+	if (tcgetattr(fd, &t) == 0) {
+		cfmakeraw(&t);
+		(void)tcsetattr(fd, TCSANOW, &t);
+	}
+}
+
+int main(int argc, char **argv)
+{
+	const char *port = NULL, *motion_path = NULL, *log_path = NULL, *stats_path = NULL;
+	bool use_pty = false, fast = false, wait_host = false;
+	double duration = 0.0;
+	uint64_t device_id = 0x484F4F5653494DULL; /* "HOOVSIM" */
+	int freq_fine = 17;
+	int spf = 4;
+
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		const bool has = i + 1 < argc;
+		if (strcmp(a, "--pty") == 0) {
+			use_pty = true;
+		} else if (strcmp(a, "--fast") == 0) {
+			fast = true;
+		} else if (strcmp(a, "--wait-host") == 0) {
+			wait_host = true;
+		} else if (strcmp(a, "--port") == 0 && has) {
+			port = argv[++i];
+		} else if (strcmp(a, "--duration") == 0 && has) {
+			duration = strtod(argv[++i], NULL);
+		} else if (strcmp(a, "--motion") == 0 && has) {
+			motion_path = argv[++i];
+		} else if (strcmp(a, "--log") == 0 && has) {
+			log_path = argv[++i];
+		} else if (strcmp(a, "--stats") == 0 && has) {
+			stats_path = argv[++i];
+		} else if (strcmp(a, "--device-id") == 0 && has) {
+			device_id = strtoull(argv[++i], NULL, 0);
+		} else if (strcmp(a, "--freq-fine") == 0 && has) {
+			freq_fine = atoi(argv[++i]);
+		} else if (strcmp(a, "--spf") == 0 && has) {
+			spf = atoi(argv[++i]);
+		} else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+			usage();
+			return 0;
+		} else {
+			fprintf(stderr, "hoov_sim: bad argument %s\n", a);
+			usage();
+			return 2;
+		}
+	}
+	if (freq_fine < -128 || freq_fine > 127 || spf < 1 || spf > 8 || duration < 0.0 || !isfinite(duration)) {
+		fprintf(stderr, "hoov_sim: --freq-fine must be -128..127, --spf 1..8, --duration >= 0\n");
+		return 2;
+	}
+	if (use_pty && port != NULL) {
+		fprintf(stderr, "hoov_sim: --pty and --port are exclusive\n");
+		return 2;
+	}
+
+	motion_t motion = {NULL, 0};
+	if (motion_path != NULL && load_motion(motion_path, &motion) != 0) {
+		return 1;
+	}
+	FILE *log = NULL;
+	if (log_path != NULL) {
+		log = fopen(log_path, "w");
+		if (log == NULL) {
+			fprintf(stderr, "hoov_sim: cannot open log %s: %s\n", log_path, strerror(errno));
+			return 1;
+		}
+		setvbuf(log, NULL, _IOLBF, 0); /* line-buffered: complete lines even if killed */
+		fprintf(log, "# hoov_sim haptic log v1: device times in us\n"
+			     "# cmd,<id>,<t_rx_us>,<t_start_us>,<frequency_hz>,<cycles>,<amplitude>,<decay_pct>,<delay_us>\n"
+			     "# knock,<id>,<t_first_sample_us>  (time of x[0] as actually rendered)\n"
+			     "# pcm,<t_block_us>,<s0> <s1> ... (8 kHz blocks that carry knock audio)\n");
+	}
+
+	int in_fd = STDIN_FILENO, out_fd = STDOUT_FILENO, slave_fd = -1;
+	if (use_pty) {
+		const int m = posix_openpt(O_RDWR | O_NOCTTY);
+		if (m < 0 || grantpt(m) != 0 || unlockpt(m) != 0) {
+			fprintf(stderr, "hoov_sim: cannot create a pty: %s\n", strerror(errno));
+			return 1;
+		}
+		const char *name = ptsname(m);
+		slave_fd = open(name, O_RDWR | O_NOCTTY); /* kept open: raw mode, and no EIO without a reader */
+		if (slave_fd >= 0) {
+			set_raw(slave_fd);
+		}
+		printf("%s\n", name);
+		fflush(stdout);
+		in_fd = out_fd = m;
+		wait_host = true;
+	} else if (port != NULL) {
+		const int fd = open(port, O_RDWR | O_NOCTTY);
+		if (fd < 0) {
+			fprintf(stderr, "hoov_sim: cannot open %s: %s\n", port, strerror(errno));
+			return 1;
+		}
+		set_raw(fd);
+		in_fd = out_fd = fd;
+	}
+	(void)fcntl(in_fd, F_SETFL, fcntl(in_fd, F_GETFL) | O_NONBLOCK);
+	signal(SIGINT, on_signal);
+	signal(SIGTERM, on_signal);
+	signal(SIGPIPE, SIG_IGN);
+
+	static fake_lsm6dsox_t fake;
+	static hoov_band_t band;
+	static hoov_sample_t ring[512]; /* 1.2 s at 427 Hz */
+	static hoov_serial_rx_t rx;
+	fake_lsm6dsox_init(&fake, (int8_t)freq_fine);
+	const hoov_bus_t bus = {fake_lsm6dsox_read, fake_lsm6dsox_write, NULL, &fake};
+	const hoov_band_info_t info = {FW_MAJOR, FW_MINOR, FW_PATCH, device_id, HOOV_LINK_FLAG_SERIAL, AUDIO_LATENCY_US, NULL};
+	if (hoov_band_init(&band, &bus, ring, 512, &info, 0) != HOOV_OK) {
+		return 1;
+	}
+	band.spf = (uint8_t)spf;
+	band.battery_mv = 4000;
+	band.extra_status_flags = HOOV_STATUS_FLAG_USB_POWER;
+	hoov_serial_rx_init(&rx);
+
+	uint64_t bytes_out = 0, frames_out = 0, imu_frames = 0, samples_out = 0, samples_made = 0, knocks = 0;
+	bool streaming = false;
+	const double t_start = now_s();
+	double rate = 0.0;
+	uint32_t audio_next = 0;
+	int pending_knock_id = -1;
+	int rc = 0;
+
+	const uint8_t sync = 0;
+	if (!wait_host) {
+		if (write_all(out_fd, &sync, 1, &bytes_out) != 0 || hoov_band_start_imu(&band) != HOOV_OK) {
+			fprintf(stderr, "hoov_sim: start failed\n");
+			return 1;
+		}
+		streaming = true;
+		hoov_msg_t hello;
+		hoov_band_hello(&band, &hello);
+		(void)send_msg(out_fd, &hello, &bytes_out, &frames_out);
+	}
+	rate = fake_lsm6dsox_odr_hz(&fake);
+
+	while (!g_stop) {
+		double elapsed = fast ? (double)samples_made / rate : now_s() - t_start;
+		uint32_t now_us = (uint32_t)(uint64_t)llround(elapsed * 1e6);
+		hoov_msg_t m;
+		if (duration > 0.0 && elapsed >= duration) {
+			break;
+		}
+		/* 1. the sensor: every sample that is due by now (FAKE register file) */
+		if (streaming) {
+			const uint64_t due = fast ? samples_made + 1u : (uint64_t)floor(elapsed * rate);
+			while (samples_made < due) {
+				double a[3], g[3];
+				if (motion.n > 0) {
+					const double *s = &motion.v[(samples_made % motion.n) * 6];
+					memcpy(a, s, sizeof(a));
+					memcpy(g, s + 3, sizeof(g));
+				} else {
+					synthetic(samples_made, rate, a, g);
+				}
+				fake_lsm6dsox_step_si(&fake, a, g);
+				samples_made++;
+			}
+			if (fast) { /* device time advances with the samples made */
+				elapsed = (double)samples_made / rate;
+				now_us = (uint32_t)(uint64_t)llround(elapsed * 1e6);
+			}
+			/* 2. INT1 (FIFO watermark) -> burst read -> ring -> frames */
+			if (fake_lsm6dsox_int1(&fake)) {
+				if (hoov_band_imu_service(&band, now_us) < 0) {
+					fprintf(stderr, "hoov_sim: IMU service failed\n");
+					rc = 1;
+					break;
+				}
+			}
+			while (hoov_band_next_frame(&band, 8, &m) == 1) {
+				imu_frames++;
+				samples_out += m.u.imu.n;
+				if (send_msg(out_fd, &m, &bytes_out, &frames_out) != 0) {
+					g_stop = 1;
+					break;
+				}
+			}
+			if (hoov_band_status_due(&band, now_us)) {
+				hoov_band_status(&band, now_us, &m);
+				(void)send_msg(out_fd, &m, &bytes_out, &frames_out);
+			}
+			if (hoov_band_hello_due(&band, now_us, HELLO_PERIOD_US)) {
+				hoov_band_hello(&band, &m);
+				(void)send_msg(out_fd, &m, &bytes_out, &frames_out);
+			}
+		}
+		/* 3. commands from the host */
+		uint8_t inbuf[512];
+		const ssize_t got = read(in_fd, inbuf, sizeof(inbuf));
+		for (ssize_t i = 0; i < got; i++) {
+			const uint8_t *payload = NULL;
+			size_t len = 0;
+			if (hoov_serial_rx_push(&rx, inbuf[i], &payload, &len) != 1) {
+				continue;
+			}
+			hoov_msg_t replies[2];
+			uint8_t copy[HOOV_MAX_PAYLOAD];
+			memcpy(copy, payload, len);
+			if (!streaming) {
+				/* the host is there (a CDC-ACM device would see DTR): start the stream */
+				if (write_all(out_fd, &sync, 1, &bytes_out) != 0 || hoov_band_start_imu(&band) != HOOV_OK) {
+					rc = 1;
+					g_stop = 1;
+					break;
+				}
+				streaming = true;
+				hoov_band_hello(&band, &m);
+				(void)send_msg(out_fd, &m, &bytes_out, &frames_out);
+			}
+			const size_t nrep = hoov_band_command(&band, copy, len, now_us, replies, 2);
+			for (size_t r = 0; r < nrep; r++) {
+				(void)send_msg(out_fd, &replies[r], &bytes_out, &frames_out);
+			}
+			if (nrep > 0 && replies[0].type == HOOV_MSG_ACK && replies[0].u.ack.cmd_type == HOOV_MSG_HAPTIC &&
+			    replies[0].u.ack.status == HOOV_ACK_OK) {
+				pending_knock_id = replies[0].u.ack.cmd_id;
+				knocks++;
+				if (log != NULL) {
+					fprintf(log, "cmd,%u,%" PRIu32 ",%" PRIu32 ",%u,%u,%u,%u,%u\n", replies[0].u.ack.cmd_id,
+						replies[0].u.ack.t_rx, replies[0].u.ack.t_start, copy[3] | (copy[4] << 8), copy[5],
+						copy[6], copy[7], copy[8] | (copy[9] << 8));
+				}
+			}
+		}
+		/* 4. the simulated I2S: render 1 ms blocks one block ahead of the clock */
+		(void)hoov_band_amp_poll(&band, now_us);
+		if ((int32_t)(audio_next - now_us) < 0) {
+			audio_next = now_us; /* catch up after a stall */
+		}
+		while ((int32_t)(audio_next - (now_us + AUDIO_LATENCY_US)) <= 0) {
+			int16_t blk[AUDIO_BLOCK];
+			const bool was_pending = band.haptic.pending;
+			const bool active = hoov_band_render_audio(&band, audio_next, blk, AUDIO_BLOCK);
+			if (active && log != NULL) {
+				if (was_pending && !band.haptic.pending) {
+					const int32_t dt = (int32_t)(band.haptic.start - audio_next);
+					const uint32_t off = dt > 0 ? ((uint32_t)dt * HOOV_HAPTIC_FS_HZ + 500000u) / 1000000u : 0u;
+					fprintf(log, "knock,%d,%" PRIu32 "\n", pending_knock_id,
+						audio_next + off * 1000000u / HOOV_HAPTIC_FS_HZ);
+				}
+				fprintf(log, "pcm,%" PRIu32 ",", audio_next);
+				for (unsigned k = 0; k < AUDIO_BLOCK; k++) {
+					fprintf(log, "%d%c", blk[k], k + 1u < AUDIO_BLOCK ? ' ' : '\n');
+				}
+			}
+			audio_next += AUDIO_BLOCK * 1000000u / HOOV_HAPTIC_FS_HZ;
+		}
+		/* 5. pace: sleep until the next sample is due or input arrives (at most 0.5 ms) */
+		if (!fast) {
+			double next_due = (double)(samples_made + 1u) / rate - (now_s() - t_start);
+			if (!streaming) {
+				next_due = 0.01;
+			}
+			int timeout_ms = (int)(next_due * 1000.0);
+			timeout_ms = timeout_ms < 0 ? 0 : (timeout_ms > 1 ? 1 : timeout_ms);
+			struct pollfd pf = {in_fd, POLLIN, 0};
+			(void)poll(&pf, 1, timeout_ms);
+		}
+	}
+	/* flush a partial batch so the host sees every sample made */
+	if (streaming) {
+		hoov_msg_t m;
+		(void)hoov_band_imu_service(&band, (uint32_t)(uint64_t)llround((fast ? (double)samples_made / rate : now_s() - t_start) * 1e6));
+		while (hoov_band_next_frame(&band, 8, &m) == 1) {
+			imu_frames++;
+			samples_out += m.u.imu.n;
+			(void)send_msg(out_fd, &m, &bytes_out, &frames_out);
+		}
+		if (hoov_framer_flush(&band.framer, &m.u.imu)) {
+			m.type = HOOV_MSG_IMU_BATCH;
+			imu_frames++;
+			samples_out += m.u.imu.n;
+			(void)send_msg(out_fd, &m, &bytes_out, &frames_out);
+		}
+	}
+	if (slave_fd >= 0 && !g_stop) {
+		/* normal end (--duration): let the reader take everything before the pty goes away
+		 * (our own slave fd sees the queue), at most 3 s; on SIGTERM/SIGINT exit at once */
+		for (int i = 0; i < 300; i++) {
+			int queued = 0;
+			if (ioctl(slave_fd, FIONREAD, &queued) != 0 || queued == 0) {
+				break;
+			}
+			usleep(10000);
+		}
+	}
+	const double wall = now_s() - t_start;
+	if (stats_path != NULL) {
+		FILE *s = fopen(stats_path, "w");
+		if (s != NULL) {
+			fprintf(s,
+				"samples_made=%" PRIu64 "\nsamples_sent=%" PRIu64 "\nimu_frames=%" PRIu64 "\nframes=%" PRIu64
+				"\nbytes=%" PRIu64 "\nrate_hz=%.6f\nwall_s=%.3f\nfifo_overruns=%u\nring_drops=%" PRIu32
+				"\nunpaired=%" PRIu32 "\ncmd_accepted=%" PRIu32 "\ncmd_rejected=%" PRIu32 "\nrx_crc=%" PRIu32
+				"\nrx_cobs=%" PRIu32 "\nrx_oversized=%" PRIu32 "\nknocks=%" PRIu64 "\n",
+				samples_made, samples_out, imu_frames, frames_out, bytes_out, rate, wall, band.fifo_overruns,
+				hoov_ring_dropped(&band.ring), band.parser.stats.unpaired, band.cmd_stats.accepted,
+				band.cmd_stats.rejected, rx.stats.crc, rx.stats.cobs, rx.stats.oversized, knocks);
+			fclose(s);
+		}
+	}
+	if (log != NULL) {
+		fclose(log);
+	}
+	free(motion.v);
+	return rc;
+}

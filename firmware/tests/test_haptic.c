@@ -1,0 +1,147 @@
+/* Knock renderer, scheduler and amplifier sequencing. */
+#include <math.h>
+#include <string.h>
+
+#include "hoov/haptic.h"
+#include "test.h"
+
+static int iabs(int v)
+{
+	return v < 0 ? -v : v;
+}
+
+static void test_knock(void)
+{
+	hoov_knock_t k;
+	static int16_t whole[2000], blocks[2000];
+	const hoov_haptic_cmd_t c = {1, 200, 4, 255, 10, 0};
+	CHECK_EQ(hoov_knock_init(&k, &c, 8000), HOOV_OK);
+	CHECK_EQ(k.n, 160); /* 4 cycles at 200 Hz, 8 kHz */
+	CHECK_EQ(hoov_knock_render(&k, whole, 2000), 160);
+	CHECK(hoov_knock_done(&k));
+	CHECK_EQ(whole[0], 0);
+	CHECK_EQ(whole[159], 0);
+	int peak = 0, zero_cross = 0, peak_late = 0;
+	for (int i = 1; i < 160; i++) {
+		peak = iabs(whole[i]) > peak ? iabs(whole[i]) : peak;
+		if ((whole[i - 1] < 0) != (whole[i] < 0)) {
+			zero_cross++;
+		}
+		if (i >= 120 && iabs(whole[i]) > peak_late) {
+			peak_late = iabs(whole[i]);
+		}
+	}
+	CHECK(peak > 25000 && peak <= 32767); /* first quarter period of the full-scale sine */
+	CHECK(zero_cross >= 7 && zero_cross <= 9); /* 4 cycles -> ~8 crossings */
+	CHECK(peak_late < peak / 3); /* decayed to 10 % at the end */
+	/* block rendering gives the same samples */
+	CHECK_EQ(hoov_knock_init(&k, &c, 8000), HOOV_OK);
+	size_t got = 0;
+	while (!hoov_knock_done(&k)) {
+		got += hoov_knock_render(&k, blocks + got, 16);
+	}
+	CHECK_EQ(got, 160);
+	CHECK(memcmp(whole, blocks, 160 * sizeof(int16_t)) == 0);
+	/* amplitude 0 is silent; invalid parameters are refused */
+	const hoov_haptic_cmd_t quiet = {1, 200, 4, 0, 10, 0};
+	CHECK_EQ(hoov_knock_init(&k, &quiet, 8000), HOOV_OK);
+	CHECK_EQ(hoov_knock_render(&k, whole, 2000), 160);
+	int nz = 0;
+	for (int i = 0; i < 160; i++) {
+		nz += whole[i] != 0;
+	}
+	CHECK_EQ(nz, 0);
+	const hoov_haptic_cmd_t bad = {1, 10, 4, 100, 10, 0};
+	CHECK_EQ(hoov_knock_init(&k, &bad, 8000), HOOV_ERR_VALUE);
+	const hoov_haptic_cmd_t nyq = {1, 1000, 4, 100, 10, 0};
+	CHECK_EQ(hoov_knock_init(&k, &nyq, 1500), HOOV_ERR_VALUE);
+}
+
+/* the libm-free setup matches the textbook waveform A r^i sin(w i) with r = d^(1/N) */
+static void test_knock_matches_reference(void)
+{
+	static const uint16_t freqs[] = {20, 100, 170, 250, 1000};
+	static const uint8_t decays[] = {1, 10, 50, 100};
+	static int16_t out[1700];
+	for (size_t fi = 0; fi < sizeof(freqs) / sizeof(freqs[0]); fi++) {
+		for (size_t di = 0; di < sizeof(decays) / sizeof(decays[0]); di++) {
+			const uint8_t cycles = freqs[fi] >= 160u ? 32u : (uint8_t)(freqs[fi] / 5u);
+			const hoov_haptic_cmd_t c = {1, freqs[fi], cycles, 255, decays[di], 0};
+			hoov_knock_t k;
+			CHECK_EQ(hoov_knock_init(&k, &c, 8000), HOOV_OK);
+			const size_t n = hoov_knock_render(&k, out, 1700);
+			CHECK_EQ(n, k.n);
+			const double w = 2.0 * 3.14159265358979323846 * freqs[fi] / 8000.0;
+			const double r = pow(decays[di] / 100.0, 1.0 / (double)k.n);
+			double worst = 0.0;
+			for (size_t i = 1; i + 1 < n; i++) {
+				const double ref = 32767.0 * pow(r, (double)i) * sin(w * (double)i);
+				const double err = fabs(ref - out[i]);
+				worst = err > worst ? err : worst;
+			}
+			CHECK(worst < 100.0); /* LSB of a 32767 peak (0.3 %): float recursion over <= 1600 samples */
+			if (worst >= 100.0) {
+				printf("  knock f=%u decay=%u: worst error %.1f LSB\n", freqs[fi], decays[di], worst);
+			}
+		}
+	}
+}
+
+static void test_scheduler(void)
+{
+	hoov_haptic_t h;
+	int16_t blk[16];
+	const hoov_haptic_cmd_t c = {1, 250, 2, 200, 50, 0}; /* 64 samples */
+	hoov_haptic_init(&h, 8000);
+	CHECK(!hoov_haptic_render(&h, 0, blk, 16));
+	/* start at 3 ms: block 0 (0..2 ms) silent, block 1 (2..4 ms) starts at sample 8 */
+	CHECK_EQ(hoov_haptic_trigger(&h, &c, 3000), HOOV_OK);
+	CHECK(hoov_haptic_busy(&h));
+	CHECK(!hoov_haptic_render(&h, 0, blk, 16));
+	CHECK(hoov_haptic_render(&h, 2000, blk, 16));
+	int first_nz = -1;
+	for (int i = 0; i < 16; i++) {
+		if (blk[i] != 0 && first_nz < 0) {
+			first_nz = i;
+		}
+	}
+	CHECK(first_nz == 9); /* sample 8 is the knock's x[0] = 0, sample 9 its first non-zero */
+	int blocks = 1;
+	while (hoov_haptic_render(&h, 2000u + 2000u * (uint32_t)blocks, blk, 16)) {
+		blocks++;
+	}
+	CHECK_EQ(blocks, 5); /* 8 + 64 samples over 16-sample blocks */
+	CHECK(!hoov_haptic_busy(&h));
+}
+
+static void test_amp(void)
+{
+	hoov_amp_t a;
+	const hoov_amp_config_t cfg = hoov_amp_default_config();
+	hoov_amp_init(&a, &cfg, 0);
+	hoov_amp_outputs_t o = hoov_amp_poll(&a, 100);
+	CHECK(!o.i2s_run && !o.sd_mode);
+	CHECK_EQ(hoov_amp_request(&a, 1000), 1000u + 15000u);
+	o = hoov_amp_poll(&a, 1000);
+	CHECK(o.i2s_run && !o.sd_mode); /* clocks first, SD_MODE still low */
+	o = hoov_amp_poll(&a, 5999);
+	CHECK(o.i2s_run && !o.sd_mode);
+	o = hoov_amp_poll(&a, 6000);
+	CHECK(o.i2s_run && o.sd_mode); /* 5 ms after the clocks */
+	CHECK_EQ(hoov_amp_request(&a, 7000), 16000u);
+	CHECK_EQ(hoov_amp_request(&a, 20000), 20000u);
+	o = hoov_amp_poll(&a, 20000u + 4999999u);
+	CHECK(o.sd_mode);
+	o = hoov_amp_poll(&a, 20000u + 5000000u);
+	CHECK(o.i2s_run && !o.sd_mode); /* idle: SD_MODE low first, clocks keep running */
+	o = hoov_amp_poll(&a, 20000u + 5001000u);
+	CHECK(!o.i2s_run && !o.sd_mode);
+}
+
+void test_haptic(void)
+{
+	test_knock();
+	test_knock_matches_reference();
+	test_scheduler();
+	test_amp();
+}

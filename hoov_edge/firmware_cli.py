@@ -1,0 +1,413 @@
+"""``hoov-edge firmware ...``: flash the wristband, build/test the firmware on the host, run the
+simulator check, export motion for the simulator.
+
+    hoov-edge firmware flash [--image PATH] [--target nrf52840] [--probe ID]
+    hoov-edge firmware build-host [--build-dir DIR] [--no-sanitize] [--test] [--cross] [--fuzz]
+    hoov-edge firmware sim-check [--seconds 60] [--fast]
+    hoov-edge firmware export-motion SESSION OUT.csv [--rate HZ]
+
+The build helpers are plain functions so the tests drive exactly what the command runs. Nothing
+here imports torch; the simulator check uses the wire codec and pyserial only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+REPO = Path(__file__).resolve().parents[1]
+FIRMWARE_DIR = REPO / "firmware"
+DEFAULT_IMAGE = FIRMWARE_DIR / "zephyr" / "build" / "zephyr" / "zephyr.hex"
+#: Debian packages that provide each tool (what CI installs).
+APT_PACKAGES = {
+    "cmake": "cmake",
+    "gcc": "gcc",
+    "clang": "clang-14 libclang-rt-14-dev",
+    "clang-14": "clang-14 libclang-rt-14-dev",
+    "arm-none-eabi-gcc": "gcc-arm-none-eabi libnewlib-arm-none-eabi",
+    "arm-none-eabi-size": "binutils-arm-none-eabi",
+    "qemu-system-arm": "qemu-system-arm",
+    "cppcheck": "cppcheck",
+}
+
+
+class FirmwareToolError(RuntimeError):
+    """A tool or source the firmware commands need is missing, or a build/run step failed."""
+
+
+def require_tool(name: str) -> str:
+    """Absolute path of ``name`` or a FirmwareToolError saying which package provides it."""
+    path = shutil.which(name)
+    if path is None:
+        pkg = APT_PACKAGES.get(name)
+        hint = f" (Debian/Ubuntu: apt-get install {pkg})" if pkg else ""
+        raise FirmwareToolError(f"{name} not found on PATH{hint}")
+    return path
+
+
+def firmware_dir() -> Path:
+    if not (FIRMWARE_DIR / "CMakeLists.txt").is_file():
+        raise FirmwareToolError(
+            f"firmware sources not found at {FIRMWARE_DIR}: run from a source checkout of hoov-edge"
+        )
+    return FIRMWARE_DIR
+
+
+def _run(cmd: list[str], timeout: float, cwd: Path | None = None, env: dict[str, str] | None = None) -> str:
+    try:
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env)
+    except subprocess.TimeoutExpired as exc:
+        raise FirmwareToolError(f"{' '.join(cmd)} timed out after {timeout:.0f} s") from exc
+    if res.returncode != 0:
+        tail = (res.stdout + res.stderr)[-4000:]
+        raise FirmwareToolError(f"{' '.join(cmd)} failed (exit {res.returncode}):\n{tail}")
+    return res.stdout + res.stderr
+
+
+def build(
+    build_dir: str | os.PathLike[str] | None = None,
+    *,
+    sanitize: bool = True,
+    cross: bool = False,
+    fuzz: bool = False,
+    targets: list[str] | None = None,
+    jobs: int = 2,
+    timeout: float = 600.0,
+) -> Path:
+    """Configure and build the firmware with CMake; returns the build directory.
+
+    Host (default, gcc + ASan/UBSan), ``cross`` (arm-none-eabi, Cortex-M4F, tests for qemu) or
+    ``fuzz`` (clang + libFuzzer). Missing tools raise FirmwareToolError naming the apt package.
+    """
+    src = firmware_dir()
+    require_tool("cmake")
+    if build_dir is None:
+        name = "build-arm" if cross else ("build-fuzz" if fuzz else "build")
+        build_dir = src / name
+    out = Path(build_dir)
+    # -Os for the Cortex-M4F figures (MinSizeRel); the host keeps asserts and debug info
+    build_type = "MinSizeRel" if cross else "RelWithDebInfo"
+    args = ["cmake", "-S", str(src), "-B", str(out), f"-DCMAKE_BUILD_TYPE={build_type}"]
+    env = dict(os.environ)
+    if cross:
+        require_tool("arm-none-eabi-gcc")
+        require_tool("arm-none-eabi-size")
+        require_tool("qemu-system-arm")
+        args.append(f"-DCMAKE_TOOLCHAIN_FILE={src / 'cross' / 'arm-none-eabi.cmake'}")
+    elif fuzz:
+        clang = shutil.which("clang-14") or require_tool("clang")
+        env["CC"] = clang
+        args += ["-DHOOV_FUZZ=ON", f"-DCMAKE_C_COMPILER={clang}"]
+    elif shutil.which("cc") is None:
+        require_tool("gcc")
+    args.append(f"-DHOOV_SANITIZE={'ON' if sanitize else 'OFF'}")
+    _run(args, timeout=120, env=env)
+    cmd = ["cmake", "--build", str(out), f"-j{jobs}"]
+    for t in targets or []:
+        cmd += ["--target", t]
+    _run(cmd, timeout=timeout, env=env)
+    return out
+
+
+def run_ctest(build_dir: str | os.PathLike[str], timeout: float = 300.0) -> str:
+    require_tool("ctest")
+    return _run(["ctest", "--test-dir", str(build_dir), "--output-on-failure"], timeout=timeout)
+
+
+def find_simulator() -> Path:
+    """An existing ``firmware/build*/hoov_sim`` (``$HOOV_SIM`` first), else a fresh host build."""
+    env = os.environ.get("HOOV_SIM")
+    if env:
+        if not Path(env).is_file():
+            raise FirmwareToolError(f"HOOV_SIM={env} does not exist")
+        return Path(env)
+    for cand in sorted(firmware_dir().glob("build*/hoov_sim")):
+        if os.access(cand, os.X_OK):
+            return cand
+    return build(sanitize=False, targets=["hoov_sim"]) / "hoov_sim"
+
+
+# ---- export-motion ------------------------------------------------------------------------------------
+
+
+def export_motion(
+    session_path: str | os.PathLike[str], out_csv: str | os.PathLike[str], rate_hz: float
+) -> int:
+    """Resample a session's IMU stream (hoov_edge.data.session) to the device rate and write the
+    simulator's motion CSV (``ax,ay,az,gx,gy,gz`` per line, m/s^2 and rad/s). Returns the sample count."""
+    import numpy as np
+
+    try:
+        from hoov_edge.data.session import read_session
+    except ImportError as exc:  # pragma: no cover - the module ships with the package
+        raise FirmwareToolError(f"hoov_edge.data.session is not available: {exc}") from exc
+    if not (rate_hz > 0 and np.isfinite(rate_hz)):
+        raise FirmwareToolError(f"rate must be a positive number of Hz, got {rate_hz}")
+    session = read_session(session_path)
+    imu = session.imu
+    t = np.asarray(imu.t, dtype=np.float64)
+    acc = np.asarray(imu.acc, dtype=np.float64)
+    gyro = np.asarray(imu.gyro, dtype=np.float64)
+    if t.ndim != 1 or len(t) < 2:
+        raise FirmwareToolError(f"{session_path}: the IMU stream needs at least 2 samples")
+    good = np.isfinite(t) & np.all(np.isfinite(acc), axis=1) & np.all(np.isfinite(gyro), axis=1)
+    if good.sum() < 2:
+        raise FirmwareToolError(f"{session_path}: fewer than 2 finite IMU samples")
+    t, acc, gyro = t[good], acc[good], gyro[good]
+    if np.any(np.diff(t) <= 0):
+        order = np.argsort(t, kind="stable")
+        t, acc, gyro = t[order], acc[order], gyro[order]
+        keep = np.concatenate([[True], np.diff(t) > 0])
+        t, acc, gyro = t[keep], acc[keep], gyro[keep]
+    tq = t[0] + np.arange(int(np.floor((t[-1] - t[0]) * rate_hz)) + 1) / rate_hz
+    cols = [np.interp(tq, t, acc[:, k]) for k in range(3)] + [np.interp(tq, t, gyro[:, k]) for k in range(3)]
+    data = np.stack(cols, axis=1)
+    header = (
+        f"hoov_sim motion v1: {len(tq)} samples at {rate_hz:.6f} Hz from {Path(session_path).name}\n"
+        "ax,ay,az (m/s^2, specific force, sensor frame), gx,gy,gz (rad/s)"
+    )
+    np.savetxt(out_csv, data, fmt="%.6f", delimiter=",", header=header, comments="# ")
+    return len(tq)
+
+
+# ---- sim-check ----------------------------------------------------------------------------------------
+
+
+def sim_check(
+    seconds: float = 60.0,
+    *,
+    fast: bool = False,
+    knocks: int = 10,
+    binary: str | os.PathLike[str] | None = None,
+    log_dir: str | os.PathLike[str] | None = None,
+) -> dict[str, Any]:
+    """Run the simulator on a pseudo-terminal for ``seconds`` of device time, read every frame with the
+    Python codec through pyserial, send ``knocks`` haptic commands, and return the figures: samples
+    made/received, lost, true rate, wall time, knock latencies (device log) and ACK round trips."""
+    import serial  # pyserial
+
+    from hoov_edge.transport import codec
+
+    sim = Path(binary) if binary else find_simulator()
+    tmp = Path(log_dir) if log_dir else Path(tempfile.mkdtemp(prefix="hoov-sim-check-"))
+    log_path, stats_path = tmp / "haptic.log", tmp / "stats.txt"
+    args = [
+        str(sim),
+        "--pty",
+        "--duration",
+        f"{seconds:g}",
+        "--log",
+        str(log_path),
+        "--stats",
+        str(stats_path),
+    ]
+    if fast:
+        args.append("--fast")
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        assert proc.stdout is not None
+        port = proc.stdout.readline().decode().strip()
+        if not port.startswith("/dev/"):
+            raise FirmwareToolError(f"hoov_sim printed no pty path ({port!r})")
+        ser = serial.Serial(port, timeout=0.005)
+        dec = codec.SerialFrameDecoder()
+        batches: list[codec.ImuBatch] = []
+        hello: codec.Hello | None = None
+        acks: dict[int, tuple[float, codec.Ack]] = {}
+        sent: dict[int, float] = {}
+        ser.write(codec.frame_serial(codec.Ping(id=1, flags=codec.PING_FLAG_HELLO)))
+        t0 = time.monotonic()
+        next_knock = 1.0
+        knock_id = 100
+        while True:
+            try:
+                data = ser.read(max(1, ser.in_waiting))
+            except serial.SerialException:
+                try:
+                    proc.wait(timeout=2.0)
+                except subprocess.TimeoutExpired:
+                    raise FirmwareToolError("the pty failed while hoov_sim was still running") from None
+                data = b""  # the simulator closed the pty at the end of its run
+            now = time.monotonic() - t0
+            for m in dec.feed(data):
+                if isinstance(m, codec.ImuBatch):
+                    batches.append(m)
+                elif isinstance(m, codec.Hello):
+                    hello = m
+                elif isinstance(m, codec.Ack):
+                    acks[m.cmd_id] = (now, m)
+            if not fast and knock_id < 100 + knocks and now >= next_knock:
+                sent[knock_id] = time.monotonic() - t0
+                ser.write(codec.frame_serial(codec.HapticCommand(id=knock_id)))
+                knock_id += 1
+                next_knock += max(seconds - 2.0, 1.0) / max(knocks, 1)
+            if not data and (proc.poll() is not None or not ser.is_open):
+                break
+            if now > seconds * 3 + 30:
+                raise FirmwareToolError("hoov_sim did not finish in time")
+        ser.close()
+    finally:
+        if proc.poll() is None:
+            proc.terminate()
+        proc.wait(timeout=10)
+    stats = dict(line.split("=", 1) for line in stats_path.read_text().split())
+    index = [b.first_sample_index for b in batches]
+    expected = 0
+    gaps = 0
+    for b in batches:
+        if b.first_sample_index != expected:
+            gaps += 1
+        expected = b.first_sample_index + b.n
+    received = sum(b.n for b in batches)
+    lat: list[float] = []
+    for line in log_path.read_text().splitlines():
+        if line.startswith("cmd,"):
+            parts = line.split(",")
+            lat.append((int(parts[3]) - int(parts[2])) / 1000.0)
+    rtt = [1000.0 * (acks[k][0] - sent[k]) for k in sent if k in acks]
+    return {
+        "seconds": seconds,
+        "fast": fast,
+        "rate_hz": hello.sample_rate_hz if hello else float("nan"),
+        "samples_made": int(stats["samples_made"]),
+        "samples_received": received,
+        "samples_lost": int(stats["samples_made"]) - received,
+        "index_gaps": gaps,
+        "first_index": index[0] if index else None,
+        "frames": len(batches),
+        "decoder_errors": dec.stats.errors,
+        "wall_s": float(stats["wall_s"]),
+        "knock_latency_ms": lat,
+        "ack_rtt_ms": rtt,
+        "log": str(log_path),
+    }
+
+
+# ---- flash --------------------------------------------------------------------------------------------
+
+
+def flash(
+    image: Path, target: str = "nrf52840", probe: str | None = None, frequency: int | None = None
+) -> int:
+    """``pyocd flash -t TARGET [--uid PROBE] [--frequency HZ] IMAGE`` with clear errors."""
+    if not image.is_file():
+        raise FirmwareToolError(
+            f"image {image} not found: build the Zephyr app first "
+            "(west build -b nrf52840dk/nrf52840 -d firmware/zephyr/build firmware/zephyr), or pass --image"
+        )
+    pyocd = shutil.which("pyocd")
+    if pyocd is None:
+        raise FirmwareToolError(
+            "pyocd not found: pip install pyocd (0.36 or newer knows the nrf52840 target)"
+        )
+    listing = subprocess.run([pyocd, "list"], capture_output=True, text=True, timeout=60)
+    if "No available debug probes" in listing.stdout + listing.stderr:
+        raise FirmwareToolError(
+            "pyocd found no debug probe: connect the board's SWD probe (J-Link OB / DAPLink)"
+        )
+    cmd = [pyocd, "flash", "-t", target]
+    if probe:
+        cmd += ["--uid", probe]
+    if frequency:
+        cmd += ["--frequency", str(frequency)]
+    cmd.append(str(image))
+    return subprocess.run(cmd).returncode
+
+
+# ---- CLI ----------------------------------------------------------------------------------------------
+
+
+def _cmd_flash(args: argparse.Namespace) -> int:
+    try:
+        return flash(Path(args.image), args.target, args.probe, args.frequency)
+    except FirmwareToolError as exc:
+        print(f"hoov-edge firmware flash: {exc}", file=sys.stderr)
+        return 2
+
+
+def _cmd_build_host(args: argparse.Namespace) -> int:
+    try:
+        out = build(args.build_dir, sanitize=not args.no_sanitize, cross=args.cross, fuzz=args.fuzz)
+        print(f"built {out}")
+        if args.test and not args.fuzz:
+            print(run_ctest(out))
+    except FirmwareToolError as exc:
+        print(f"hoov-edge firmware build-host: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_sim_check(args: argparse.Namespace) -> int:
+    try:
+        r = sim_check(args.seconds, fast=args.fast, knocks=args.knocks)
+    except FirmwareToolError as exc:
+        print(f"hoov-edge firmware sim-check: {exc}", file=sys.stderr)
+        return 1
+    mode = "as fast as possible" if r["fast"] else "real time"
+    print(f"hoov_sim {r['seconds']:g} s ({mode}) over a pty, decoded by hoov_edge.transport.codec")
+    print(f"  true rate            {r['rate_hz']:.3f} Hz")
+    print(f"  samples made / recv  {r['samples_made']} / {r['samples_received']}  (lost {r['samples_lost']})")
+    print(f"  IMU frames           {r['frames']}  index gaps {r['index_gaps']}")
+    print(f"  decoder errors       {r['decoder_errors']}")
+    print(f"  wall time            {r['wall_s']:.2f} s")
+    if r["knock_latency_ms"]:
+        lat = r["knock_latency_ms"]
+        mean = sum(lat) / len(lat)
+        print(f"  knock start - rx     max {max(lat):.3f} ms, mean {mean:.3f} ms over {len(lat)} knocks")
+    if r["ack_rtt_ms"]:
+        rtt = sorted(r["ack_rtt_ms"])
+        print(f"  haptic ACK round trip median {rtt[len(rtt) // 2]:.2f} ms, max {rtt[-1]:.2f} ms (host side)")
+    ok = r["samples_lost"] == 0 and r["index_gaps"] == 0 and r["decoder_errors"] == 0
+    ok = ok and all(x <= 2.0 for x in r["knock_latency_ms"])
+    print("  PASS" if ok else "  FAIL")
+    return 0 if ok else 1
+
+
+def _cmd_export_motion(args: argparse.Namespace) -> int:
+    try:
+        n = export_motion(args.session, args.out, args.rate)
+    except (FirmwareToolError, OSError, ValueError) as exc:
+        print(f"hoov-edge firmware export-motion: {exc}", file=sys.stderr)
+        return 1
+    print(f"wrote {n} samples at {args.rate:g} Hz to {args.out}")
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("firmware", help="wristband firmware: flash, host build/tests, simulator")
+    sub = p.add_subparsers(dest="firmware_command", metavar="SUBCOMMAND")
+    p.set_defaults(func=lambda a: (p.print_help(), 2)[1])
+
+    f = sub.add_parser("flash", help="flash the Zephyr image with pyOCD (SWD probe)")
+    f.add_argument("--image", default=str(DEFAULT_IMAGE), help="HEX/ELF/BIN image (default: %(default)s)")
+    f.add_argument("--target", default="nrf52840", help="pyOCD target (default: %(default)s)")
+    f.add_argument("--probe", default=None, help="probe unique ID (pyocd list) when several are attached")
+    f.add_argument("--frequency", type=int, default=None, help="SWD clock, Hz (e.g. 4000000)")
+    f.set_defaults(func=_cmd_flash)
+
+    b = sub.add_parser("build-host", help="build the firmware core, tests and simulator with CMake")
+    b.add_argument("--build-dir", default=None, help="default: firmware/build (build-arm, build-fuzz)")
+    b.add_argument("--no-sanitize", action="store_true", help="without ASan/UBSan")
+    b.add_argument("--cross", action="store_true", help="Cortex-M4F cross build (tests run under qemu)")
+    b.add_argument("--fuzz", action="store_true", help="clang + libFuzzer targets")
+    b.add_argument("--test", action="store_true", help="run ctest after building")
+    b.set_defaults(func=_cmd_build_host)
+
+    s = sub.add_parser("sim-check", help="stream the simulator over a pty and check every sample arrives")
+    s.add_argument("--seconds", type=float, default=60.0, help="device time to run (default 60)")
+    s.add_argument("--fast", action="store_true", help="as fast as possible instead of real time")
+    s.add_argument("--knocks", type=int, default=10, help="haptic commands to send (real time only)")
+    s.set_defaults(func=_cmd_sim_check)
+
+    e = sub.add_parser("export-motion", help="session file -> simulator motion CSV at the device rate")
+    e.add_argument("session", help="session file (hoov_edge.data.session format)")
+    e.add_argument("out", help="output CSV")
+    e.add_argument("--rate", type=float, default=427.313, help="device rate, Hz (simulator default 427.313)")
+    e.set_defaults(func=_cmd_export_motion)

@@ -1,0 +1,56 @@
+"""Wristband transports: the wire-protocol codec (``codec``) and the serial/BLE/replay links.
+
+Only the codec is imported here, so ``from hoov_edge.transport import decode`` stays light (numpy).
+"""
+
+from hoov_edge.transport.codec import (
+    Ack,
+    ConfigCommand,
+    DecoderStats,
+    HapticCommand,
+    Hello,
+    ImuBatch,
+    Message,
+    Ping,
+    ProtocolError,
+    SerialFrameDecoder,
+    Status,
+    U32Unwrapper,
+    cobs_decode,
+    cobs_encode,
+    crc16,
+    decode,
+    encode,
+    frame_payload,
+    frame_serial,
+    imu_batch_device_times,
+    imu_batch_to_si,
+    imu_batches_to_si,
+    unframe_payload,
+)
+
+__all__ = [
+    "Ack",
+    "ConfigCommand",
+    "DecoderStats",
+    "HapticCommand",
+    "Hello",
+    "ImuBatch",
+    "Message",
+    "Ping",
+    "ProtocolError",
+    "SerialFrameDecoder",
+    "Status",
+    "U32Unwrapper",
+    "cobs_decode",
+    "cobs_encode",
+    "crc16",
+    "decode",
+    "encode",
+    "frame_payload",
+    "frame_serial",
+    "imu_batch_device_times",
+    "imu_batch_to_si",
+    "imu_batches_to_si",
+    "unframe_payload",
+]
