@@ -15,6 +15,8 @@ Every function is vectorised over any leading batch dimensions and accepts array
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -248,3 +250,84 @@ def quat_from_vectors(u: ArrayLike, v: ArrayLike) -> Array:
         alt = np.where(weak[..., None], np.cross(u, np.array([0.0, 0.0, 1.0])), alt)
         q = np.where(anti[..., None], np.concatenate((np.zeros_like(d), alt), axis=-1), q)
     return quat_normalize(q)
+
+
+# ------------------------------------------------------------------------------------------- lane forms
+# Component-wise forms used by the per-sample fusion kernels (hoov_edge.fusion). A "lane" value is either a
+# Python float (one stream, the fast streaming path) or a numpy array (a batch of streams or samples).
+# They use only + - * / and a correctly rounded sqrt, so evaluating them on floats or on arrays gives
+# bit-identical results. Quaternions are 4-tuples (w, x, y, z), vectors 3-tuples.
+def _lsqrt(x):  # type: ignore[no-untyped-def]
+    return math.sqrt(x) if isinstance(x, float) else np.sqrt(x)
+
+
+def lq_mul(a: tuple, b: tuple) -> tuple:
+    """Hamilton product ``a * b`` on component tuples."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
+
+
+def lq_conj(q: tuple) -> tuple:
+    return (q[0], -q[1], -q[2], -q[3])
+
+
+def lq_normalize(q: tuple) -> tuple:
+    """Unit quaternion (the caller guarantees a non-zero input)."""
+    w, x, y, z = q
+    n = _lsqrt(w * w + x * x + y * y + z * z)
+    return (w / n, x / n, y / n, z / n)
+
+
+def lq_matrix(q: tuple) -> tuple:
+    """Row-major 9-tuple of R(q) (q unit)."""
+    w, x, y, z = q
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    return (
+        1.0 - 2.0 * (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy),
+        2.0 * (xy + wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - wx),
+        2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy),
+    )  # fmt: skip
+
+
+def lm_apply(m: tuple, v: tuple) -> tuple:
+    """``M v`` for a row-major 9-tuple matrix."""
+    return (
+        m[0] * v[0] + m[1] * v[1] + m[2] * v[2],
+        m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
+        m[6] * v[0] + m[7] * v[1] + m[8] * v[2],
+    )
+
+
+def lm_apply_t(m: tuple, v: tuple) -> tuple:
+    """``M^T v`` for a row-major 9-tuple matrix."""
+    return (
+        m[0] * v[0] + m[3] * v[1] + m[6] * v[2],
+        m[1] * v[0] + m[4] * v[1] + m[7] * v[2],
+        m[2] * v[0] + m[5] * v[1] + m[8] * v[2],
+    )
+
+
+def lm_6d(m: tuple) -> tuple:
+    """The 6D representation ``[R00, R10, R20, R01, R11, R21]`` of a row-major 9-tuple matrix."""
+    return (m[0], m[3], m[6], m[1], m[4], m[7])
+
+
+def lq_from_rotvec_small(rx, ry, rz) -> tuple:  # type: ignore[no-untyped-def]
+    """exp of a rotation vector (rad) by the Taylor series of cos(θ/2) and sin(θ/2)/θ to θ^8, normalised.
+
+    Exact to < 1e-9 rad for |θ| < 1 rad (a 2000 dps gyro over 8 ms is 0.28 rad); no transcendental
+    functions, so float and array evaluation agree bit for bit.
+    """
+    t2 = rx * rx + ry * ry + rz * rz
+    h2 = 0.25 * t2  # (θ/2)^2
+    c = 1.0 - h2 * (0.5 - h2 * (1.0 / 24.0 - h2 * (1.0 / 720.0 - h2 * (1.0 / 40320.0))))
+    s = 0.5 * (1.0 - h2 * (1.0 / 6.0 - h2 * (1.0 / 120.0 - h2 * (1.0 / 5040.0 - h2 * (1.0 / 362880.0)))))
+    return lq_normalize((c, s * rx, s * ry, s * rz))

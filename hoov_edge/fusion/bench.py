@@ -1,0 +1,164 @@
+"""Fusion speed benchmark (``hoov-edge bench-fusion``): prints figures, asserts nothing."""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from typing import Any
+
+import numpy as np
+
+from hoov_edge import geometry as g
+from hoov_edge.fusion import features as F
+from hoov_edge.fusion.ekf import OrientationEKF, run_batch
+from hoov_edge.fusion.pinch import PinchDetector
+from hoov_edge.fusion.pipeline import StreamingFusion
+
+FS = 427.0
+
+
+def _clock() -> float:
+    """CPU time of this process: on a shared machine wall time mostly measures the other processes."""
+    return time.process_time()
+
+
+def _signals(n: int, seed: int = 0) -> tuple[list, list, list]:
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) / FS
+    gyro = np.stack([np.sin(2 * np.pi * f * t + p) for f, p in ((0.7, 0), (0.4, 1), (1.1, 2))], 1) * 1.5
+    gyro += 0.003 * rng.standard_normal((n, 3))
+    acc = np.array([0.0, 9.81, 0.0]) + 0.5 * rng.standard_normal((n, 3))
+    return t.tolist(), [tuple(v) for v in gyro.tolist()], [tuple(v) for v in acc.tolist()]
+
+
+def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -> dict[str, Any]:
+    t, gyro, acc = _signals(samples)
+    out: dict[str, Any] = {"cpu_count": os.cpu_count() or 0, "load_avg_1min": float(os.getloadavg()[0])}
+
+    ekf = OrientationEKF()
+    t0 = _clock()
+    qs = []
+    for i in range(samples):
+        qs.append(ekf.step_lanes(t[i], gyro[i], acc[i]))
+    out["stream_ekf_us_per_sample"] = (_clock() - t0) / samples * 1e6
+
+    frame = F.handoff_frame([0.1, 1.6, 0.2], g.quat_from_yaw(0.3))
+    o, rl = frame.lanes()
+    hp, hq = (0.1, 1.6, 0.2), (math.cos(0.15), 0.0, math.sin(0.15), 0.0)
+    t0 = _clock()
+    for i in range(samples):
+        np.array(F.x_row_lanes(o, rl, acc[i], gyro[i], hp, hq, qs[i], qs[i]), dtype=np.float32)
+    out["stream_features_us_per_sample"] = (_clock() - t0) / samples * 1e6
+
+    pd = PinchDetector()
+    t0 = _clock()
+    for i in range(samples):
+        a = acc[i]
+        pd.push_norm(t[i], math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]))
+    out["stream_pinch_us_per_sample"] = (_clock() - t0) / samples * 1e6
+
+    # whole pipeline while out of view: head frames at 72 Hz, resampling, mount, EKF, pinch, X rows
+    sf = StreamingFusion()
+    next_head = 0.0
+    tr_end = 2.0
+    t0 = _clock()
+    for i in range(samples):
+        ti = t[i]
+        if ti >= next_head:
+            yaw = 0.2 * math.sin(ti)
+            sf.push_head(ti, (0.0, 1.6, 0.1 * math.sin(ti)), (math.cos(yaw / 2), 0.0, math.sin(yaw / 2), 0.0))
+            if ti < tr_end:
+                sf.push_hand(ti, (0.3, 1.2, -0.3), qs[i], True)
+            next_head += 1.0 / 72.0
+        sf.push_imu(ti, acc[i], gyro[i])
+        if i > 0 and t[i - 1] < tr_end <= ti:
+            sf.begin_out_of_view()
+    out["stream_total_pipeline_us_per_sample"] = (_clock() - t0) / samples * 1e6
+
+    # batch EKF vectorised over B streams
+    rng = np.random.default_rng(1)
+    tb = np.tile(np.arange(batch_steps) / FS, (batch, 1))
+    gb = rng.normal(0.0, 1.0, (batch, batch_steps, 3))
+    ab = np.array([0.0, 9.81, 0.0]) + rng.normal(0.0, 0.5, (batch, batch_steps, 3))
+    t0 = _clock()
+    run_batch(tb, gb, ab, vector=True)
+    dt = _clock() - t0
+    out["batch_streams"] = batch
+    out["batch_ekf_samples_per_s"] = batch * batch_steps / dt
+    return out
+
+
+def synthetic_head(
+    dur: float = 60.0, rate: float = 72.0, jitter: float = 0.002, drop: float = 0.02, seed: int = 0
+) -> tuple[Any, Any, Any, Any]:
+    """Synthetic head motion (VR-like: yaw sweeps up to ~+-60 deg, pitch nods, cm-level sway) sampled by a
+    jittery headset: returns (true-pose function, frame stamps, frame positions, frame quaternions)."""
+    rng = np.random.default_rng(seed)
+    fy = rng.uniform(0.15, 0.35, 3)
+    ph = rng.uniform(0, 2 * np.pi, 8)
+
+    def pose(t: Any) -> tuple[Any, Any]:
+        t = np.asarray(t, np.float64)
+        yaw = 0.7 * np.sin(2 * np.pi * fy[0] * t + ph[0]) + 0.3 * np.sin(2 * np.pi * 0.9 * t + ph[1])
+        pitch = 0.25 * np.sin(2 * np.pi * fy[1] * t + ph[2]) + 0.1 * np.sin(2 * np.pi * 1.7 * t + ph[3])
+        roll = 0.08 * np.sin(2 * np.pi * fy[2] * t + ph[4])
+        q = g.quat_mul(g.quat_from_yaw(yaw), g.quat_from_rotvec(np.stack([pitch, 0 * t, roll], -1)))
+        p = np.stack(
+            [0.15 * np.sin(2 * np.pi * 0.2 * t + ph[5]), 1.65 + 0.03 * np.sin(2 * np.pi * 0.5 * t + ph[6]),
+             0.1 * np.sin(2 * np.pi * 0.13 * t + ph[7])], -1,
+        )  # fmt: skip
+        return p, q
+
+    n = int(dur * rate)
+    tf = np.arange(n) / rate + rng.normal(0.0, jitter, n)
+    tf = np.sort(tf)
+    keep = rng.uniform(size=n) > drop
+    keep[int(0.5 * n) : int(0.5 * n) + 15] = False  # one ~200 ms gap
+    tf = tf[keep]
+    p, q = pose(tf)
+    p = p + rng.normal(0, 0.0005, p.shape)  # tracking noise 0.5 mm
+    q = g.quat_mul(g.quat_from_rotvec(rng.normal(0, np.radians(0.1), (len(tf), 3))), q)
+    return pose, tf, p, q
+
+
+def resample_study(imu_rate: float = 427.0, seed: int = 0) -> list[dict[str, Any]]:
+    """Causal head resampling: fixed delay vs extrapolation, errors against the true head pose."""
+    from hoov_edge.fusion.resample import FLAG_HELD, FLAG_OK, ResampleConfig, resample_causal
+
+    pose, tf, fp, fq = synthetic_head(seed=seed)
+    ti = np.arange(1.0, tf[-1] - 0.5, 1.0 / imu_rate)
+    rows = []
+    # errors are taken where no mode holds a pose (the ~200 ms gap is held by all of them)
+    near_gap = np.zeros(len(ti), bool)
+    big = np.flatnonzero(np.diff(tf) > 0.1)
+    for k in big:
+        near_gap |= (ti > tf[k]) & (ti < tf[k + 1] + 0.1)
+    for name, cfg in (
+        ("extrapolate, latency 0", ResampleConfig(delay=0.0, latency=0.0, max_extrapolation=0.05)),
+        ("extrapolate, latency 20 ms", ResampleConfig(delay=0.0, latency=0.02, max_extrapolation=0.07)),
+        ("delay 14 ms, latency 0", ResampleConfig(delay=0.014, latency=0.0)),
+        ("delay 28 ms, latency 0", ResampleConfig(delay=0.028, latency=0.0)),
+        ("delay 55 ms, latency 20 ms (default)", ResampleConfig()),
+    ):
+        p, q, flag = resample_causal(tf, fp, fq, ti, cfg)
+        p_at_tau, q_at_tau = pose(ti - cfg.delay)
+        p_at_t, q_at_t = pose(ti)
+        ok = ~near_gap & (flag != FLAG_HELD)
+        e_pos_tau = np.linalg.norm(p - p_at_tau, axis=1)[ok] * 1e3
+        e_rot_tau = np.degrees(g.quat_angle(q, q_at_tau))[ok]
+        e_pos_t = np.linalg.norm(p - p_at_t, axis=1)[ok] * 1e3
+        e_rot_t = np.degrees(g.quat_angle(q, q_at_t))[ok]
+        rows.append(
+            {
+                "mode": name,
+                "pos_rms_mm_vs_t_minus_delay": float(np.sqrt(np.mean(e_pos_tau**2))),
+                "rot_rms_deg_vs_t_minus_delay": float(np.sqrt(np.mean(e_rot_tau**2))),
+                "rot_p99_deg_vs_t_minus_delay": float(np.percentile(e_rot_tau, 99)),
+                "pos_rms_mm_vs_t": float(np.sqrt(np.mean(e_pos_t**2))),
+                "rot_rms_deg_vs_t": float(np.sqrt(np.mean(e_rot_t**2))),
+                "frac_spline": float(np.mean(flag == FLAG_OK)),
+                "frac_held": float(np.mean(flag == FLAG_HELD)),
+            }
+        )
+    return rows

@@ -1,0 +1,183 @@
+"""``hoov-edge orientation-eval``, ``pinch-eval`` and ``bench-fusion``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "orientation-eval",
+        help="orientation error (BROAD measures) of the EKF / vqf / imufusion on recordings",
+        description="Per file and mean: inclination, heading (after removing one constant heading offset per "
+        "file) and total RMS in degrees over `movement` samples with finite ground truth.",
+    )
+    p.add_argument("files", nargs="+", type=Path, metavar="FILE")
+    p.add_argument("--filter", choices=("ekf", "vqf", "imufusion"), default="ekf")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.add_argument("--save", type=Path, metavar="DIR", help="write DIR/<stem>.npz with `quat` (N x 4, ENU)")
+    p.add_argument(
+        "--orientation-updates",
+        type=float,
+        default=0.0,
+        metavar="HZ",
+        help="feed noisy ground truth as absolute orientation updates at HZ (ekf only)",
+    )
+    p.add_argument(
+        "--orientation-sigma", type=float, default=1.0, metavar="DEG", help="noise of those updates"
+    )
+    p.set_defaults(func=_orientation_eval)
+
+    p = sub.add_parser(
+        "pinch-eval",
+        help="pinch detector on BROAD: tap recall on the tapping trial, false events per minute elsewhere",
+    )
+    p.add_argument("files", nargs="+", type=Path, metavar="FILE")
+    p.add_argument("--mode", choices=("reference", "gated", "both"), default="both")
+    p.add_argument(
+        "--taps",
+        nargs="*",
+        default=None,
+        metavar="STEM_PREFIX",
+        help="files whose stem starts with one of these contain reference taps (default: 24)",
+    )
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_pinch_eval)
+
+    p = sub.add_parser("bench-fusion", help="fusion speed: streaming us/sample and batch samples/s")
+    p.add_argument("--samples", type=int, default=20000, help="streaming samples to time")
+    p.add_argument("--batch", type=int, default=4096, help="B streams for the batch EKF")
+    p.add_argument("--batch-steps", type=int, default=200, help="samples per stream for the batch EKF")
+    p.add_argument("--resample-study", action="store_true", help="also compare causal head resampling modes")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_bench)
+
+
+def _orientation_eval(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from hoov_edge.fusion import broad
+    from hoov_edge.fusion.orient_eval import evaluate_file
+
+    rows = []
+    for f in args.files:
+        try:
+            err, q = evaluate_file(f, args.filter, args.orientation_updates, args.orientation_sigma)
+        except (ValueError, OSError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+        rows.append({"file": f.name, **err.to_dict()})
+        if args.save:
+            args.save.mkdir(parents=True, exist_ok=True)
+            np.savez_compressed(args.save / f"{f.stem}.npz", quat=broad.yup_to_enu(q))
+    keys = ("inclination_rms_deg", "heading_rms_deg", "total_rms_deg")
+    mean = {k: float(np.mean([r[k] for r in rows])) for k in keys}
+    if args.json:
+        print(json.dumps({"filter": args.filter, "files": rows, "mean": mean}, indent=2))
+        return 0
+    print(
+        f"filter: {args.filter}"
+        + (f", orientation updates {args.orientation_updates:g} Hz" if args.orientation_updates else "")
+    )
+    print(f"{'file':44s} {'incl':>7s} {'heading':>8s} {'total':>7s}  (RMS deg)")
+    for r in rows:
+        incl, head, tot = r["inclination_rms_deg"], r["heading_rms_deg"], r["total_rms_deg"]
+        print(f"{r['file']:44s} {incl:7.2f} {head:8.2f} {tot:7.2f}")
+    print(f"{'mean of per-file RMS':44s} {mean[keys[0]]:7.2f} {mean[keys[1]]:8.2f} {mean[keys[2]]:7.2f}")
+    return 0
+
+
+def _pinch_eval(args: argparse.Namespace) -> int:
+    from hoov_edge.fusion import broad
+    from hoov_edge.fusion.pinch import PinchConfig
+    from hoov_edge.fusion.pinch_eval import evaluate
+
+    prefixes = tuple(args.taps) if args.taps is not None else ("24",)
+    modes = ("reference", "gated") if args.mode == "both" else (args.mode,)
+    out: dict[str, Any] = {}
+    for mode in modes:
+        cfg = PinchConfig().with_mode(mode)
+        rows = []
+        for f in args.files:
+            try:
+                t, _, acc, _, mask = broad.read_any(f)
+            except ValueError as exc:
+                print(f"error: {exc}", file=sys.stderr)
+                return 1
+            has_taps = f.stem.startswith(prefixes)
+            s = evaluate(t, acc, mask, cfg, taps=has_taps)
+            rows.append({"file": f.name, "tap_trial": has_taps, **s.to_dict()})
+        motion = [r for r in rows if not r["tap_trial"]]
+        fe = sum(r["false_events"] for r in motion)
+        mins = sum(r["minutes"] for r in motion)
+        und = [r for r in motion if "undisturbed" in r["file"]]
+        ue = sum(r["false_events"] for r in und)
+        um = sum(r["minutes"] for r in und)
+        tap = [r for r in rows if r["tap_trial"]]
+        out[mode] = {
+            "files": rows,
+            "taps": sum(r["taps"] for r in tap),
+            "hits": sum(r["hits"] for r in tap),
+            "false_on_tap_trials": sum(r["false_events"] for r in tap),
+            "motion_false_events": fe,
+            "motion_minutes": mins,
+            "motion_false_per_min": fe / mins if mins > 0 else float("nan"),
+            "undisturbed_false_events": ue,
+            "undisturbed_minutes": um,
+            "undisturbed_false_per_min": ue / um if um > 0 else float("nan"),
+        }
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return 0
+    for mode, o in out.items():
+        c = PinchConfig().with_mode(mode)
+        th = c.threshold if mode == "reference" else c.gated_threshold
+        extra = "" if mode == "reference" else f", high-pass {c.hp_cutoff:g} Hz"
+        print(f"mode {mode} (threshold {th:g} m/s^2{extra}, refractory {c.refractory * 1e3:.0f} ms)")
+        print(f"  {'file':44s} {'taps':>5s} {'hits':>5s} {'false':>6s} {'min':>6s} {'false/min':>9s}")
+        for r in o["files"]:
+            cols = f"{r['taps']:5d} {r['hits']:5d} {r['false_events']:6d} {r['minutes']:6.2f}"
+            print(f"  {r['file']:44s} {cols} {r['false_per_min']:9.2f}")
+        print(f"  taps {o['hits']}/{o['taps']} detected, {o['false_on_tap_trials']} false on tap trials; "
+              f"motion-only: {o['motion_false_events']} false in {o['motion_minutes']:.1f} min = "
+              f"{o['motion_false_per_min']:.2f} /min")  # fmt: skip
+        if o["undisturbed_minutes"] > 0:
+            ue, um, ur = (
+                o["undisturbed_false_events"],
+                o["undisturbed_minutes"],
+                o["undisturbed_false_per_min"],
+            )
+            print(f"  'undisturbed' trials only: {ue} false in {um:.1f} min = {ur:.2f} /min")
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from hoov_edge.fusion.bench import run_bench
+
+    res = run_bench(args.samples, args.batch, args.batch_steps)
+    study = None
+    if args.resample_study:
+        from hoov_edge.fusion.bench import resample_study
+
+        study = resample_study()
+    if args.json:
+        print(json.dumps({**res, "resample_study": study} if study else res, indent=2))
+        return 0
+    for k, v in res.items():
+        print(f"{k:40s} {v:12.2f}" if isinstance(v, float) else f"{k:40s} {v}")
+    if study:
+        print(
+            "\ncausal head resampling, synthetic head: 72 Hz, 2 ms jitter, 2 % drops, 0.5 mm / 0.1 deg noise"
+        )
+        print(f"{'mode':38s} {'pos mm':>7s} {'rot deg':>7s} {'rot p99':>7s} | {'pos mm':>7s} {'rot deg':>7s}")
+        print(f"{'(RMS errors)':38s} {'vs truth at t - delay':>23s} | {'vs truth at t':>15s}")
+        for r in study:
+            a = f"{r['pos_rms_mm_vs_t_minus_delay']:7.2f} {r['rot_rms_deg_vs_t_minus_delay']:7.3f}"
+            b = f"{r['rot_p99_deg_vs_t_minus_delay']:7.3f} | {r['pos_rms_mm_vs_t']:7.2f}"
+            b += f" {r['rot_rms_deg_vs_t']:7.3f}"
+            print(f"{r['mode']:38s} {a} {b}")
+    return 0

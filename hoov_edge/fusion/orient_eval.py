@@ -1,0 +1,101 @@
+"""Orientation evaluation on BROAD-style recordings (used by ``hoov-edge orientation-eval``).
+
+Filters: ``ekf`` (this package), ``vqf`` (vqf 2.1.2, 6D, defaults) and ``imufusion`` (1.3.3, defaults);
+the last two are optional dev dependencies, imported only when asked for.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hoov_edge import geometry as g
+from hoov_edge.fusion import broad
+from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF, run_batch
+
+FILTERS = ("ekf", "vqf", "imufusion")
+
+
+def run_filter(
+    name: str,
+    t: NDArray,
+    gyro: NDArray,
+    acc: NDArray,
+    gt: NDArray | None = None,
+    orientation_hz: float = 0.0,
+    orientation_sigma_deg: float = 1.0,
+    seed: int = 0,
+    config: EKFConfig | None = None,
+) -> NDArray:
+    """Orientation (N, 4) in the y-up world for every sample.
+
+    ``orientation_hz > 0`` (ekf only) feeds noisy ground truth (``orientation_sigma_deg`` per axis) as
+    absolute orientation updates at that rate, where the ground truth is finite.
+    """
+    if name == "ekf":
+        if orientation_hz > 0:
+            if gt is None:
+                raise ValueError("orientation updates need ground truth")
+            return _ekf_with_updates(t, gyro, acc, gt, orientation_hz, orientation_sigma_deg, seed, config)
+        return run_batch(t, gyro, acc, config).quat[0]
+    if orientation_hz > 0:
+        raise ValueError(f"--orientation-updates is only supported by the ekf filter, not {name}")
+    fs = 1.0 / float(np.median(np.diff(t)))
+    if name == "vqf":
+        from vqf import VQF
+
+        v = VQF(1.0 / fs)
+        out = v.updateBatch(np.ascontiguousarray(gyro), np.ascontiguousarray(acc))
+        q = np.asarray(out["quat6D"], np.float64)
+    elif name == "imufusion":
+        import imufusion
+
+        a = imufusion.Ahrs()
+        a.set_sample_period(1.0 / fs)
+        q = np.empty((len(t), 4))
+        gd = np.degrees(gyro)
+        ag = acc / 9.80665
+        for i in range(len(t)):
+            a.update_no_magnetometer(gd[i], ag[i])
+            q[i] = a.get_quaternion()
+    else:
+        raise ValueError(f"unknown filter {name!r} (choose from {', '.join(FILTERS)})")
+    return g.quat_mul(broad.Q_ENU_TO_YUP, q)  # both estimate in a z-up earth frame
+
+
+def _ekf_with_updates(
+    t: NDArray, gyro: NDArray, acc: NDArray, gt: NDArray, hz: float, sigma_deg: float, seed: int,
+    config: EKFConfig | None,
+) -> NDArray:  # fmt: skip
+    rng = np.random.default_rng(seed)
+    ekf = OrientationEKF(config)
+    out = np.empty((len(t), 4))
+    period = 1.0 / hz
+    next_t = t[0]
+    sig = math.radians(sigma_deg)
+    fin = np.all(np.isfinite(gt), axis=1).tolist()
+    noisy = g.quat_mul(g.quat_from_rotvec(rng.normal(0.0, sig, (len(t), 3))), np.nan_to_num(gt)).tolist()
+    tl, gl, al = t.tolist(), gyro.tolist(), acc.tolist()
+    for i in range(len(t)):
+        ekf.step_lanes(tl[i], tuple(gl[i]), tuple(al[i]))
+        if tl[i] >= next_t and fin[i] and ekf.initialized:
+            # ground truth of sample i refers to the state after sample i
+            ekf.update_orientation(noisy[i], sig)
+            next_t = tl[i] + period
+        out[i] = ekf.state.q
+    return out
+
+
+def evaluate_file(
+    path: str | Path,
+    filt: str = "ekf",
+    orientation_hz: float = 0.0,
+    orientation_sigma_deg: float = 1.0,
+    config: EKFConfig | None = None,
+) -> tuple[broad.OrientationErrors, NDArray]:
+    t, gyro, acc, gt, mask = broad.read_any(path)
+    q = run_filter(filt, t, gyro, acc, gt, orientation_hz, orientation_sigma_deg, config=config)
+    return broad.orientation_errors(q, gt, mask), q

@@ -1,0 +1,450 @@
+"""The one fusion pipeline used by training, evaluation and the live runtime.
+
+Per IMU sample ``i`` (time ``t_i``), in this order:
+
+1. **Headset frames due**: every pushed head / hand frame with ``t_f + latency <= t_i`` that has not been
+   applied yet is applied, in timestamp order (head before hand at equal stamps). A head frame enters the
+   causal resampler. A hand frame sets the tracked flag; a *tracked* one is appended to the S history
+   (paired with the latest applied head frame at or before it), feeds the mount estimator with the EKF
+   orientation of the latest IMU sample at or before ``t_f``, and -- once the mount is calibrated --
+   becomes an EKF orientation update ``q_hand * q_mount``, carried forward from ``t_f`` to the current
+   state by the gyro-integrated EKF rotation since then.
+2. **EKF step** with the IMU sample.
+3. **Head pose** = the causal spline at ``t_i - delay`` over the applied head frames.
+4. **Wrist orientation** = ``q_ekf * conj(q_mount)``; **pinch** detector step.
+5. While out of view: the **X row** in the hand-off frame.
+
+The streaming :class:`StreamingFusion` holds pushed frames in a queue and applies them by that rule, so the
+order in which the caller pushes frames and samples does not matter as long as every frame is pushed
+before the first IMU sample it is due for (a later frame is still applied, but counted as ``late_frames``).
+:func:`fuse_session` (batch) runs the same steps over whole arrays; a test replays a stream with frames
+pushed at random points inside their window and asserts identical arrays.
+"""
+
+from __future__ import annotations
+
+import bisect
+import heapq
+import math
+from collections import deque
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hoov_edge import geometry as g
+from hoov_edge.fusion import features as F
+from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
+from hoov_edge.fusion.mount import MountConfig, MountEstimator
+from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
+from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleConfig
+
+
+@dataclass(frozen=True)
+class FusionConfig:
+    ekf: EKFConfig = field(default_factory=EKFConfig)
+    resample: ResampleConfig = field(default_factory=ResampleConfig)
+    mount: MountConfig = field(default_factory=MountConfig)
+    pinch: PinchConfig = field(default_factory=PinchConfig)
+    orientation_sigma: float = 2.0 * math.pi / 180.0  # rad, headset hand-orientation noise
+    orientation_updates: bool = True
+    fixed_mount: tuple[float, float, float, float] | None = None  # known q_mount (skips estimation)
+    history: int = 256  # IMU samples of EKF history kept for the latency compensation
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> FusionConfig:
+        d = dict(d)
+        return cls(
+            ekf=EKFConfig.from_dict(d.pop("ekf", {})),
+            resample=ResampleConfig(**d.pop("resample", {})),
+            mount=MountConfig(**d.pop("mount", {})),
+            pinch=PinchConfig(**d.pop("pinch", {})),
+            fixed_mount=None if d.get("fixed_mount") is None else tuple(d.pop("fixed_mount")),
+            **{k: v for k, v in d.items() if k != "fixed_mount"},
+        )
+
+
+@dataclass
+class ImuResult:
+    """Per-sample output of :meth:`StreamingFusion.push_imu` (tuples of floats; cheap)."""
+
+    t: float
+    ekf_quat: tuple
+    wrist_quat: tuple
+    head_pos: tuple
+    head_quat: tuple
+    head_flag: int
+    hand_tracked: bool
+    pinch_score: float
+    pinch_event: bool
+    x: NDArray[np.float32] | None  # X row (21,) while out of view, else None
+
+
+@dataclass
+class FusedStream:
+    """Batch output of :func:`fuse_session`, one row per IMU sample unless noted."""
+
+    t: NDArray
+    acc: NDArray  # (N, 3) raw, sensor frame
+    gyro: NDArray  # (N, 3)
+    ekf_quat: NDArray  # (N, 4) IMU sensor->world
+    wrist_quat: NDArray  # (N, 4) mount-corrected wrist orientation estimate
+    mount_quat: NDArray  # (N, 4) q_mount estimate in use at each sample
+    mount_calibrated: NDArray  # (N,) bool
+    head_pos: NDArray  # (N, 3) causally resampled
+    head_quat: NDArray  # (N, 4)
+    head_flag: NDArray  # (N,) int8, resample.FLAG_*
+    hand_tracked: NDArray  # (N,) bool: tracked flag of the latest applied hand frame
+    n_hist: NDArray  # (N,) int: tracked hand frames in the history as of each sample
+    hist_t: NDArray  # (M,) tracked hand frames (history), oldest first
+    hist_wrist_pos: NDArray  # (M, 3)
+    hist_wrist_quat: NDArray  # (M, 4)
+    hist_head_pos: NDArray  # (M, 3) head frame paired with each tracked hand frame
+    hist_head_quat: NDArray  # (M, 4)
+    pinch_score: NDArray  # (N,)
+    pinch_event: NDArray  # (N,) bool
+    stats: dict[str, int]
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+
+def _t4(q: Any) -> tuple:
+    return tuple(float(v) for v in q)
+
+
+class StreamingFusion:
+    """Live form of the pipeline (see the module docstring for the event ordering rule)."""
+
+    def __init__(self, config: FusionConfig | None = None, max_history: int | None = None) -> None:
+        """``max_history``: keep at most about that many tracked frames in :attr:`history` (live use; at
+        least ``S_LEN``); None keeps all (needed by :func:`fuse_session`)."""
+        self.config = cfg = config or FusionConfig()
+        if max_history is not None and max_history < F.S_LEN:
+            raise ValueError(f"max_history must be >= {F.S_LEN}")
+        self._max_history = max_history
+        self.ekf = OrientationEKF(cfg.ekf)
+        self.head = CausalHeadResampler(cfg.resample)
+        self.mount = MountEstimator(cfg.mount)
+        self.pinch = PinchDetector(cfg.pinch)
+        self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
+        self._q_mount: tuple = self._fixed or (1.0, 0.0, 0.0, 0.0)
+        self._pending: list[tuple] = []
+        self._seq = 0
+        self._hist_t: deque[float] = deque(maxlen=cfg.history)
+        self._hist_q: deque[tuple] = deque(maxlen=cfg.history)
+        self.hand_tracked = False
+        self.history: list[tuple] = []  # tracked frames (t, wrist_pos, wrist_quat, head_pos, head_quat)
+        self._frame: F.HandoffFrame | None = None
+        self._frame_lanes: tuple | None = None
+        self.last: ImuResult | None = None
+        self._last_imu_t = -math.inf
+        self._last_acc: tuple = (0.0, 0.0, 0.0)
+        self._last_gyro: tuple = (0.0, 0.0, 0.0)
+        self.stats: dict[str, int] = {
+            "imu_samples": 0,
+            "head_frames": 0,
+            "hand_frames": 0,
+            "hand_frames_dropped": 0,
+            "late_frames": 0,
+            "orientation_updates": 0,
+            "mount_pairs": 0,
+        }
+
+    # ------------------------------------------------------------------------------------ headset input
+    def _queue(self, t: float, kind: int, payload: tuple) -> None:
+        if t + self.config.resample.latency <= self._last_imu_t:
+            self.stats["late_frames"] += 1
+        heapq.heappush(self._pending, (t, kind, self._seq, payload))
+        self._seq += 1
+
+    def push_head(self, t: float, pos: ArrayLike, quat: ArrayLike) -> None:
+        """Head pose (world, y up) stamped ``t`` on the host clock."""
+        self._queue(float(t), 0, (_t4(np.ravel(pos)), _t4(np.ravel(quat))))
+
+    def push_hand(self, t: float, pos: ArrayLike, quat: ArrayLike, tracked: bool) -> None:
+        """Headset hand (wrist) pose stamped ``t``; ``tracked`` False when the hand is not tracked."""
+        self._queue(float(t), 1, (_t4(np.ravel(pos)), _t4(np.ravel(quat)), bool(tracked)))
+
+    def _apply_due(self, t_imu: float) -> None:
+        lat = self.config.resample.latency
+        pend = self._pending
+        while pend and pend[0][0] + lat <= t_imu:
+            tf, kind, _, pl = heapq.heappop(pend)
+            if kind == 0:
+                self.stats["head_frames"] += 1
+                self.head.push(tf, pl[0], pl[1])
+            else:
+                self._apply_hand(tf, *pl)
+
+    def _apply_hand(self, tf: float, pos: tuple, quat: tuple, tracked: bool) -> None:
+        self.stats["hand_frames"] += 1
+        self.hand_tracked = tracked
+        if not tracked:
+            return
+        nq = quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]
+        if not (all(math.isfinite(v) for v in (*pos, *quat, tf)) and nq > 1e-12):
+            self.stats["hand_frames_dropped"] += 1
+            self.hand_tracked = False
+            return
+        qh = g.lq_normalize(quat)
+        ht = self.head.t
+        j = bisect.bisect_right(ht, tf) - 1
+        if j >= 0:
+            self.history.append((tf, pos, qh, self.head.p[j], self.head.q[j]))
+            mh = self._max_history
+            if mh is not None and len(self.history) > 2 * mh:
+                del self.history[: len(self.history) - mh]
+        k = bisect.bisect_right(self._hist_t, tf) - 1 if self._hist_t else -1
+        if k < 0 or not self.ekf.initialized:
+            return
+        q_then = self._hist_q[k]
+        if k + 1 < len(self._hist_t):  # EKF orientation at t_f: normalised lerp between the neighbours
+            t0, t1 = self._hist_t[k], self._hist_t[k + 1]
+            u = (tf - t0) / (t1 - t0)
+            qa, qb = q_then, self._hist_q[k + 1]
+            if qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3] < 0.0:
+                qb = (-qb[0], -qb[1], -qb[2], -qb[3])
+            q_then = g.lq_normalize(tuple(a + u * (b - a) for a, b in zip(qa, qb, strict=True)))
+        if self._fixed is None:
+            self._q_mount = self.mount.update(qh, q_then)
+            self.stats["mount_pairs"] += 1
+        if self.config.orientation_updates and (self._fixed is not None or self.mount.calibrated):
+            q_now = self.ekf.state.q
+            qm = g.lq_mul(g.lq_mul(qh, self._q_mount), g.lq_mul(g.lq_conj(q_then), q_now))
+            self.ekf.state = _ori(self.ekf, qm, self.config.orientation_sigma)
+            self.stats["orientation_updates"] += 1
+
+    # ----------------------------------------------------------------------------------------- IMU input
+    def push_imu(self, t: float, acc: ArrayLike, gyro: ArrayLike) -> ImuResult:
+        """One IMU sample (host time s, acc m/s^2, gyro rad/s, sensor frame) -> per-sample result."""
+        t = float(t)
+        acc_t = (float(acc[0]), float(acc[1]), float(acc[2]))  # type: ignore[index]
+        gyro_t = (float(gyro[0]), float(gyro[1]), float(gyro[2]))  # type: ignore[index]
+        self.stats["imu_samples"] += 1
+        if self._pending:
+            self._apply_due(t)
+        q = self.ekf.step_lanes(t, gyro_t, acc_t)
+        if math.isfinite(t) and t > self._last_imu_t:
+            self._last_imu_t = t
+            self._hist_t.append(t)
+            self._hist_q.append(q)
+        hp, hq, hflag = self.head.query(t - self.config.resample.delay)
+        qm = self._q_mount
+        wq = g.lq_mul(q, g.lq_conj(qm))
+        score, ev = self.pinch.push_norm(t, _norm3(acc_t))
+        x = None
+        if self._frame is not None:
+            x = self._x(acc_t, gyro_t, hp, hq, q, wq)
+        self._last_acc, self._last_gyro = acc_t, gyro_t
+        res = ImuResult(t, q, wq, hp, hq, hflag, self.hand_tracked, score, ev, x)
+        self.last = res
+        return res
+
+    def _x(self, acc: tuple, gyro: tuple, hp: tuple, hq: tuple, q: tuple, wq: tuple) -> NDArray[np.float32]:
+        o, rl = self._frame_lanes  # type: ignore[misc]
+        acc = tuple(v if math.isfinite(v) else 0.0 for v in acc)
+        gyro = tuple(v if math.isfinite(v) else 0.0 for v in gyro)
+        return np.array(F.x_row_lanes(o, rl, acc, gyro, hp, hq, q, wq), dtype=np.float32)
+
+    # ------------------------------------------------------------------------------------------ hand-off
+    def begin_out_of_view(self) -> tuple[F.HandoffFrame, NDArray[np.float32]]:
+        """Start an out-of-view segment at the latest IMU sample: returns (frame, S (5, 18)).
+
+        From now on every :meth:`push_imu` result carries its X row; :meth:`current_x` gives the row of the
+        hand-off sample itself (the first row of the segment).
+        """
+        if self.last is None:
+            raise RuntimeError("begin_out_of_view: no IMU sample yet")
+        if not self.history:
+            raise RuntimeError("begin_out_of_view: no tracked hand frame yet (S needs at least one)")
+        frame = F.handoff_frame(self.last.head_pos, self.last.head_quat)
+        self._frame = frame
+        self._frame_lanes = frame.lanes()
+        s = _build_s_from(frame, self.history[-F.S_LEN :])
+        return frame, s
+
+    def current_x(self) -> NDArray[np.float32]:
+        """X row of the latest IMU sample in the active hand-off frame."""
+        if self._frame is None or self.last is None:
+            raise RuntimeError("current_x: not out of view")
+        r = self.last
+        return self._x(self._last_acc, self._last_gyro, r.head_pos, r.head_quat, r.ekf_quat, r.wrist_quat)
+
+    def end_out_of_view(self) -> None:
+        self._frame = None
+        self._frame_lanes = None
+
+    @property
+    def out_of_view(self) -> bool:
+        return self._frame is not None
+
+    @property
+    def q_mount(self) -> NDArray[np.float64]:
+        return np.array(self._q_mount)
+
+    @property
+    def mount_calibrated(self) -> bool:
+        return self._fixed is not None or self.mount.calibrated
+
+    def all_stats(self) -> dict[str, int]:
+        out = dict(self.stats)
+        out.update({f"ekf_{k}": v for k, v in self.ekf.stats.items()})
+        out["head_frames_dropped"] = self.head.dropped
+        out["pinch_events"] = self.pinch.events
+        return out
+
+
+def _norm3(v: tuple) -> float:
+    return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+
+
+def _ori(ekf: OrientationEKF, qm: tuple, sigma: float) -> Any:
+    from hoov_edge.fusion.ekf import _ori_update
+    from hoov_edge.fusion.lanes import SCALAR
+
+    return _ori_update(ekf.state, qm, sigma, ekf.config, SCALAR)
+
+
+def _build_s_from(frame: F.HandoffFrame, hist: list[tuple]) -> NDArray[np.float32]:
+    return F.build_s(
+        frame,
+        np.array([h[1] for h in hist]),
+        np.array([h[2] for h in hist]),
+        np.array([h[3] for h in hist]),
+        np.array([h[4] for h in hist]),
+    )
+
+
+# ------------------------------------------------------------------------------------------------ batch
+def _as(a: ArrayLike, shape_tail: tuple[int, ...], name: str) -> NDArray[np.float64]:
+    a = np.asarray(a, np.float64)
+    if a.shape[1:] != shape_tail or a.ndim != 1 + len(shape_tail):
+        raise ValueError(
+            f"fuse_session: {name} must have shape (N, {', '.join(map(str, shape_tail))}), got {a.shape}"
+        )
+    return a
+
+
+def fuse_session(
+    imu_t: ArrayLike,
+    acc: ArrayLike,
+    gyro: ArrayLike,
+    head_t: ArrayLike,
+    head_pos: ArrayLike,
+    head_quat: ArrayLike,
+    hand_t: ArrayLike,
+    hand_pos: ArrayLike,
+    hand_quat: ArrayLike,
+    hand_tracked: ArrayLike,
+    config: FusionConfig | None = None,
+) -> FusedStream:
+    """Batch form over one recorded / simulated session (arrays as the streaming pushes would see them)."""
+    cfg = config or FusionConfig()
+    ti = np.asarray(imu_t, np.float64).reshape(-1)
+    n = len(ti)
+    acc = _as(acc, (3,), "acc")
+    gyro = _as(gyro, (3,), "gyro")
+    if len(acc) != n or len(gyro) != n:
+        raise ValueError(f"fuse_session: imu_t ({n}), acc ({len(acc)}), gyro ({len(gyro)}) lengths differ")
+    ht = np.asarray(head_t, np.float64).reshape(-1)
+    hp = _as(head_pos, (3,), "head_pos")
+    hq = _as(head_quat, (4,), "head_quat")
+    wt = np.asarray(hand_t, np.float64).reshape(-1)
+    wp = _as(hand_pos, (3,), "hand_pos")
+    wq = _as(hand_quat, (4,), "hand_quat")
+    tr = np.asarray(hand_tracked, bool).reshape(-1)
+    if not (len(ht) == len(hp) == len(hq)) or not (len(wt) == len(wp) == len(wq) == len(tr)):
+        raise ValueError("fuse_session: head or hand arrays have inconsistent lengths")
+    sf = StreamingFusion(cfg)
+    for i in range(len(ht)):
+        sf.push_head(ht[i], hp[i], hq[i])
+    for i in range(len(wt)):
+        sf.push_hand(wt[i], wp[i], wq[i], tr[i])
+    o_q = np.empty((n, 4))
+    o_w = np.empty((n, 4))
+    o_m = np.empty((n, 4))
+    o_cal = np.zeros(n, bool)
+    o_hp = np.empty((n, 3))
+    o_hq = np.empty((n, 4))
+    o_hf = np.empty(n, np.int8)
+    o_tr = np.zeros(n, bool)
+    o_nh = np.zeros(n, np.int64)
+    o_ps = np.empty(n)
+    o_pe = np.zeros(n, bool)
+    tl, al, gl = ti.tolist(), acc.tolist(), gyro.tolist()
+    for i in range(n):
+        r = sf.push_imu(tl[i], al[i], gl[i])
+        o_q[i] = r.ekf_quat
+        o_w[i] = r.wrist_quat
+        o_m[i] = sf._q_mount
+        o_cal[i] = sf.mount_calibrated
+        o_hp[i] = r.head_pos
+        o_hq[i] = r.head_quat
+        o_hf[i] = r.head_flag
+        o_tr[i] = r.hand_tracked
+        o_nh[i] = len(sf.history)
+        o_ps[i] = r.pinch_score
+        o_pe[i] = r.pinch_event
+    h = sf.history
+    return FusedStream(
+        t=ti,
+        acc=acc,
+        gyro=gyro,
+        ekf_quat=o_q,
+        wrist_quat=o_w,
+        mount_quat=o_m,
+        mount_calibrated=o_cal,
+        head_pos=o_hp,
+        head_quat=o_hq,
+        head_flag=o_hf,
+        hand_tracked=o_tr,
+        n_hist=o_nh,
+        hist_t=np.array([x[0] for x in h], np.float64),
+        hist_wrist_pos=np.array([x[1] for x in h], np.float64).reshape(-1, 3),
+        hist_wrist_quat=np.array([x[2] for x in h], np.float64).reshape(-1, 4),
+        hist_head_pos=np.array([x[3] for x in h], np.float64).reshape(-1, 3),
+        hist_head_quat=np.array([x[4] for x in h], np.float64).reshape(-1, 4),
+        pinch_score=o_ps,
+        pinch_event=o_pe,
+        stats=sf.all_stats(),
+    )
+
+
+def segment_features(
+    fused: FusedStream, start: int, end: int
+) -> tuple[F.HandoffFrame, NDArray[np.float32], NDArray[np.float32]]:
+    """Out-of-view segment ``[start, end)`` of IMU samples: (frame, X (end-start, 21), S (5, 18)).
+
+    The frame is the head pose at sample ``start``; S comes from the last five tracked hand frames applied
+    up to sample ``start`` -- exactly what :meth:`StreamingFusion.begin_out_of_view` returns after
+    ``push_imu`` of sample ``start``, and X equals the streaming rows (``current_x`` then each push).
+    """
+    n = len(fused)
+    if not (0 <= start < end <= n):
+        raise ValueError(f"segment_features: need 0 <= start < end <= {n}, got {start}, {end}")
+    if fused.head_flag[start] == FLAG_NONE:
+        raise ValueError(f"segment_features: no head pose at sample {start}")
+    k = int(fused.n_hist[start])
+    if k == 0:
+        raise ValueError(f"segment_features: no tracked hand frame before sample {start}")
+    frame = F.handoff_frame(fused.head_pos[start], fused.head_quat[start])
+    sl = slice(start, end)
+    acc = np.where(np.isfinite(fused.acc[sl]), fused.acc[sl], 0.0)
+    gyro = np.where(np.isfinite(fused.gyro[sl]), fused.gyro[sl], 0.0)
+    x = F.build_x(
+        frame, acc, gyro, fused.head_pos[sl], fused.head_quat[sl], fused.ekf_quat[sl], fused.wrist_quat[sl]
+    )
+    h = slice(max(0, k - F.S_LEN), k)
+    s = F.build_s(
+        frame,
+        fused.hist_wrist_pos[h],
+        fused.hist_wrist_quat[h],
+        fused.hist_head_pos[h],
+        fused.hist_head_quat[h],
+    )
+    return frame, x, s

@@ -1,0 +1,100 @@
+"""Pinch detector: the paper's score, rate conversion, refractory, streaming == batch, BROAD taps."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hoov_edge.fusion import broad
+from hoov_edge.fusion.pinch import PAPER_RATE, PinchConfig, PinchDetector, detect_pinches
+from hoov_edge.fusion.pinch_eval import evaluate, reference_taps
+
+BROAD = Path(__file__).resolve().parents[1] / "data" / "broad"
+G = 9.80665
+
+
+def test_reference_score_is_the_papers_recursion_at_427hz() -> None:
+    rng = np.random.default_rng(0)
+    n = 2000
+    t = np.arange(n) / PAPER_RATE
+    acc = np.array([0.0, G, 0.0]) + rng.normal(0, 0.3, (n, 3))
+    score, _ = detect_pinches(t, acc, PinchConfig(mode="reference"))
+    m = np.linalg.norm(acc, axis=1)
+    c = np.zeros(n)
+    for i in range(1, n):
+        c[i] = c[i - 1] / 1.07 + abs(m[i] - m[i - 1])
+    np.testing.assert_allclose(score, c, rtol=1e-9, atol=1e-12)
+
+
+def _tap_signal(
+    fs: float, taps: list[float], dur: float = 4.0, amp: float = 30.0
+) -> tuple[np.ndarray, np.ndarray]:
+    t = np.arange(int(dur * fs)) / fs
+    acc = np.tile([0.0, G, 0.0], (len(t), 1))
+    for tt in taps:  # damped 60 Hz ringing, like a finger tap on the housing
+        k = t >= tt
+        acc[k, 1] += amp * np.exp(-(t[k] - tt) / 0.01) * np.sin(2 * np.pi * 60 * (t[k] - tt))
+    return t, acc
+
+
+@pytest.mark.parametrize("mode", ["reference", "gated"])
+def test_one_event_per_tap_and_refractory(mode: str) -> None:
+    t, acc = _tap_signal(427.0, [1.0, 1.1, 2.0])  # 1.1 s is inside the 150 ms refractory of 1.0 s
+    _, ev = detect_pinches(t, acc, PinchConfig(mode=mode))
+    times = t[ev]
+    assert len(times) == 2
+    assert abs(times[0] - 1.0) < 0.02 and abs(times[1] - 2.0) < 0.02
+
+
+def test_rate_conversion_keeps_the_score_comparable() -> None:
+    """Leak converted per second: the peak score of the same smooth transient at 286 Hz and 427 Hz agree."""
+    peaks = []
+    for fs in (285.7, 427.0):
+        t = np.arange(int(2 * fs)) / fs
+        acc = np.tile([0.0, G, 0.0], (len(t), 1))
+        acc[:, 1] += 8.0 * np.exp(-(((t - 1.0) / 0.03) ** 2))  # a smooth 30 ms bump
+        s, _ = detect_pinches(t, acc, PinchConfig(mode="reference"))
+        peaks.append(s.max())
+    assert peaks[0] == pytest.approx(peaks[1], rel=0.05)
+
+
+@pytest.mark.parametrize("mode", ["reference", "gated"])
+def test_streaming_equals_batch_and_vector(mode: str) -> None:
+    rng = np.random.default_rng(1)
+    b, n = 3, 3000
+    t = np.cumsum(rng.uniform(1 / 480, 1 / 380, (b, n)), axis=1)
+    acc = np.array([0.0, G, 0.0]) + rng.normal(0, 0.05, (b, n, 3))
+    acc[:, 1000:1004, 1] += 40.0
+    acc[1, 500] = np.nan
+    t[2, 700] = t[2, 699]
+    cfg = PinchConfig(mode=mode)
+    sv, ev = detect_pinches(t, acc, cfg)  # numpy lanes over the 3 streams
+    for k in range(b):
+        det = PinchDetector(cfg)
+        res = [det.push(t[k, i], acc[k, i]) for i in range(n)]
+        np.testing.assert_array_equal(np.array([r[0] for r in res]), sv[k])
+        np.testing.assert_array_equal(np.array([r[1] for r in res]), ev[k])
+        assert det.events == int(ev[k].sum()) >= 1
+    assert np.all(np.isfinite(sv))
+
+
+def test_bad_mode() -> None:
+    with pytest.raises(ValueError, match="mode"):
+        PinchDetector(PinchConfig(mode="fancy"))
+
+
+@pytest.mark.skipif(not (BROAD / "24_disturbed_tapping_A.npz").exists(), reason="BROAD data missing")
+def test_broad_taps_and_motion_false_events() -> None:
+    t, _, acc, _, mask = broad.read_broad(BROAD / "24_disturbed_tapping_A.npz")
+    assert len(reference_taps(t, acc)) == 23  # the visible taps, found by high-pass peaks
+    for mode in ("reference", "gated"):
+        s = evaluate(t, acc, mask, PinchConfig(mode=mode))
+        assert s.hits == 23 == s.taps, mode
+    # motion without taps (fast rotation): gated mode cuts false events by >= 10x
+    t, _, acc, _, mask = broad.read_broad(BROAD / "07_undisturbed_fast_rotation_B.npz")
+    ref = evaluate(t, acc, mask, PinchConfig(mode="reference"), taps=False)
+    gat = evaluate(t, acc, mask, PinchConfig(mode="gated"), taps=False)
+    assert ref.false_events > 100
+    assert gat.false_events * 10 <= ref.false_events

@@ -1,0 +1,197 @@
+"""Pipeline: streaming == batch sample for sample, hand-off features, mount calibration."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hoov_edge import geometry as g
+from hoov_edge.fusion import features as F
+from hoov_edge.fusion.bench import synthetic_head
+from hoov_edge.fusion.mount import MountEstimator, estimate_mount
+from hoov_edge.fusion.pipeline import FusionConfig, StreamingFusion, fuse_session, segment_features
+
+FS = 427.0
+GRAV = 9.80665
+MOUNT = g.quat_normalize(np.array([0.8, 0.3, -0.4, 0.2]))  # strap rotation, IMU = wrist * mount
+
+
+def synth_session(dur: float = 20.0, seed: int = 0, lost: tuple[float, float] = (9.0, 14.0)) -> dict:
+    """Tiny synthetic session: wrist orientation from smooth rates, IMU = wrist * MOUNT with noise and a
+    gyro bias, head from bench.synthetic_head, hand frames with the head frames, untracked in ``lost``."""
+    rng = np.random.default_rng(seed)
+    n = int(dur * FS)
+    t = np.arange(n) / FS + 100.0  # host clock does not start at 0
+    tt = t - t[0]
+    w = np.stack(
+        [1.5 * np.sin(2 * np.pi * 0.3 * tt), 1.2 * np.sin(2 * np.pi * 0.21 * tt + 1),
+         1.0 * np.sin(2 * np.pi * 0.4 * tt + 2)], 1,
+    )  # fmt: skip
+    dq = g.quat_from_rotvec(w[:-1] / FS)
+    qi = np.empty((n, 4))
+    cur = g.quat_mul(g.quat_from_yaw(2.0), g.quat_from_rotvec([0.3, 0.0, -0.2]))
+    qi[0] = cur
+    for i in range(n - 1):
+        cur = g.quat_mul(cur, dq[i])
+        qi[i + 1] = cur
+    qi = g.quat_normalize(qi)
+    qw = g.quat_mul(qi, g.quat_conj(MOUNT))
+    bias = np.radians([0.4, -0.3, 0.5])
+    gyro = np.vstack([bias[None], w[:-1] + bias]) + 0.0055 * rng.standard_normal((n, 3))
+    a_lin = 0.8 * np.stack(
+        [np.sin(2 * np.pi * 0.5 * tt), np.sin(2 * np.pi * 0.8 * tt), np.cos(2 * np.pi * 0.6 * tt)], 1
+    )
+    acc = g.quat_rotate(g.quat_conj(qi), a_lin + np.array([0.0, GRAV, 0.0])) + 0.016 * rng.standard_normal(
+        (n, 3)
+    )
+    _, hf_t, hp, hq = synthetic_head(dur=dur + 0.5, seed=seed, drop=0.0)
+    hf_t = hf_t + 100.0
+    k = np.clip(np.searchsorted(t, hf_t), 1, n - 1)  # wrist orientation at the frame time (slerp)
+    qw_f = g.slerp(qw[k - 1], qw[k], np.clip((hf_t - t[k - 1]) * FS, 0.0, 1.0))
+    wq_f = g.quat_mul(g.quat_from_rotvec(rng.normal(0, math.radians(0.5), (len(k), 3))), qw_f)
+    wp_f = hp + np.array([0.25, -0.45, -0.3]) + 0.1 * np.sin(hf_t - 100.0)[:, None]
+    tracked = ~((hf_t - 100.0 >= lost[0]) & (hf_t - 100.0 < lost[1]))
+    return dict(
+        imu_t=t, acc=acc, gyro=gyro, head_t=hf_t, head_pos=hp, head_quat=hq,
+        hand_t=hf_t, hand_pos=wp_f, hand_quat=wq_f, hand_tracked=tracked, q_wrist=qw,
+    )  # fmt: skip
+
+
+ARRAYS = ("ekf_quat", "wrist_quat", "mount_quat", "mount_calibrated", "head_pos", "head_quat", "head_flag",
+          "hand_tracked", "n_hist", "pinch_score", "pinch_event")  # fmt: skip
+
+
+def _batch(s: dict, cfg: FusionConfig):  # type: ignore[no-untyped-def]
+    keys = ("imu_t", "acc", "gyro", "head_t", "head_pos", "head_quat", "hand_t", "hand_pos", "hand_quat")
+    return fuse_session(*(s[k] for k in keys), s["hand_tracked"], cfg)
+
+
+def test_streaming_replay_equals_batch_sample_for_sample() -> None:
+    s = synth_session(dur=16.0, seed=1, lost=(8.0, 12.0))
+    s["hand_quat"][40] = np.nan  # a corrupt hand frame: dropped and counted, in both forms
+    cfg = FusionConfig()
+    fused = _batch(s, cfg)
+    lat = cfg.resample.latency
+    rng = np.random.default_rng(7)
+    # each headset message "arrives" at a random time inside [t_f, t_f + latency): pushed just before
+    # the first IMU sample at or after that arrival time; head and hand of one message together
+    arrive = s["head_t"] + rng.uniform(0.0, lat * 0.99, len(s["head_t"]))
+    order = np.argsort(arrive, kind="stable")
+    sf = StreamingFusion(cfg)
+    out = {k: [] for k in ARRAYS}
+    j = 0
+    start = int(np.flatnonzero(~fused.hand_tracked & (np.arange(len(fused)) > 100))[0])
+    end = min(start + 900, len(fused))
+    xs = []
+    for i, ti in enumerate(s["imu_t"]):
+        while j < len(order) and arrive[order[j]] <= ti:
+            f = order[j]
+            sf.push_hand(s["hand_t"][f], s["hand_pos"][f], s["hand_quat"][f], s["hand_tracked"][f])
+            sf.push_head(s["head_t"][f], s["head_pos"][f], s["head_quat"][f])
+            j += 1
+        r = sf.push_imu(ti, s["acc"][i], s["gyro"][i])
+        for k, v in (
+            ("ekf_quat", r.ekf_quat), ("wrist_quat", r.wrist_quat), ("mount_quat", sf.q_mount),
+            ("mount_calibrated", sf.mount_calibrated), ("head_pos", r.head_pos), ("head_quat", r.head_quat),
+            ("head_flag", r.head_flag), ("hand_tracked", r.hand_tracked), ("n_hist", len(sf.history)),
+            ("pinch_score", r.pinch_score), ("pinch_event", r.pinch_event),
+        ):  # fmt: skip
+            out[k].append(v)
+        if i == start:
+            frame_s, s_s = sf.begin_out_of_view()
+            xs.append(sf.current_x())
+        elif start < i < end:
+            assert r.x is not None
+            xs.append(r.x)
+        elif i == end:
+            sf.end_out_of_view()
+            assert r.x is not None  # the row of sample `end` was computed before ending
+        else:
+            assert r.x is None
+    for k in ARRAYS:
+        np.testing.assert_array_equal(np.asarray(out[k]), getattr(fused, k), err_msg=k)
+    assert sf.stats["late_frames"] == 0
+    assert fused.stats["hand_frames_dropped"] == 1 == sf.all_stats()["hand_frames_dropped"]
+    frame_b, x_b, s_b = segment_features(fused, start, end)
+    np.testing.assert_array_equal(frame_b.origin, frame_s.origin)
+    np.testing.assert_array_equal(frame_b.q, frame_s.q)
+    np.testing.assert_array_equal(s_b, s_s)
+    np.testing.assert_array_equal(np.asarray(xs), x_b)
+    assert x_b.shape == (end - start, F.X_DIM) and s_b.shape == (F.S_LEN, F.S_DIM)
+
+
+def test_late_frames_are_counted() -> None:
+    sf = StreamingFusion()
+    for i in range(100):
+        sf.push_imu(i / FS, [0.0, GRAV, 0.0], [0.0, 0.0, 0.0])
+    sf.push_head(0.01, [0, 1.6, 0], [1, 0, 0, 0])  # long overdue
+    assert sf.stats["late_frames"] == 1
+    with pytest.raises(RuntimeError, match="tracked"):
+        sf.begin_out_of_view()
+
+
+def test_mount_calibration_and_wrist_accuracy() -> None:
+    s = synth_session(dur=20.0, seed=2)
+    fused = _batch(s, FusionConfig())
+    assert fused.mount_calibrated[-1]
+    assert math.degrees(g.quat_angle(fused.mount_quat[-1], MOUNT)) < 1.0
+    tt = fused.t - fused.t[0]
+    err = np.degrees(g.quat_angle(fused.wrist_quat, s["q_wrist"]))
+    tracked = (tt > 4.0) & (tt < 9.0)
+    lost = (tt >= 9.0) & (tt < 14.0)  # out of view: gyro + gravity only, bias learnt while tracked
+    assert np.sqrt(np.mean(err[tracked] ** 2)) < 1.0
+    assert np.max(err[lost]) < 2.0
+    assert fused.stats["orientation_updates"] > 300 and fused.stats["ekf_ori_resets"] >= 1
+
+
+def test_mount_estimator_batch_equals_streaming_and_is_robust() -> None:
+    rng = np.random.default_rng(4)
+    qw = g.quat_normalize(rng.normal(size=(200, 4)))
+    qi = g.quat_mul(g.quat_mul(g.quat_from_yaw(0.7), qw), MOUNT)  # unknown yaw offset between worlds
+    qi = g.quat_mul(qi, g.quat_from_rotvec(rng.normal(0, 0.01, (200, 3))))
+    qi[::17] = g.quat_normalize(rng.normal(size=(len(qi[::17]), 4)))  # 6 % outliers
+    qm_b, cal = estimate_mount(qw, qi)
+    est = MountEstimator()
+    qm_s = np.array([est.update(tuple(a), tuple(b)) for a, b in zip(qw, qi, strict=True)])
+    np.testing.assert_array_equal(qm_s, qm_b)
+    assert cal[-1] and not cal[0]
+    assert math.degrees(g.quat_angle(qm_b[-1], MOUNT)) < 1.5
+
+
+def test_fuse_session_input_errors() -> None:
+    s = synth_session(dur=2.0)
+    with pytest.raises(ValueError, match="lengths"):
+        fuse_session(s["imu_t"][:-1], s["acc"], s["gyro"], s["head_t"], s["head_pos"], s["head_quat"],
+                     s["hand_t"], s["hand_pos"], s["hand_quat"], s["hand_tracked"])  # fmt: skip
+    with pytest.raises(ValueError, match="shape"):
+        fuse_session(s["imu_t"], s["acc"][:, :2], s["gyro"], s["head_t"], s["head_pos"], s["head_quat"],
+                     s["hand_t"], s["hand_pos"], s["hand_quat"], s["hand_tracked"])  # fmt: skip
+    fused = _batch(s, FusionConfig())
+    with pytest.raises(ValueError, match="start"):
+        segment_features(fused, 10, 5)
+    with pytest.raises(ValueError, match="no head pose"):
+        segment_features(fused, 0, 5)
+
+
+def test_config_round_trip() -> None:
+    cfg = FusionConfig(fixed_mount=(1.0, 0.0, 0.0, 0.0), orientation_sigma=0.05)
+    assert FusionConfig.from_dict(cfg.to_dict()) == cfg
+
+
+def test_bounded_history_gives_the_same_s() -> None:
+    s = synth_session(dur=4.0, seed=3)
+    runs = []
+    for mh in (None, 6):
+        sf = StreamingFusion(max_history=mh)
+        for i in range(len(s["head_t"])):
+            sf.push_head(s["head_t"][i], s["head_pos"][i], s["head_quat"][i])
+            sf.push_hand(s["hand_t"][i], s["hand_pos"][i], s["hand_quat"][i], s["hand_tracked"][i])
+        for i in range(len(s["imu_t"])):
+            sf.push_imu(s["imu_t"][i], s["acc"][i], s["gyro"][i])
+        runs.append((len(sf.history), sf.begin_out_of_view()[1]))
+    assert runs[0][0] > 200 and runs[1][0] <= 12
+    np.testing.assert_array_equal(runs[0][1], runs[1][1])
+    with pytest.raises(ValueError, match="max_history"):
+        StreamingFusion(max_history=2)
