@@ -58,7 +58,14 @@ def yup_to_enu(q_yup: NDArray) -> NDArray:
     return g.quat_mul(g.quat_conj(Q_ENU_TO_YUP), q_yup)
 
 
-READERS: dict[str, Reader] = {".npz": read_broad}
+def read_session_file(path: str | Path) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+    """A project session file (``hoov_edge.data.session``, MCAP): EKF input and the IMU's true orientation."""
+    from hoov_edge.data.session import orientation_eval_file  # local: keeps fusion importable on its own
+
+    return orientation_eval_file(path)
+
+
+READERS: dict[str, Reader] = {".npz": read_broad, ".mcap": read_session_file}
 
 
 def read_any(path: str | Path) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
