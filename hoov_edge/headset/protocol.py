@@ -1,0 +1,296 @@
+"""Headset <-> runtime WebSocket protocol (JSON text messages), version 1. See ``PROTOCOL.md``.
+
+Every message is one JSON object with ``"v": 1`` and a ``"type"``. Positions are metres, quaternions
+``[w, x, y, z]`` body -> world, world right-handed **y up** (OpenXR). Times are float seconds.
+
+This module only parses, validates and serialises; it has no I/O. ``parse_message`` raises
+``ProtocolError`` with a human-readable reason for anything malformed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+PROTOCOL_VERSION = 1
+MAX_MESSAGE_BYTES = 64 * 1024
+
+SOURCE_HEADSET = "headset"
+SOURCE_HOOV = "hoov"
+
+
+class ProtocolError(ValueError):
+    """A message that does not follow the protocol (the reason is the exception text)."""
+
+
+# ----------------------------------------------------------------------------------------- messages
+@dataclass(frozen=True)
+class Pose:
+    """A rigid pose: position (m) and unit quaternion (w, x, y, z), world frame."""
+
+    p: tuple[float, float, float]
+    q: tuple[float, float, float, float]
+
+    def to_json(self, exact: bool = False) -> dict[str, Any]:
+        """Outbound poses are rounded to 1 um / 1e-6; headset frames go out exact (``exact=True``)."""
+        if exact:
+            return {"p": [float(v) for v in self.p], "q": [float(v) for v in self.q]}
+        return {"p": [_r(v) for v in self.p], "q": [_r(v) for v in self.q]}
+
+
+@dataclass(frozen=True)
+class Hello:
+    """Headset -> server, optional first message.
+
+    ``clock``: ``"headset"`` (times are the headset's own clock; the server aligns them) or
+    ``"stream"`` (times are already on the runtime's stream timeline, e.g. a session replay).
+    """
+
+    client: str = ""
+    clock: str = "headset"
+    type: str = field(default="hello", init=False)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Headset -> server: one headset frame: head pose and/or the hand's tracked flag (+ wrist pose)."""
+
+    t: float
+    head: Pose | None
+    hand_tracked: bool
+    hand: Pose | None
+    type: str = field(default="frame", init=False)
+
+
+@dataclass(frozen=True)
+class End:
+    """Headset -> server: the client's stream has ended (a replay finished); it may stay connected."""
+
+    type: str = field(default="end", init=False)
+
+
+@dataclass(frozen=True)
+class PoseEstimate:
+    """Server -> headset: the wrist pose estimate and its pinch point."""
+
+    t: float
+    source: str  # "headset" | "hoov"
+    wrist: Pose
+    pinch_point: tuple[float, float, float]
+    since_handoff: float | None  # seconds out of view, None while the headset tracks the hand
+    type: str = field(default="pose", init=False)
+
+
+@dataclass(frozen=True)
+class PinchEvent:
+    """Server -> headset: a detected pinch (one per haptic knock)."""
+
+    t: float
+    point: tuple[float, float, float]
+    source: str
+    score: float
+    type: str = field(default="pinch", init=False)
+
+
+@dataclass(frozen=True)
+class Status:
+    """Server -> headset: runtime health, sent about once per second and in reply to ``hello``."""
+
+    t: float
+    state: str
+    rate_hz: float
+    loss: float
+    latency_ms: float
+    transport: str = ""
+    model: str = ""
+    clients: int = 0
+    type: str = field(default="status", init=False)
+
+
+@dataclass(frozen=True)
+class ErrorReply:
+    """Server -> headset: the previous message was rejected (the connection stays open)."""
+
+    error: str
+    type: str = field(default="error", init=False)
+
+
+Inbound = Hello | Frame | End
+Outbound = PoseEstimate | PinchEvent | Status | ErrorReply
+
+
+# ------------------------------------------------------------------------------------------ helpers
+def _r(v: float) -> float:
+    """Round for the wire (0.1 mm / 1e-6) so messages stay short; exact enough for tracking."""
+    return round(float(v), 6)
+
+
+def _num(obj: dict[str, Any], key: str, where: str) -> float:
+    if key not in obj:
+        raise ProtocolError(f"{where}: missing '{key}'")
+    v = obj[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ProtocolError(f"{where}: '{key}' must be a number, got {type(v).__name__}")
+    fv = float(v)
+    if not math.isfinite(fv):
+        raise ProtocolError(f"{where}: '{key}' is not finite")
+    return fv
+
+
+def _vec(obj: dict[str, Any], key: str, n: int, where: str) -> tuple[float, ...]:
+    if key not in obj:
+        raise ProtocolError(f"{where}: missing '{key}'")
+    v = obj[key]
+    if not isinstance(v, list) or len(v) != n:
+        raise ProtocolError(f"{where}: '{key}' must be a list of {n} numbers")
+    out = []
+    for x in v:
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)):
+            raise ProtocolError(f"{where}: '{key}' must hold {n} finite numbers")
+        out.append(float(x))
+    return tuple(out)
+
+
+def _pose(obj: Any, where: str) -> Pose:
+    if not isinstance(obj, dict):
+        raise ProtocolError(f"{where}: must be an object with 'p' and 'q'")
+    p = _vec(obj, "p", 3, where)
+    q = _vec(obj, "q", 4, where)
+    n = math.sqrt(sum(c * c for c in q))
+    if n < 1e-6:
+        raise ProtocolError(f"{where}: quaternion 'q' has zero norm")
+    return Pose(p=(p[0], p[1], p[2]), q=(q[0] / n, q[1] / n, q[2] / n, q[3] / n))
+
+
+def parse_message(data: str | bytes) -> Inbound:
+    """Parse one headset -> server message; ``ProtocolError`` says what is wrong."""
+    if isinstance(data, (bytes, bytearray, memoryview)):
+        if len(data) > MAX_MESSAGE_BYTES:
+            raise ProtocolError(f"message too large ({len(data)} bytes > {MAX_MESSAGE_BYTES})")
+        try:
+            data = bytes(data).decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise ProtocolError("message is not UTF-8 text") from exc
+    if len(data) > MAX_MESSAGE_BYTES:
+        raise ProtocolError(f"message too large ({len(data)} chars > {MAX_MESSAGE_BYTES})")
+    try:
+        obj = json.loads(data)
+    except (json.JSONDecodeError, RecursionError) as exc:
+        raise ProtocolError(f"not JSON: {exc}") from exc
+    if not isinstance(obj, dict):
+        raise ProtocolError("message must be a JSON object")
+    v = obj.get("v")
+    if v != PROTOCOL_VERSION:
+        raise ProtocolError(f"unsupported protocol version {v!r} (this server speaks v{PROTOCOL_VERSION})")
+    kind = obj.get("type")
+    if kind == "frame":
+        t = _num(obj, "t", "frame")
+        head = None if obj.get("head") is None else _pose(obj.get("head"), "frame.head")
+        hand_obj = obj.get("hand")
+        if hand_obj is None:
+            if head is None:
+                raise ProtocolError("frame: needs 'head' and/or 'hand'")
+            return Frame(t=t, head=head, hand_tracked=False, hand=None)
+        if not isinstance(hand_obj, dict):
+            raise ProtocolError("frame.hand: must be an object")
+        tracked = hand_obj.get("tracked")
+        if not isinstance(tracked, bool):
+            raise ProtocolError("frame.hand: 'tracked' must be true or false")
+        hand = _pose(hand_obj, "frame.hand") if tracked else None
+        return Frame(t=t, head=head, hand_tracked=tracked, hand=hand)
+    if kind == "hello":
+        client = obj.get("client", "")
+        clock = obj.get("clock", "headset")
+        if not isinstance(client, str):
+            raise ProtocolError("hello: 'client' must be a string")
+        if clock not in ("headset", "stream"):
+            raise ProtocolError("hello: 'clock' must be 'headset' or 'stream'")
+        return Hello(client=client[:64], clock=clock)
+    if kind == "end":
+        return End()
+    raise ProtocolError(f"unknown message type {kind!r}")
+
+
+def encode(msg: Inbound | Outbound) -> str:
+    """Serialise any protocol message to its JSON text."""
+    out: dict[str, Any] = {"v": PROTOCOL_VERSION, "type": msg.type}
+    if isinstance(msg, Frame):
+        out["t"] = float(msg.t)
+        if msg.head is not None:
+            out["head"] = msg.head.to_json(exact=True)
+        hand: dict[str, Any] = {"tracked": bool(msg.hand_tracked)}
+        if msg.hand_tracked and msg.hand is not None:
+            hand.update(msg.hand.to_json(exact=True))
+        out["hand"] = hand
+    elif isinstance(msg, Hello):
+        out["client"] = msg.client
+        out["clock"] = msg.clock
+    elif isinstance(msg, End):
+        pass
+    elif isinstance(msg, PoseEstimate):
+        out["t"] = float(msg.t)
+        out["source"] = msg.source
+        out["wrist"] = msg.wrist.to_json()
+        out["pinch_point"] = [_r(v) for v in msg.pinch_point]
+        out["since_handoff"] = None if msg.since_handoff is None else _r(msg.since_handoff)
+    elif isinstance(msg, PinchEvent):
+        out["t"] = float(msg.t)
+        out["point"] = [_r(v) for v in msg.point]
+        out["source"] = msg.source
+        out["score"] = _r(msg.score)
+    elif isinstance(msg, Status):
+        out.update(
+            t=float(msg.t),
+            state=msg.state,
+            rate_hz=_r(msg.rate_hz),
+            loss=_r(msg.loss),
+            latency_ms=_r(msg.latency_ms),
+            transport=msg.transport,
+            model=msg.model,
+            clients=int(msg.clients),
+        )
+    elif isinstance(msg, ErrorReply):
+        out["error"] = msg.error
+    else:  # pragma: no cover - typing guards this
+        raise TypeError(f"not a protocol message: {msg!r}")
+    return json.dumps(out, separators=(",", ":"), allow_nan=False)
+
+
+def parse_outbound(data: str | bytes) -> dict[str, Any]:
+    """Client side: decode a server message to a dict (checked for version and type)."""
+    obj = json.loads(data)
+    if not isinstance(obj, dict) or obj.get("v") != PROTOCOL_VERSION:
+        raise ProtocolError(f"unexpected server message: {str(data)[:120]}")
+    if obj.get("type") not in ("pose", "pinch", "status", "error"):
+        raise ProtocolError(f"unknown server message type {obj.get('type')!r}")
+    return obj
+
+
+def make_pose(p: ArrayLike, q: ArrayLike) -> Pose:
+    pa = np.asarray(p, dtype=np.float64).reshape(3)
+    qa = np.asarray(q, dtype=np.float64).reshape(4)
+    return Pose(p=(float(pa[0]), float(pa[1]), float(pa[2])), q=tuple(float(v) for v in qa))  # type: ignore[arg-type]
+
+
+# ------------------------------------------------------------------------------ Unity conversion
+def to_unity(p: ArrayLike, q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Protocol frame (right-handed, y up, -z forward) -> Unity (left-handed, y up, +z forward).
+
+    The two frames differ by the mirror ``z -> -z``: ``p_u = (x, y, -z)``. A rotation ``R`` becomes
+    ``M R M`` with ``M = diag(1, 1, -1)``; for a quaternion (w, x, y, z) that is ``(w, -x, -y, z)``.
+    Returns ``(p_unity, q_unity)`` with ``q_unity`` still in (w, x, y, z) order; Unity's
+    ``new Quaternion(x, y, z, w)`` takes ``(q[1], q[2], q[3], q[0])``.
+    """
+    pa = np.asarray(p, dtype=np.float64)
+    qa = np.asarray(q, dtype=np.float64)
+    return pa * np.array([1.0, 1.0, -1.0]), qa * np.array([1.0, -1.0, -1.0, 1.0])
+
+
+def from_unity(p: ArrayLike, q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Unity -> protocol frame; the mirror is its own inverse (see ``to_unity``)."""
+    return to_unity(p, q)

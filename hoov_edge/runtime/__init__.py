@@ -1,0 +1,1 @@
+"""The live runtime: onnxruntime engine, tracker state machine, pipeline, demo and benchmarks (no torch)."""

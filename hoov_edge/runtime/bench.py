@@ -1,0 +1,253 @@
+"""``hoov-edge bench``: latency, CPU share, replay speed and memory growth of the whole live pipeline.
+
+Every figure comes from running the real parts (replay transport -> timeline -> StreamingFusion ->
+tracker -> onnxruntime -> WebSocket server) on a simulated session; the headset side is the example
+client in a **separate process** (``python -m hoov_edge.headset.client``) so the runtime process's CPU
+time and memory are the runtime's alone.
+
+* per-step latency: processing of the IMU sample that completes a model step, from the pipeline taking
+  it to its ``pose`` message handed to the WebSocket layer (X row, step graph, decode, JSON, broadcast).
+* per-sample latency: the same for every other IMU sample (fusion, pinch, maybe a between-steps pose).
+* CPU share: runtime process CPU seconds / wall seconds while streaming at 1x (427 Hz).
+* replay speed: session seconds / wall seconds when replaying as fast as possible.
+* memory growth: RSS of the runtime process after the first minute vs at the end of a long replay.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hoov_edge.headset.server import HeadsetServer
+from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
+from hoov_edge.transport.replay import ReplayTransport
+
+
+def rss_bytes() -> int:
+    """Resident set size of this process (Linux /proc; elsewhere the peak from getrusage)."""
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError):
+        import resource
+
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        return int(peak * (1 if sys.platform == "darwin" else 1024))
+
+
+def _pcts(a: Any) -> dict[str, float]:
+    arr = np.asarray(list(a), dtype=np.float64) * 1e3
+    if arr.size == 0:
+        return {"n": 0, "p50_ms": float("nan"), "p99_ms": float("nan"), "max_ms": float("nan")}
+    return {
+        "n": int(arr.size),
+        "p50_ms": float(np.percentile(arr, 50)),
+        "p99_ms": float(np.percentile(arr, 99)),
+        "max_ms": float(arr.max()),
+    }
+
+
+async def run_with_subprocess_client(
+    session_path: str,
+    session: Any,
+    engine: Any,
+    speed: float | None,
+    keep_outputs: bool = False,
+    sample_every_s: float | None = None,
+    measure_cpu: bool = False,
+) -> dict[str, Any]:
+    """Replay ``session`` through the runtime with the headset client in another process."""
+    transport = ReplayTransport(session, speed=speed)
+    server = HeadsetServer(port=0)
+    await server.start()
+    cfg = PipelineConfig(keep_outputs=keep_outputs, measure_cpu=measure_cpu)
+    pipe = Pipeline(transport, engine=engine, server=server, config=cfg)
+    server.on_message = pipe.on_headset_message
+    server.on_connection = pipe.on_headset_connection
+    cmd = [
+        sys.executable, "-m", "hoov_edge.headset.client", "--session", session_path, "--url", server.url,
+        "--speed", "0" if speed is None else f"{speed:g}", "--linger", "0.5",
+    ]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    samples: list[tuple[float, int, int]] = []
+    try:
+        deadline = time.monotonic() + 60.0
+        while pipe._primary is None:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                raise RuntimeError(f"headset client did not connect: {proc.stderr.read().decode()[-400:]}")  # type: ignore[union-attr]
+            await asyncio.sleep(0.02)
+        stop_sampling = asyncio.Event()
+
+        async def sampler() -> None:
+            if sample_every_s is None:
+                return
+            while not stop_sampling.is_set():
+                samples.append(
+                    (pipe._last_processed_t - transport.stream_offset, rss_bytes(), sys.getallocatedblocks())
+                )
+                await asyncio.sleep(sample_every_s)
+
+        st = asyncio.create_task(sampler())
+        wall0, cpu0 = time.monotonic(), time.process_time()
+        await pipe.run()
+        wall, cpu = time.monotonic() - wall0, time.process_time() - cpu0
+        stop_sampling.set()
+        await st
+        samples.append(
+            (pipe._last_processed_t - transport.stream_offset, rss_bytes(), sys.getallocatedblocks())
+        )
+    finally:
+        try:
+            out, _ = proc.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            out, _ = proc.communicate()
+        await server.stop()
+    return {
+        "pipeline": pipe,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "rss": samples,
+        "client_said": out.decode(errors="replace").strip().splitlines()[-1:] if out else [],
+    }
+
+
+def _simulate(duration: float, seed: int, path: Path) -> Any:
+    from hoov_edge.data.session import write_session
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    s = simulate_session(seed, SimConfig(duration=duration))
+    write_session(path, s)
+    return s
+
+
+def run_bench(
+    engine: Any,
+    duration_s: float = 60.0,
+    realtime_s: float = 20.0,
+    memory_minutes: float = 10.0,
+    seed: int = 5,
+    progress: Any = print,
+) -> dict[str, Any]:
+    out: dict[str, Any] = {"engine": None}
+    if engine is not None:
+        out["engine"] = {
+            "step_path": str(engine.step_path),
+            "variant": engine.info.variant,
+            "precision": engine.info.precision,
+            "sample_rate": engine.info.sample_rate,
+        }
+    with tempfile.TemporaryDirectory() as td:
+        # 1) as fast as possible: replay speed and per-sample / per-step latency
+        p1 = Path(td) / "bench.mcap"
+        progress(f"[bench] simulating {duration_s:g} s session ...")
+        s1 = _simulate(duration_s, seed, p1)
+        progress("[bench] replaying as fast as possible ...")
+        r1 = asyncio.run(run_with_subprocess_client(str(p1), s1, engine, None, measure_cpu=True))
+        pipe: Pipeline = r1["pipeline"]
+        out["replay"] = {
+            "session_s": s1.duration,
+            "wall_s": r1["wall_s"],
+            "speed_x": s1.duration / r1["wall_s"],
+            "imu_samples": pipe.stats.imu_samples,
+            "model_steps": pipe.tracker.stats.steps,
+            "poses_out": pipe.stats.poses_out,
+            "pinches": pipe.stats.pinches,
+        }
+        out["latency_step"] = _pcts(pipe.stats.step_latency_s)
+        out["latency_sample"] = _pcts(pipe.stats.sample_latency_s)
+        out["cpu_step"] = _pcts(pipe.stats.step_cpu_s)
+        out["cpu_sample"] = _pcts(pipe.stats.sample_cpu_s)
+        try:
+            out["load_average_1min"] = os.getloadavg()[0]
+            out["cpu_count"] = os.cpu_count()
+        except OSError:
+            pass
+        # 2) real time: CPU share at the stream rate
+        if realtime_s > 0:
+            p2 = Path(td) / "rt.mcap"
+            s2 = _simulate(realtime_s, seed + 1, p2)
+            progress(f"[bench] streaming {realtime_s:g} s at 1x for the CPU share ...")
+            r2 = asyncio.run(run_with_subprocess_client(str(p2), s2, engine, 1.0))
+            pipe2: Pipeline = r2["pipeline"]
+            rate = pipe2.stats.imu_samples / s2.duration
+            out["realtime"] = {
+                "session_s": s2.duration,
+                "wall_s": r2["wall_s"],
+                "cpu_s": r2["cpu_s"],
+                "cpu_share_of_one_core": r2["cpu_s"] / r2["wall_s"],
+                "imu_rate_hz": rate,
+                "latency_step": _pcts(pipe2.stats.step_latency_s),
+                "latency_e2e_step": _pcts(pipe2.stats.e2e_latency_s),
+            }
+        # 3) long run: memory growth
+        if memory_minutes > 0:
+            p3 = Path(td) / "long.mcap"
+            progress(f"[bench] simulating {memory_minutes:g} min session ...")
+            s3 = _simulate(60.0 * memory_minutes, seed + 2, p3)
+            progress("[bench] long replay (memory) ...")
+            r3 = asyncio.run(run_with_subprocess_client(str(p3), s3, engine, None, sample_every_s=0.5))
+            rss = r3["rss"]
+            i0 = next((i for i, (t, _, _) in enumerate(rss) if t >= 60.0), 0)
+            base, blocks0 = rss[i0][1], rss[i0][2]
+            pipe3: Pipeline = r3["pipeline"]
+            out["memory"] = {
+                "session_s": s3.duration,
+                "wall_s": r3["wall_s"],
+                "rss_after_1min_mb": base / 2**20,
+                "rss_end_mb": rss[-1][1] / 2**20,
+                "growth_mb": (rss[-1][1] - base) / 2**20,
+                # pymalloc blocks in use: a leak shows here even when freed arenas hide it from the RSS
+                "python_blocks_after_1min": blocks0,
+                "python_blocks_end": rss[-1][2],
+                "fusion_history_frames": len(pipe3.tracker.fusion.history),
+                "speed_x": s3.duration / r3["wall_s"],
+            }
+    return out
+
+
+def format_report(r: dict[str, Any]) -> str:
+    lines = []
+    if r.get("engine"):
+        e = r["engine"]
+        lines.append(f"model: {e['step_path']} ({e['variant']} {e['precision']}, {e['sample_rate']:g} Hz)")
+    rp = r["replay"]
+    lines.append(
+        f"replay: {rp['session_s']:.1f} s in {rp['wall_s']:.2f} s = {rp['speed_x']:.1f}x real time "
+        f"({rp['imu_samples']} samples, {rp['model_steps']} steps, {rp['poses_out']} poses)"
+    )
+    ls, lp = r["latency_step"], r["latency_sample"]
+    lines.append(f"per-step latency  : p50 {ls['p50_ms']:.3f} ms  p99 {ls['p99_ms']:.3f} ms  (n={ls['n']})")
+    lines.append(f"per-sample latency: p50 {lp['p50_ms']:.3f} ms  p99 {lp['p99_ms']:.3f} ms  (n={lp['n']})")
+    cs, cp = r["cpu_step"], r["cpu_sample"]
+    lines.append(
+        f"  same on the thread CPU clock: step p50 {cs['p50_ms']:.3f} ms p99 {cs['p99_ms']:.3f} ms; "
+        f"sample p50 {cp['p50_ms']:.3f} ms p99 {cp['p99_ms']:.3f} ms"
+    )
+    if "load_average_1min" in r:
+        lines.append(f"  (machine load average {r['load_average_1min']:.2f} on {r['cpu_count']} cores)")
+    if "realtime" in r:
+        rt = r["realtime"]
+        lines.append(
+            f"CPU at {rt['imu_rate_hz']:.0f} Hz: {100 * rt['cpu_share_of_one_core']:.1f} % of one core "
+            f"({rt['cpu_s']:.2f} s CPU in {rt['wall_s']:.1f} s); step latency 1x p50 "
+            f"{rt['latency_step']['p50_ms']:.3f} ms p99 {rt['latency_step']['p99_ms']:.3f} ms; "
+            f"arrival->pose p50 {rt['latency_e2e_step']['p50_ms']:.3f} ms"
+        )
+    if "memory" in r:
+        m = r["memory"]
+        lines.append(
+            f"memory over {m['session_s'] / 60:.1f} min: {m['rss_after_1min_mb']:.1f} MB after 1 min -> "
+            f"{m['rss_end_mb']:.1f} MB at the end (growth {m['growth_mb']:+.2f} MB; "
+            f"replay {m['speed_x']:.1f}x); Python blocks {m['python_blocks_after_1min']} -> "
+            f"{m['python_blocks_end']}; fusion history {m['fusion_history_frames']} frames"
+        )
+    return "\n".join(lines)

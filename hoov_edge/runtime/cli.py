@@ -1,0 +1,307 @@
+"""Subcommands ``run``, ``demo``, ``record`` and ``bench`` (the live runtime). No torch anywhere."""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import signal
+import sys
+import tempfile
+import time
+from contextlib import suppress
+from pathlib import Path
+from typing import Any
+
+
+def _add_source(p: argparse.ArgumentParser, replay: bool = True) -> None:
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--serial", metavar="PORT", help="USB CDC-ACM / UART wristband, e.g. /dev/ttyACM0")
+    g.add_argument(
+        "--ble",
+        nargs="?",
+        const="",
+        metavar="NAME",
+        help="BLE wristband (scan by NAME, or by the HOOV service)",
+    )
+    if replay:
+        g.add_argument("--replay", metavar="FILE", help="replay a session file's wristband stream")
+    g.add_argument(
+        "--simulate", action="store_true", help="simulated wristband AND headset (a fresh session)"
+    )
+    g.add_argument("--firmware-sim", action="store_true", help="the firmware host simulator on a pty")
+
+
+def register(subparsers: Any) -> None:
+    run = subparsers.add_parser("run", help="run the live tracker: wristband + headset WebSocket")
+    run.add_argument("--model", required=True, help="exported model directory (init.onnx + step.onnx)")
+    _add_source(run)
+    run.add_argument("--host", default="127.0.0.1", help="WebSocket bind address (0.0.0.0 for a headset)")
+    run.add_argument("--port", type=int, default=8765, help="WebSocket port (default 8765)")
+    run.add_argument("--speed", type=float, default=1.0, help="--replay/--simulate: x real time (0 = max)")
+    run.add_argument("--duration", type=float, default=60.0, help="--simulate: session length (s)")
+    run.add_argument("--seed", type=int, default=0, help="--simulate: session seed")
+    run.add_argument("--quiet", action="store_true", help="no status line")
+    run.set_defaults(func=_cmd_run)
+
+    rec = subparsers.add_parser("record", help="record raw wristband + headset streams to a session file")
+    rec.add_argument("--out", required=True, help="session file to write (.mcap)")
+    _add_source(rec, replay=False)
+    rec.add_argument("--host", default="127.0.0.1")
+    rec.add_argument("--port", type=int, default=8765)
+    rec.add_argument("--duration", type=float, default=0.0, help="stop after this many seconds (0 = Ctrl-C)")
+    rec.add_argument("--seed", type=int, default=0, help="--simulate: session seed")
+    rec.set_defaults(func=_cmd_record)
+
+    demo = subparsers.add_parser("demo", help="one command: a simulated session through the whole runtime")
+    demo.add_argument("--model", help="exported model directory (default: export the shipped checkpoint)")
+    demo.add_argument("--duration", type=float, default=60.0, help="session length in seconds (default 60)")
+    demo.add_argument("--seed", type=int, default=2023)
+    demo.add_argument("--json", action="store_true", help="print the scores as JSON")
+    demo.set_defaults(func=_cmd_demo)
+
+    bench = subparsers.add_parser(
+        "bench", help="latency, CPU share, replay speed, memory growth of the runtime"
+    )
+    bench.add_argument("--model", help="exported model directory (default: the test fixture model)")
+    bench.add_argument("--duration", type=float, default=60.0, help="as-fast replay session (s)")
+    bench.add_argument(
+        "--realtime", type=float, default=20.0, help="seconds streamed at 1x for the CPU share"
+    )
+    bench.add_argument("--memory-minutes", type=float, default=10.0, help="long run for memory growth (min)")
+    bench.add_argument("--json", action="store_true", help="print JSON")
+    bench.set_defaults(func=_cmd_bench)
+
+
+# ----------------------------------------------------------------------------------------------- helpers
+def _engine(model: str | None, allow_fixture: bool, note: Any = None) -> Any:
+    from hoov_edge.runtime.engine import ModelError, StepEngine
+
+    if model:
+        try:
+            return StepEngine.from_dir(model)
+        except ModelError as exc:
+            raise SystemExit(f"error: {exc}") from None
+    exported = _export_default(note)
+    if exported is not None:
+        return StepEngine.from_dir(exported)
+    if not allow_fixture:
+        raise SystemExit("error: --model DIR is required (no exporter available to build one)")
+    try:
+        from hoov_edge.runtime.testmodel import build_test_model
+
+        d = Path(tempfile.mkdtemp(prefix="hoov-fixture-"))
+        build_test_model(d)
+    except ImportError:  # the fixture needs the onnx package (export extra)
+        raise SystemExit("error: no model: pass --model DIR (an exported model directory)") from None
+    if note is not None:
+        note(
+            "NOTE: no exported HOOV model and no exporter available: using the untrained TEST FIXTURE model "
+            "(tracking errors are meaningless; latency/throughput figures are the runtime's). "
+            "Pass --model DIR for a real export."
+        )
+    return StepEngine.from_dir(d)
+
+
+def _export_default(note: Any = None) -> Path | None:
+    """Export the shipped default checkpoint for the CPU with the exporter (``models/*.safetensors``,
+    ``cpu-fp32``); None when there is no checkpoint or no export extra (torch) installed."""
+    repo = Path(__file__).resolve().parents[2]
+    ckpts = sorted((repo / "models").glob("*.safetensors"))
+    if not ckpts:
+        return None
+    ckpt = next((c for c in ckpts if "default" in c.name), ckpts[0])
+    try:
+        from hoov_edge.export.cli import export_one
+        from hoov_edge.export.profiles import resolve_profile
+    except ImportError:  # runtime-only install: no torch / onnx
+        return None
+    out = Path(tempfile.mkdtemp(prefix="hoov-export-")) / "cpu-fp32"
+    if note is not None:
+        note(f"exporting {ckpt.name} for the CPU (cpu-fp32) ...")
+    rc = export_one(str(ckpt), resolve_profile("cpu-fp32"), str(out), latency=False, quiet=True)
+    if rc == 0 and (out / "step.onnx").is_file():
+        return out
+    failed = out.with_name(out.name + ".failed")
+    if (failed / "step.onnx").is_file():
+        if note is not None:
+            note(f"NOTE: the export missed its acceptance thresholds ({failed}/report.json); using it anyway")
+        return failed
+    return None
+
+
+def _transport(args: argparse.Namespace) -> tuple[Any, Any, Any]:
+    """-> (transport, session for a built-in headset client or None, cleanup)."""
+    from hoov_edge.transport.replay import ReplayTransport
+
+    speed = None if getattr(args, "speed", 1.0) <= 0 else getattr(args, "speed", 1.0)
+    if args.serial:
+        from hoov_edge.transport.serial import SerialTransport
+
+        return SerialTransport(args.serial), None, None
+    if args.ble is not None:
+        from hoov_edge.transport.ble import BleTransport
+
+        return BleTransport(name=args.ble or None), None, None
+    if getattr(args, "replay", None):
+        tr = ReplayTransport(args.replay, speed=speed)
+        return tr, None, None
+    if args.firmware_sim:
+        from hoov_edge.transport.simulator import FirmwareSimulator
+
+        sim = FirmwareSimulator()
+        port = sim.start()
+        print(f"firmware simulator on {port}", file=sys.stderr)
+        return sim.transport(), None, sim.stop
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    session = simulate_session(args.seed, SimConfig(duration=args.duration))
+    return ReplayTransport(session, speed=speed), session, None
+
+
+def _status_line(p: Any) -> None:
+    st = p.status()
+    lat = p.stats.step_latency_s
+    import numpy as np
+
+    p99 = float(np.percentile(np.asarray(lat), 99)) * 1e3 if lat else 0.0
+    sys.stderr.write(
+        f"\r{st.state:<11} rate {st.rate_hz:6.1f} Hz  loss {100 * st.loss:5.2f} %  "
+        f"step {st.latency_ms:5.2f} ms (p99 {p99:5.2f})  poses {p.stats.poses_out:7d}  "
+        f"pinches {p.stats.pinches:4d}  clients {st.clients}  "
+    )
+    sys.stderr.flush()
+
+
+async def _run_live(args: argparse.Namespace, engine: Any, recorder: Any = None) -> int:
+    from hoov_edge.headset.client import HeadsetClient, frames_from_session
+    from hoov_edge.headset.server import HeadsetServer
+    from hoov_edge.runtime.engine import ModelMismatchError
+    from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
+
+    transport, session, cleanup = _transport(args)
+    server = HeadsetServer(host=args.host, port=args.port)
+    await server.start()
+    pipe = Pipeline(transport, engine=engine, server=server, config=PipelineConfig(), recorder=recorder)
+    print(f"headset WebSocket: {server.url}  wristband: {transport.describe()}", file=sys.stderr)
+    stop = asyncio.Event()
+    loop = asyncio.get_running_loop()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        with suppress(NotImplementedError, RuntimeError):
+            loop.add_signal_handler(sig, stop.set)
+    duration = getattr(args, "duration", 0.0) if recorder is not None else 0.0
+    if duration:
+        loop.call_later(duration, stop.set)
+    client_task = None
+    if session is not None:  # --simulate: the simulated headset is the example client
+        client = HeadsetClient(server.url, name="simulated headset", clock="stream", keep=False)
+        await client.connect()
+        while pipe._primary is None:
+            await asyncio.sleep(0.01)
+        speed = None if getattr(args, "speed", 1.0) <= 0 else getattr(args, "speed", 1.0)
+        client_task = asyncio.create_task(client.replay(frames_from_session(session), speed=speed))
+    try:
+        await pipe.run(stop=stop, on_status=None if getattr(args, "quiet", False) else _status_line)
+    except ModelMismatchError as exc:
+        print(f"\nerror: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if client_task is not None:
+            client_task.cancel()
+            with suppress(asyncio.CancelledError, Exception):
+                await client_task
+        await server.stop()
+        if cleanup is not None:
+            cleanup()
+    print(
+        f"\n{pipe.stats.imu_samples} IMU samples, {pipe.health.lost_samples} lost, "
+        f"{pipe.stats.poses_out} poses, "
+        f"{pipe.stats.pinches} pinches, {pipe.tracker.stats.steps} model steps",
+        file=sys.stderr,
+    )
+    return 0
+
+
+# ---------------------------------------------------------------------------------------------- commands
+def _cmd_run(args: argparse.Namespace) -> int:
+    engine = _engine(args.model, allow_fixture=False)
+    return asyncio.run(_run_live(args, engine))
+
+
+def _cmd_record(args: argparse.Namespace) -> int:
+    from hoov_edge.runtime.recorder import Recorder
+
+    rec = Recorder(args.out)
+    try:
+        rc = asyncio.run(_run_live(args, None, recorder=rec))
+    finally:
+        rec.close()
+    print(
+        f"recorded {rec.imu_rows} IMU samples, {rec.frame_rows} headset frames to {args.out}", file=sys.stderr
+    )
+    return rc
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from hoov_edge.runtime.demo import replay_through_runtime, score_replay
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    t0 = time.monotonic()
+
+    def say(msg: str) -> None:
+        print(msg, file=sys.stderr, flush=True)
+
+    engine = _engine(args.model, allow_fixture=True, note=say)
+    say(f"[1/3] simulating a {args.duration:g} s session (seed {args.seed}) ...")
+    session = simulate_session(args.seed, SimConfig(duration=args.duration))
+    say("[2/3] replaying it through the runtime: transport -> fusion -> tracker -> onnxruntime -> WebSocket")
+
+    def prog(frac: float) -> None:
+        bar = int(30 * frac)
+        sys.stderr.write(f"\r      [{'#' * bar}{'.' * (30 - bar)}] {100 * frac:5.1f} %")
+        sys.stderr.flush()
+
+    res = asyncio.run(replay_through_runtime(session, engine, speed=None, progress=prog))
+    sys.stderr.write("\n")
+    say("[3/3] scoring against the simulation's ground truth")
+    sc = score_replay(session, res)
+    if args.json:
+        print(json.dumps(sc.as_dict(), indent=2))
+    else:
+        print(
+            f"tracking (HOOV poses while out of view, n={sc.hoov_poses}): wrist error mean "
+            f"{sc.wrist_mae_cm:.1f} cm, median {sc.wrist_median_cm:.1f} cm"
+        )
+        print(
+            "  by time out of view: " + ", ".join(f"{k} {v:.1f} cm" for k, v in sc.error_by_time_cm.items())
+        )
+        print(
+            f"pinch: {sc.pinch_events} events for {sc.pinch_labels} labelled pinches: precision "
+            f"{100 * sc.pinch_precision:.1f} %, recall {100 * sc.pinch_recall:.1f} %"
+        )
+        print(
+            f"latency per model step: p50 {sc.step_latency_ms_p50:.3f} ms, "
+            f"p99 {sc.step_latency_ms_p99:.3f} ms; per IMU sample p50 {sc.sample_latency_ms_p50:.3f} ms"
+        )
+        print(
+            f"replay: {session.duration:.0f} s of data in {res.wall_s:.1f} s "
+            f"({sc.replay_speed_x:.1f}x real time); headset client received {sc.ws_poses_received} poses, "
+            f"{sc.ws_pinches_received} pinches"
+        )
+    say(f"done in {time.monotonic() - t0:.1f} s")
+    return 0
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from hoov_edge.runtime.bench import format_report, run_bench
+
+    def say(msg: str) -> None:
+        print(msg, file=sys.stderr, flush=True)
+
+    engine = _engine(args.model, allow_fixture=True, note=say)
+    r = run_bench(engine, args.duration, args.realtime, args.memory_minutes, progress=say)
+    if args.json:
+        print(json.dumps(r, indent=2))
+    else:
+        print(format_report(r))
+    return 0

@@ -1,0 +1,332 @@
+"""onnxruntime CPU engine for the exported HOOV init + step graphs (no torch).
+
+The graphs follow the step-graph contract (DESIGN.md / docs/runtime.md): ``init``: ``s`` (1,5,18) ->
+``state_out.<name>``; ``step``: ``x`` (1,8,21) + ``state_in.<name>`` -> ``pose`` (1,9) +
+``state_out.<name>``. Everything the runtime needs is in the models' ``metadata_props`` (``hoov.*``).
+
+Sessions use the settings that suit a tiny model called at ~53 Hz on a shared laptop core
+(notes/ml-research.md section 4): ``intra_op_num_threads=1``, ``ORT_SEQUENTIAL``, ``ORT_ENABLE_ALL``,
+``session.intra_op.allow_spinning=0``; the state loop feeds each ``state_out`` array straight back as
+the next ``state_in`` (no copies, no IOBinding - it has no benefit on the CPU EP).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import onnxruntime as ort
+from numpy.typing import NDArray
+
+X_DIM = 21
+S_SHAPE = (5, 18)
+POSE_DIM = 9
+STEP_SAMPLES = 8
+
+_ORT_TYPES = {
+    "tensor(float)": np.float32,
+    "tensor(float16)": np.float16,
+    "tensor(double)": np.float64,
+    "tensor(int32)": np.int32,
+    "tensor(int64)": np.int64,
+    "tensor(bool)": np.bool_,
+}
+_DTYPES = {
+    "float32": np.float32,
+    "float": np.float32,
+    "float16": np.float16,
+    "int32": np.int32,
+    "int64": np.int64,
+    "bool": np.bool_,
+    "float64": np.float64,
+}
+
+
+class ModelError(ValueError):
+    """A model file or directory that cannot be used (missing, damaged, wrong contract)."""
+
+
+class ModelMismatchError(ModelError):
+    """The model's metadata does not match the stream (feature layout, sample rate, step size)."""
+
+
+@dataclass(frozen=True)
+class StateSpec:
+    name: str
+    shape: tuple[int, ...]
+    dtype: str
+
+
+@dataclass(frozen=True)
+class ModelInfo:
+    """Parsed ``hoov.*`` metadata of one graph."""
+
+    graph: str
+    variant: str
+    precision: str
+    feature_layout: int
+    sample_rate: float
+    step_samples: int
+    state: tuple[StateSpec, ...]
+    window_tokens: int | None = None
+    checkpoint_sha256: str = ""
+    version: str = ""
+    config: dict[str, Any] = field(default_factory=dict)
+    path: str = ""
+
+    @classmethod
+    def from_metadata(cls, meta: dict[str, str], path: str = "") -> ModelInfo:
+        where = path or "model"
+
+        def need(key: str) -> str:
+            if key not in meta:
+                raise ModelError(f"{where}: metadata_props lacks '{key}' (not a hoov-edge export?)")
+            return meta[key]
+
+        for key in (
+            "hoov.graph",
+            "hoov.feature_layout",
+            "hoov.sample_rate",
+            "hoov.step_samples",
+            "hoov.state",
+        ):
+            need(key)
+        try:
+            state_raw = json.loads(need("hoov.state"))
+            state = tuple(
+                StateSpec(name=str(e["name"]), shape=tuple(int(d) for d in e["shape"]), dtype=str(e["dtype"]))
+                for e in state_raw
+            )
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
+            raise ModelError(f"{where}: 'hoov.state' is not a JSON list of name/shape/dtype: {exc}") from exc
+        for sp in state:
+            if sp.dtype not in _DTYPES:
+                raise ModelError(f"{where}: state '{sp.name}' has unsupported dtype {sp.dtype!r}")
+        try:
+            config = json.loads(meta.get("hoov.config", "{}") or "{}")
+            wt = meta.get("hoov.window_tokens", "")
+            info = cls(
+                graph=need("hoov.graph"),
+                variant=meta.get("hoov.variant", ""),
+                precision=meta.get("hoov.precision", ""),
+                feature_layout=int(need("hoov.feature_layout")),
+                sample_rate=float(need("hoov.sample_rate")),
+                step_samples=int(need("hoov.step_samples")),
+                state=state,
+                window_tokens=int(wt) if wt not in ("", "None", "null") else None,
+                checkpoint_sha256=meta.get("hoov.checkpoint_sha256", ""),
+                version=meta.get("hoov.version", ""),
+                config=config if isinstance(config, dict) else {},
+                path=path,
+            )
+        except (ValueError, json.JSONDecodeError) as exc:
+            raise ModelError(f"{where}: bad hoov.* metadata value: {exc}") from exc
+        if info.sample_rate <= 0 or info.step_samples <= 0:
+            raise ModelError(f"{where}: sample_rate and step_samples must be positive")
+        return info
+
+    def check_stream(
+        self,
+        feature_layout: int | None = None,
+        sample_rate: float | None = None,
+        step_samples: int | None = STEP_SAMPLES,
+        rate_tolerance: float = 0.02,
+    ) -> None:
+        """Raise ``ModelMismatchError`` when the model cannot run on this stream."""
+        problems = []
+        if feature_layout is not None and self.feature_layout != feature_layout:
+            problems.append(f"feature layout {self.feature_layout} != runtime's {feature_layout}")
+        if step_samples is not None and self.step_samples != step_samples:
+            problems.append(f"step_samples {self.step_samples} != runtime's {step_samples}")
+        if sample_rate is not None and abs(self.sample_rate / sample_rate - 1.0) > rate_tolerance:
+            problems.append(
+                f"sample rate {self.sample_rate:g} Hz != stream's {sample_rate:g} Hz "
+                f"(beyond {100 * rate_tolerance:g} %; the runtime resamples only small clock differences)"
+            )
+        if problems:
+            raise ModelMismatchError(f"{self.path or 'model'}: " + "; ".join(problems))
+
+
+def session_options(threads: int = 1, optimized_path: str | None = None) -> ort.SessionOptions:
+    so = ort.SessionOptions()
+    so.intra_op_num_threads = int(threads)
+    so.inter_op_num_threads = 1
+    so.execution_mode = ort.ExecutionMode.ORT_SEQUENTIAL
+    so.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
+    so.add_session_config_entry("session.intra_op.allow_spinning", "0")
+    so.add_session_config_entry("session.inter_op.allow_spinning", "0")
+    so.log_severity_level = 3
+    if optimized_path:
+        so.optimized_model_filepath = optimized_path
+    return so
+
+
+def _open(path: Path, threads: int) -> ort.InferenceSession:
+    if not path.is_file():
+        raise ModelError(f"model file not found: {path}")
+    try:
+        return ort.InferenceSession(str(path), session_options(threads), providers=["CPUExecutionProvider"])
+    except Exception as exc:  # onnxruntime raises its own types (InvalidProtobuf, Fail, ...)
+        raise ModelError(f"{path}: onnxruntime cannot load it: {str(exc).splitlines()[0][:300]}") from exc
+
+
+def _io_types(sess: ort.InferenceSession, outputs: bool = False) -> dict[str, tuple[tuple[Any, ...], Any]]:
+    nodes = sess.get_outputs() if outputs else sess.get_inputs()
+    return {n.name: (tuple(n.shape), _ORT_TYPES.get(n.type)) for n in nodes}
+
+
+def resolve_model_paths(model: str | os.PathLike[str]) -> tuple[Path, Path, Path | None]:
+    """``DIR`` (with init.onnx + step.onnx [+ full.onnx]) or a step.onnx path next to its init.onnx."""
+    p = Path(model)
+    if p.is_dir():
+        init, step, full = p / "init.onnx", p / "step.onnx", p / "full.onnx"
+    elif p.is_file():
+        step = p
+        init = p.with_name(p.name.replace("step", "init")) if "step" in p.name else p.parent / "init.onnx"
+        full = p.parent / "full.onnx"
+    else:
+        raise ModelError(f"model not found: {p} (expected a directory with init.onnx and step.onnx)")
+    for f in (init, step):
+        if not f.is_file():
+            raise ModelError(f"model directory {p} lacks {f.name}")
+    return init, step, (full if full.is_file() else None)
+
+
+class StepEngine:
+    """Runs the init graph on S and then the step graph once per 8 IMU samples, looping the state."""
+
+    def __init__(
+        self, init_path: str | os.PathLike[str], step_path: str | os.PathLike[str], threads: int = 1
+    ) -> None:
+        self.init_path = Path(init_path)
+        self.step_path = Path(step_path)
+        self._init = _open(self.init_path, threads)
+        self._step = _open(self.step_path, threads)
+        self.init_info = ModelInfo.from_metadata(
+            self._init.get_modelmeta().custom_metadata_map, str(init_path)
+        )
+        self.info = ModelInfo.from_metadata(self._step.get_modelmeta().custom_metadata_map, str(step_path))
+        self._validate()
+        self._names = [sp.name for sp in self.info.state]
+        self._init_outputs = [f"state_out.{n}" for n in self._names]
+        self._step_outputs = ["pose", *self._init_outputs]
+        self._state_in = [f"state_in.{n}" for n in self._names]
+        xt = _io_types(self._step)["x"][1]
+        self._x_dtype = xt if xt is not None else np.float32
+        st = _io_types(self._init)["s"][1]
+        self._s_dtype = st if st is not None else np.float32
+        self._feeds: dict[str, NDArray[Any]] = {}
+        self.steps = 0
+
+    @classmethod
+    def from_dir(cls, model: str | os.PathLike[str], threads: int = 1) -> StepEngine:
+        init, step, _ = resolve_model_paths(model)
+        return cls(init, step, threads)
+
+    # --------------------------------------------------------------------------------- checks
+    def _validate(self) -> None:
+        ii, si = self.init_info, self.info
+        if ii.graph != "init":
+            raise ModelError(f"{self.init_path}: hoov.graph is {ii.graph!r}, expected 'init'")
+        if si.graph != "step":
+            raise ModelError(f"{self.step_path}: hoov.graph is {si.graph!r}, expected 'step'")
+        for key in ("variant", "feature_layout", "sample_rate", "step_samples", "state", "checkpoint_sha256"):
+            if getattr(ii, key) != getattr(si, key):
+                raise ModelError(
+                    f"init and step graphs disagree on {key}: {getattr(ii, key)!r} vs {getattr(si, key)!r}"
+                )
+        t_in, t_out = _io_types(self._init), _io_types(self._init, outputs=True)
+        s_in, s_out = _io_types(self._step), _io_types(self._step, outputs=True)
+        if set(t_in) != {"s"}:
+            raise ModelError(f"{self.init_path}: inputs {sorted(t_in)} != ['s']")
+        if tuple(t_in["s"][0]) != (1, *S_SHAPE):
+            raise ModelError(f"{self.init_path}: input s has shape {t_in['s'][0]}, expected (1, 5, 18)")
+        if tuple(s_in.get("x", ((),))[0]) != (1, si.step_samples, X_DIM):
+            raise ModelError(f"{self.step_path}: input x must be (1, {si.step_samples}, {X_DIM})")
+        if tuple(s_out.get("pose", ((),))[0]) != (1, POSE_DIM):
+            raise ModelError(f"{self.step_path}: output pose must be (1, {POSE_DIM})")
+        for sp in si.state:
+            dt = _DTYPES[sp.dtype]
+            for where, table, name in (
+                (self.init_path, t_out, f"state_out.{sp.name}"),
+                (self.step_path, s_in, f"state_in.{sp.name}"),
+                (self.step_path, s_out, f"state_out.{sp.name}"),
+            ):
+                if name not in table:
+                    raise ModelError(f"{where}: missing {name} (declared in hoov.state)")
+                shape, typ = table[name]
+                if tuple(shape) != sp.shape or typ is not dt:
+                    raise ModelError(
+                        f"{where}: {name} is {shape}/{typ} but hoov.state says {sp.shape}/{sp.dtype}"
+                    )
+        extra = set(s_in) - {"x", *(f"state_in.{sp.name}" for sp in si.state)}
+        if extra:
+            raise ModelError(f"{self.step_path}: unexpected inputs {sorted(extra)}")
+
+    def check_stream(self, feature_layout: int | None, sample_rate: float | None, step_samples: int) -> None:
+        self.info.check_stream(feature_layout, sample_rate, step_samples)
+
+    # ------------------------------------------------------------------------------------ run
+    @property
+    def ready(self) -> bool:
+        return bool(self._feeds)
+
+    def reset(self, s: NDArray[Any]) -> None:
+        """Initial state from S (5, 18) (or (1, 5, 18)), via the init graph."""
+        s_arr = np.ascontiguousarray(np.asarray(s).reshape(1, *S_SHAPE), dtype=self._s_dtype)
+        if not np.all(np.isfinite(s_arr)):
+            raise ValueError("S contains NaN/inf")
+        outs = self._init.run(self._init_outputs, {"s": s_arr})
+        self._feeds = dict(zip(self._state_in, outs, strict=True))
+        self.steps = 0
+
+    def clear(self) -> None:
+        self._feeds = {}
+        self.steps = 0
+
+    def step(self, x8: NDArray[Any]) -> NDArray[np.float64]:
+        """One model step on 8 raw feature rows (8, 21); returns pose (9,) float64 (pos 3 m, rot 6D)."""
+        if not self._feeds:
+            raise RuntimeError("StepEngine.step before reset(S)")
+        feeds = self._feeds
+        feeds["x"] = np.ascontiguousarray(
+            np.asarray(x8).reshape(1, self.info.step_samples, X_DIM), self._x_dtype
+        )
+        outs = self._step.run(self._step_outputs, feeds)
+        del feeds["x"]
+        for name, arr in zip(self._state_in, outs[1:], strict=True):
+            feeds[name] = arr
+        self.steps += 1
+        return np.asarray(outs[0], dtype=np.float64).reshape(POSE_DIM)
+
+    def state(self) -> dict[str, NDArray[Any]]:
+        """A copy of the current state (tests, debugging)."""
+        return {k.removeprefix("state_in."): v.copy() for k, v in self._feeds.items()}
+
+
+def offline_step_poses(engine: StepEngine, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    """Offline evaluation of the step graph: init on ``s``, one step per 8 rows of ``x`` (T, 21)."""
+    x = np.asarray(x)
+    k = engine.info.step_samples
+    t = (x.shape[0] // k) * k
+    engine.reset(s)
+    return np.stack([engine.step(x[i : i + k]) for i in range(0, t, k)]) if t else np.zeros((0, POSE_DIM))
+
+
+def run_full_graph(path: str | os.PathLike[str], x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    """Offline evaluation with the exporter's ``full`` graph: (T, 21), (5, 18) -> (T // 8, 9)."""
+    sess = _open(Path(path), 1)
+    k = STEP_SAMPLES
+    t = (np.asarray(x).shape[0] // k) * k
+    out = sess.run(
+        ["poses"],
+        {
+            "x": np.asarray(x[:t], np.float32)[None],
+            "s": np.asarray(s, np.float32).reshape(1, *S_SHAPE),
+        },
+    )[0]
+    return np.asarray(out[0], dtype=np.float64)

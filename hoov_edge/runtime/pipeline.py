@@ -1,0 +1,527 @@
+"""The live pipeline: transport -> timeline -> (time-ordered merge with headset frames) -> fusion/tracker
+-> pose and pinch messages to the headset, haptic knocks to the wristband.
+
+One asyncio loop runs everything. The pipeline does not know which transport it has: it consumes
+``Received`` messages (HELLO, IMU_BATCH, STATUS, ACK, link events) from any ``Transport``.
+
+Ordering. Fusion is causal: a headset frame stamped ``t_f`` is visible to IMU samples with
+``t >= t_f + latency`` (``hoov_edge.fusion.resample``). The pipeline therefore processes events in
+that order: a frame with key ``t_f + latency`` before an IMU sample with ``t >= key``. In a replay
+(``lockstep``) an IMU sample waits until the headset stream has passed it (or ended, or is absent), so
+the runtime sees exactly the order the offline evaluation sees - whatever the two links' timing.
+Live, an IMU sample waits at most ``max_hold_s`` (default 0: no added latency; a late headset frame is
+still used for later samples).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+import math
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from hoov_edge.headset.protocol import (
+    SOURCE_HOOV,
+    End,
+    Frame,
+    Hello,
+    PinchEvent,
+    Pose,
+    PoseEstimate,
+    Status,
+    encode,
+)
+from hoov_edge.runtime.resample_imu import ImuResampler
+from hoov_edge.runtime.tracker import PoseOut, Tracker, TrackerConfig
+from hoov_edge.transport.base import LinkEvent, Received, Transport
+from hoov_edge.transport.clock import ClockModel, DeviceTimeline, IdentityClock, StreamHealth
+from hoov_edge.transport.codec import (
+    IMU_FLAG_STREAM_START,
+    Ack,
+    HapticCommand,
+    ImuBatch,
+    imu_batch_to_si,
+)
+from hoov_edge.transport.codec import Hello as DeviceHello
+from hoov_edge.transport.codec import Status as DeviceStatus
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class PipelineConfig:
+    lockstep: bool | None = None  # None: lockstep when the transport is on the stream timeline (replay)
+    max_hold_s: float = 0.0  # live: wall seconds an IMU sample may wait for headset frames
+    headset_stall_s: float = 2.0  # lockstep: a headset silent this long no longer holds the IMU
+    max_pending: int = 8192  # IMU samples buffered while waiting for the headset (then backpressure)
+    status_period_s: float = 1.0
+    haptic_frequency_hz: int = 170
+    haptic_cycles: int = 4
+    haptic_amplitude: int = 200
+    haptic_decay_pct: int = 10
+    keep_outputs: bool = False  # keep every pose/pinch output in memory (tests, demo, bench)
+    measure_cpu: bool = False  # also time each sample on the thread CPU clock (bench; 2 syscalls/sample)
+    resample_tolerance: float = 0.01  # resample the IMU onto the model's rate beyond this rate mismatch
+    tracker: TrackerConfig = field(default_factory=TrackerConfig)
+
+
+@dataclass
+class PinchOut:
+    t: float
+    point: tuple
+    source: str
+    score: float
+    haptic_sent: bool
+
+
+@dataclass
+class PipelineStats:
+    imu_samples: int = 0
+    nonfinite_samples: int = 0
+    headset_frames: int = 0
+    headset_rejected: int = 0
+    late_frames: int = 0  # frames that arrived after IMU samples they should have preceded (live)
+    poses_out: int = 0
+    pinches: int = 0
+    haptics_sent: int = 0
+    haptic_acks: int = 0
+    device_status: dict[str, Any] = field(default_factory=dict)
+    step_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
+    e2e_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
+    sample_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
+    # the same two on this thread's CPU clock: immune to the OS scheduling other processes in between
+    step_cpu_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
+    sample_cpu_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
+
+
+@dataclass
+class _HeadsetSource:
+    client_id: int
+    clock: ClockModel | None  # None: times already on the stream timeline
+    last_t: float = -math.inf  # last frame time (stream timeline)
+    last_rx_wall: float = 0.0
+    ended: bool = False
+    connected: bool = True
+
+
+class Pipeline:
+    """Wires a transport, the tracker (fusion + engine) and an optional headset server."""
+
+    def __init__(
+        self,
+        transport: Transport,
+        engine: Any = None,
+        server: Any = None,
+        config: PipelineConfig | None = None,
+        recorder: Any = None,
+        tracker_factory: Callable[..., Tracker] | None = None,
+    ) -> None:
+        self.transport = transport
+        self.engine = engine
+        self.server = server
+        self.config = config or PipelineConfig()
+        self.recorder = recorder
+        self.lockstep = (
+            bool(transport.stream_timeline) if self.config.lockstep is None else bool(self.config.lockstep)
+        )
+        clock: ClockModel = (
+            IdentityClock(getattr(transport, "stream_offset", 0.0))
+            if transport.stream_timeline
+            else ClockModel()
+        )
+        self.health = StreamHealth()
+        self.timeline = DeviceTimeline(clock=clock, health=self.health)
+        self.device_hello: DeviceHello | None = None
+        self.resampler: ImuResampler | None = None
+        make = tracker_factory or Tracker
+        self.tracker = make(engine=engine, config=self.config.tracker)
+        self.stats = PipelineStats()
+        self.poses: list[PoseOut] = []
+        self.pinch_events: list[PinchOut] = []
+        self._imu: deque[tuple[float, float, float, float, float, float, float, float, bool]] = deque()
+        self._frames: deque[tuple[float, Frame, float]] = deque()  # (key, frame on stream timeline, rx wall)
+        self._headsets: dict[int, _HeadsetSource] = {}
+        self._primary: int | None = None
+        self._progress = asyncio.Event()
+        self._haptic_id = 0
+        self._rate_window: deque[tuple[float, int]] = deque(maxlen=256)
+        self._imu_waiting_hello = 0
+        self._last_processed_t = -math.inf
+        self._imu_watermark = -math.inf  # time of the last IMU sample received (stream timeline)
+        self._latency_visible = float(getattr(self.tracker, "frame_latency", 0.0))
+        if server is not None:
+            server.on_message = self.on_headset_message
+            server.on_connection = self.on_headset_connection
+
+    # ================================================================= headset side (server callback)
+    def on_headset_message(self, client: Any, msg: Any, recv_wall: float) -> None:
+        """``HeadsetServer.on_message``: raises ValueError to reject (the client gets an error)."""
+        cid = int(client.id)
+        src = self._headsets.get(cid)
+        if isinstance(msg, Hello):
+            clock = None if msg.clock == "stream" or self.transport.stream_timeline else ClockModel()
+            self._headsets[cid] = _HeadsetSource(cid, clock, last_rx_wall=recv_wall)
+            if msg.clock == "stream" and self._primary is None:
+                # a replaying headset: it holds the IMU stream from now on (lockstep), even before frame 1
+                self._primary = cid
+            self._send_status()
+            return
+        if src is None:  # no hello: assume the headset's own clock (live) / the stream clock (replay)
+            src = _HeadsetSource(cid, None if self.transport.stream_timeline else ClockModel())
+            self._headsets[cid] = src
+        if isinstance(msg, End):
+            src.ended = True
+            self._progress.set()
+            self._drain()
+            return
+        if not isinstance(msg, Frame):
+            return
+        if self._primary is None or not self._headsets.get(self._primary, src).connected:
+            self._primary = cid
+        if cid != self._primary:
+            raise ValueError(f"another headset (client {self._primary}) is already streaming")
+        if src.clock is not None:
+            src.clock.observe(msg.t, recv_wall)
+            t = float(src.clock.to_host(msg.t))
+        else:
+            t = msg.t
+        if t <= src.last_t:
+            self.stats.headset_rejected += 1
+            raise ValueError(f"frame time {msg.t:.6f} is not after the previous frame")
+        src.last_t = t
+        src.last_rx_wall = recv_wall
+        src.ended = False
+        self.stats.headset_frames += 1
+        if t != msg.t:
+            msg = Frame(t=t, head=msg.head, hand_tracked=msg.hand_tracked, hand=msg.hand)
+        self._frames.append((t + self._latency_visible, msg, recv_wall))
+        if self.recorder is not None:
+            self.recorder.frame(msg)
+        self._progress.set()
+        self._drain()
+
+    def on_headset_connection(self, client: Any, connected: bool) -> None:
+        src = self._headsets.get(int(client.id))
+        if src is not None and not connected:
+            src.connected = False
+            if self._primary == src.client_id:
+                self._primary = None
+            self._progress.set()
+            self._drain()
+
+    def _headset_holds(self, now_wall: float) -> tuple[bool, float]:
+        """(does a headset stream still hold IMU samples?, its visible watermark on the stream timeline)"""
+        if self._primary is None:
+            return False, math.inf
+        src = self._headsets.get(self._primary)
+        if src is None or src.ended or not src.connected:
+            return False, math.inf
+        if self.lockstep and now_wall - src.last_rx_wall > self.config.headset_stall_s:
+            return False, math.inf
+        return True, src.last_t + self._latency_visible
+
+    # ======================================================================= wristband side
+    def _on_received(self, r: Received) -> None:
+        msg = r.msg
+        if isinstance(msg, ImuBatch):
+            self._on_batch(msg, r.host_time)
+        elif isinstance(msg, DeviceHello):
+            if self.device_hello is None or msg.tick_ns != self.device_hello.tick_ns:
+                self.timeline.set_tick_ns(msg.tick_ns)
+            self.device_hello = msg
+            self.tracker.set_stream_rate(msg.sample_rate_hz)
+            self._configure_resampling(msg.sample_rate_hz)
+            if self.recorder is not None:
+                self.recorder.device(msg)
+        elif isinstance(msg, DeviceStatus):
+            self.stats.device_status = {
+                "battery_mv": msg.battery_mv,
+                "fifo_overruns": msg.fifo_overruns,
+                "ring_drops": msg.ring_drops,
+                "cmd_rejected": msg.cmd_rejected,
+                "temperature_c": msg.temperature_c,
+            }
+        elif isinstance(msg, Ack):
+            if msg.cmd_type == HapticCommand.TYPE:
+                self.stats.haptic_acks += 1
+        elif isinstance(msg, LinkEvent):
+            if not msg.connected:  # in order with the samples still waiting in the merge
+                self._imu.append((self._imu_watermark, None, "link_lost", 0))  # type: ignore[arg-type]
+            log.info("wristband link %s: %s", "up" if msg.connected else "down", msg.detail)
+
+    def _configure_resampling(self, stream_hz: float) -> None:
+        if self.engine is None:
+            return
+        model_hz = float(self.engine.info.sample_rate)
+        need = abs(stream_hz / model_hz - 1.0) > self.config.resample_tolerance
+        if need and (self.resampler is None or self.resampler.rate != model_hz):
+            log.info("wristband at %.2f Hz, model at %.2f Hz: resampling the IMU stream", stream_hz, model_hz)
+            self.resampler = ImuResampler(model_hz)
+        elif not need:
+            self.resampler = None
+
+    def _on_batch(self, b: ImuBatch, recv_wall: float) -> None:
+        if self.device_hello is None:
+            self._imu_waiting_hello += b.n  # PROTOCOL.md section 6: no scales before a HELLO
+            return
+        tb = self.timeline.add_batch(
+            b.first_sample_index, b.n, b.t0, b.period_ns, recv_wall, seq=b.seq,
+            stream_start=bool(b.flags & IMU_FLAG_STREAM_START),
+        )  # fmt: skip
+        if tb is None:
+            return
+        if tb.gap:
+            self._imu.append((float(tb.host_t[0]), None, "gap", tb.gap))  # type: ignore[arg-type]
+        _, acc, gyro = imu_batch_to_si(b, self.device_hello)
+        skip = b.n - tb.host_t.shape[0]  # overlap trimmed by the timeline
+        acc, gyro = acc[skip:], gyro[skip:]
+        if self.recorder is not None:
+            self.recorder.imu(tb.host_t, acc, gyro, b.samples[skip:], recv_wall)
+        now = time.monotonic()
+        self._rate_window.append((now, tb.host_t.shape[0]))
+        self._imu_watermark = float(tb.host_t[-1])
+        last = tb.host_t.shape[0] - 1
+        rs = self.resampler
+        al, gl = acc.tolist(), gyro.tolist()
+        for k, t in enumerate(tb.host_t.tolist()):
+            a, w = al[k], gl[k]
+            if rs is None:
+                self._imu.append((t, a[0], a[1], a[2], w[0], w[1], w[2], recv_wall, k == last))
+                continue
+            outs = rs.push((t, a[0], a[1], a[2], w[0], w[1], w[2]))
+            for j, o in enumerate(outs):
+                self._imu.append((*o, recv_wall, k == last and j == len(outs) - 1))
+
+    # ========================================================================== the merge
+    def _drain(self, force: bool = False) -> None:
+        """Process everything whose turn has come (see module docstring)."""
+        imu, frames = self._imu, self._frames
+        now_wall = time.monotonic()
+        holds, watermark = (False, math.inf) if force else self._headset_holds(now_wall)
+        while imu or frames:
+            if frames and (not imu or frames[0][0] <= imu[0][0]):
+                if not imu and self.lockstep and not force and frames[0][0] > self._imu_watermark:
+                    break  # lockstep: the wristband stream has not reached this frame yet
+                key, fr, _rx = frames.popleft()
+                if key < self._last_processed_t:
+                    self.stats.late_frames += 1
+                self._emit(self.tracker.on_frame(fr.t, fr.head, fr.hand_tracked, fr.hand))
+                continue
+            s = imu[0]
+            if holds and s[0] > watermark:
+                if self.lockstep or now_wall - s[7] < self.config.max_hold_s:
+                    break
+            imu.popleft()
+            if s[1] is None:  # a stream event marker, in order with the samples
+                if s[2] == "gap":
+                    self.tracker.gap(int(s[3]))  # type: ignore[arg-type]
+                else:
+                    self.tracker.link_lost()
+                continue
+            self._process_sample(s)
+
+    def _process_sample(self, s: tuple[float, float, float, float, float, float, float, float, bool]) -> None:
+        t = s[0]
+        self._last_processed_t = t
+        self.stats.imu_samples += 1
+        t_in = time.perf_counter()
+        cpu = self.config.measure_cpu
+        c_in = time.thread_time() if cpu else 0.0
+        acc = (s[1], s[2], s[3])
+        gyro = (s[4], s[5], s[6])
+        if not all(math.isfinite(v) for v in (*acc, *gyro)):
+            self.stats.nonfinite_samples += 1
+        out, pinch = self.tracker.on_imu(t, acc, gyro)
+        if pinch is not None:
+            self._on_pinch(pinch)
+        if out is not None:
+            self._emit([out])
+        dt = time.perf_counter() - t_in
+        if out is not None and out.model_pose is not None:
+            self.stats.step_latency_s.append(dt)
+            self.stats.e2e_latency_s.append(time.monotonic() - s[7])
+            if cpu:
+                self.stats.step_cpu_s.append(time.thread_time() - c_in)
+        else:
+            self.stats.sample_latency_s.append(dt)
+            if cpu:
+                self.stats.sample_cpu_s.append(time.thread_time() - c_in)
+
+    def _emit(self, outs: list[PoseOut]) -> None:
+        for o in outs:
+            self.stats.poses_out += 1
+            if self.config.keep_outputs:
+                self.poses.append(o)
+            if self.server is not None and o.publish and self.server.has_clients:
+                self.server.publish(
+                    encode(
+                        PoseEstimate(
+                            t=o.t,
+                            source=o.source,
+                            wrist=Pose(p=o.pos, q=o.quat),
+                            pinch_point=o.pinch_point,
+                            since_handoff=o.since_handoff,
+                        )
+                    )
+                )
+
+    def _on_pinch(self, p: Any) -> None:
+        """One event -> ONE haptic command to the wristband and ONE pinch message to the headset."""
+        self.stats.pinches += 1
+        self._haptic_id = (self._haptic_id + 1) & 0xFFFF
+        cmd = HapticCommand(
+            id=self._haptic_id,
+            frequency_hz=self.config.haptic_frequency_hz,
+            cycles=self.config.haptic_cycles,
+            amplitude=self.config.haptic_amplitude,
+            decay_pct=self.config.haptic_decay_pct,
+        )
+        sent = False
+        send_now = getattr(self.transport, "send_now", None)
+        if send_now is not None:  # serial: write at once from the loop thread
+            sent = bool(send_now(cmd))
+        else:
+            task = asyncio.get_running_loop().create_task(self.transport.send(cmd))
+            task.add_done_callback(lambda _t: None)
+            sent = True
+        if sent:
+            self.stats.haptics_sent += 1
+        point = (float(p.point[0]), float(p.point[1]), float(p.point[2]))
+        ev = PinchOut(t=p.t, point=point, source=p.source, score=float(p.score), haptic_sent=sent)
+        if self.config.keep_outputs:
+            self.pinch_events.append(ev)
+        if self.server is not None:
+            self.server.publish(PinchEvent(t=p.t, point=point, source=p.source, score=float(p.score)))
+
+    # ========================================================================= status
+    def rate_hz(self) -> float:
+        w = self._rate_window
+        if len(w) < 2:
+            return 0.0
+        span = w[-1][0] - w[0][0]
+        return sum(n for _, n in list(w)[1:]) / span if span > 0 else 0.0
+
+    def status(self) -> Status:
+        lat = self.stats.step_latency_s
+        med = float(np.median(np.asarray(lat))) * 1e3 if lat else 0.0
+        model = ""
+        if self.engine is not None:
+            model = f"{self.engine.info.variant} {self.engine.info.precision}"
+        return Status(
+            t=time.monotonic(),
+            state=self.tracker.state_name() if self.device_hello is not None else "NO_WRISTBAND",
+            rate_hz=self.rate_hz(),
+            loss=self.health.loss,
+            latency_ms=med,
+            transport=self.transport.describe(),
+            model=model,
+            clients=len(self.server.clients) if self.server is not None else 0,
+        )
+
+    def _send_status(self) -> None:
+        if self.server is not None:
+            self.server.publish(self.status())
+
+    async def _status_loop(self, on_status: Callable[[Pipeline], None] | None) -> None:
+        while True:
+            await asyncio.sleep(self.config.status_period_s)
+            self._send_status()
+            if on_status is not None:
+                on_status(self)
+
+    async def _tick_loop(self) -> None:
+        """Live: release samples whose hold time expired even when nothing else arrives."""
+        while True:
+            await asyncio.sleep(0.005)
+            if self._imu:
+                self._drain()
+
+    # ============================================================================ run
+    async def run(
+        self,
+        stop: asyncio.Event | None = None,
+        on_status: Callable[[Pipeline], None] | None = None,
+        headset_grace_s: float = 5.0,
+    ) -> None:
+        """Run until the transport ends (replay) or ``stop`` is set; then flush what is pending."""
+        await self.transport.start()
+        tasks = [asyncio.create_task(self._status_loop(on_status))]
+        if not self.lockstep and self.config.max_hold_s > 0:
+            tasks.append(asyncio.create_task(self._tick_loop()))
+        stopped = False
+        if stop is not None:
+
+            async def watch() -> None:
+                nonlocal stopped
+                await stop.wait()
+                stopped = True
+                await self.transport.close()  # ends the receive loop below
+
+            tasks.append(asyncio.create_task(watch()))
+        try:
+            recv, recv_nowait, on_received = (
+                self.transport.recv,
+                self.transport.recv_nowait,
+                self._on_received,
+            )
+            while True:
+                r = await recv()
+                if r is None:
+                    break
+                on_received(r)
+                # take whatever else is queued without yielding, then merge once
+                while True:
+                    nxt = recv_nowait()
+                    if nxt is False:
+                        break
+                    if nxt is None:
+                        self._drain()
+                        raise _TransportEnded
+                    on_received(nxt)  # type: ignore[arg-type]
+                self._drain()
+                if self.lockstep and len(self._imu) > self.config.max_pending:
+                    await self._backpressure()
+        except _TransportEnded:
+            pass
+        finally:
+            # replay finished: give the headset stream time to catch up, then process everything
+            deadline = time.monotonic() + headset_grace_s
+            while self._imu and time.monotonic() < deadline and not stopped:
+                holds, _ = self._headset_holds(time.monotonic())
+                if not holds:
+                    break
+                self._progress.clear()
+                with contextlib.suppress(TimeoutError):
+                    await asyncio.wait_for(self._progress.wait(), 0.05)
+                self._drain()
+            self._drain(force=True)
+            for t in tasks:
+                t.cancel()
+            await self.transport.close()
+            self._send_status()
+
+    async def _backpressure(self) -> None:
+        """Lockstep: stop reading the transport while too many samples wait for the headset."""
+        while self.lockstep and len(self._imu) > self.config.max_pending:
+            holds, _ = self._headset_holds(time.monotonic())
+            if not holds:
+                self._drain()
+                return
+            self._progress.clear()
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(self._progress.wait(), 0.05)
+            self._drain()
+
+
+class _TransportEnded(Exception):
+    pass
+
+
+__all__ = ["SOURCE_HOOV", "PinchOut", "Pipeline", "PipelineConfig", "PipelineStats"]

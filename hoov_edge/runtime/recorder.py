@@ -1,0 +1,68 @@
+"""``hoov-edge record``: the raw wristband and headset streams written with the session format's
+``SessionWriter`` while the runtime runs (one CRC-protected chunk per flush, so a crash loses < 0.5 s).
+
+IMU rows: ``t`` = sample time on the host timeline (clock model), ``t_host`` = receive time of its batch,
+SI ``acc``/``gyro`` plus the raw int16 values; head rows from every headset frame with a head pose; one
+hand row per frame (NaN pose where not tracked, the live-recording convention of docs/session-format.md).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any
+
+import numpy as np
+
+from hoov_edge.data.session import SessionWriter
+
+NAN3 = (math.nan, math.nan, math.nan)
+NAN4 = (math.nan, math.nan, math.nan, math.nan)
+
+
+class Recorder:
+    def __init__(self, path: str | os.PathLike[str], meta: dict[str, Any] | None = None) -> None:
+        m = {"source": "hoov-edge record", "kind": "live"}
+        m.update(meta or {})
+        self.writer = SessionWriter(path, m)
+        self.imu_rows = 0
+        self.frame_rows = 0
+        self._device_written = False
+
+    def device(self, hello: Any) -> None:
+        """Record the wristband's HELLO (scales) in the session meta once."""
+        if self._device_written or hello is None:
+            return
+        g0 = 9.80665
+        self.writer.update_meta(
+            {
+                "device": {
+                    "firmware": hello.firmware_version,
+                    "device_id": int(hello.device_id),
+                    "acc_sensitivity": hello.accel_sens_ng * 1e-9 * g0,
+                    "gyro_sensitivity": hello.gyro_sens_udps * 1e-6 * math.pi / 180.0,
+                    "acc_full_scale_g": int(hello.accel_fs_g),
+                    "gyro_full_scale_dps": int(hello.gyro_fs_dps),
+                    "odr_true_hz": hello.sample_rate_hz,
+                }
+            }
+        )
+        self._device_written = True
+
+    def imu(self, t: Any, acc: Any, gyro: Any, raw: Any, recv_wall: float) -> None:
+        raw = np.asarray(raw)
+        n = len(t)
+        self.writer.write_imu(t, acc, gyro, raw[:, :3], raw[:, 3:], np.full(n, recv_wall))
+        self.imu_rows += n
+
+    def frame(self, fr: Any) -> None:
+        if fr.head is not None:
+            self.writer.write_head([fr.t], [fr.head.p], [fr.head.q])
+        if fr.hand_tracked and fr.hand is not None:
+            self.writer.write_hand([fr.t], [fr.hand.p], [fr.hand.q], [True])
+        else:
+            self.writer.write_hand([fr.t], [NAN3], [NAN4], [False])
+        self.frame_rows += 1
+
+    def close(self) -> None:
+        self.writer.close()

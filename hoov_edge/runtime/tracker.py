@@ -1,0 +1,357 @@
+"""The hand-off state machine: headset tracking while the hand is in view, HOOV while it is not.
+
+Fusion (EKF, mount, causal head resampling, features, pinch) is ``hoov_edge.fusion.pipeline.
+StreamingFusion`` - the same code as training. The tracker only decides *when* to hand off and runs the
+model. States:
+
+* ``NO_HEADSET`` - no head pose yet.
+* ``IN_VIEW`` - the headset tracks the hand: each tracked frame's wrist pose is forwarded
+  (``source="headset"``); fusion keeps the S history and applies the orientation update.
+* ``OUT_OF_VIEW`` - from the first IMU sample whose fusion result says the hand is no longer tracked
+  (the frame rule of ``fusion.pipeline``): ``begin_out_of_view()`` gives the hand-off frame and S, the
+  init graph the state; the X rows (``current_x()`` of the hand-off sample, then one per sample) go to
+  the step graph every ``STEP_SAMPLES`` rows. Between steps a pose goes out every ``pose_every``
+  samples with the last model position and the EKF wrist orientation (before the first step: the last
+  tracked position).
+* ``LOST`` - out of view but not trackable (no model, a NaN/inf sample, a long stream gap, a non-finite
+  model output): no HOOV poses until the headset sees the hand again.
+
+Re-acquisition clears the model state and blends from the last estimate to the headset's pose over
+``blend_s`` (smoothstep), so the pose never jumps. :func:`offline_segments` / :func:`offline_poses`
+apply the same rule to a batch ``fuse_session`` result: the offline evaluation of the same graph.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hoov_edge import geometry as geo
+from hoov_edge.fusion import features as F
+from hoov_edge.fusion.pipeline import FusedStream, FusionConfig, StreamingFusion, segment_features
+from hoov_edge.fusion.resample import FLAG_NONE
+from hoov_edge.headset.protocol import SOURCE_HEADSET, SOURCE_HOOV
+from hoov_edge.runtime.engine import STEP_SAMPLES, ModelMismatchError
+
+NO_HEADSET, IN_VIEW, OUT_OF_VIEW, LOST = "NO_HEADSET", "IN_VIEW", "OUT_OF_VIEW", "LOST"
+
+
+@dataclass
+class TrackerConfig:
+    pose_every: int = 4  # out of view: a pose every k IMU samples (427/4 = 107 Hz) besides model steps
+    blend_s: float = 0.2  # s to blend from the HOOV estimate to the headset pose on re-acquisition
+    max_gap_s: float = 0.25  # a stream gap longer than this while out of view -> LOST
+    rate_tolerance: float = 0.10  # stream vs model rate mismatch that is an error (below: resampled)
+    fusion: FusionConfig = field(default_factory=FusionConfig)
+
+
+@dataclass
+class PoseOut:
+    """One pose message. ``pos``/``quat``/``pinch_point`` are float tuples (world frame, m, w x y z)."""
+
+    t: float
+    source: str
+    pos: tuple
+    quat: tuple
+    pinch_point: tuple
+    since_handoff: float | None
+    model_pose: NDArray[np.float64] | None = None  # raw step-graph output (hand-off frame), at steps
+    segment: int = -1
+    step: int = -1
+    publish: bool = True
+
+
+@dataclass
+class PinchHit:
+    t: float
+    point: tuple
+    source: str
+    score: float
+
+
+@dataclass
+class TrackerStats:
+    handoffs: int = 0
+    reacquired: int = 0
+    steps: int = 0
+    nan_resets: int = 0
+    gap_resets: int = 0
+    bad_outputs: int = 0
+    lost_no_model: int = 0
+    nonfinite_frames: int = 0
+
+
+class Tracker:
+    def __init__(self, engine: Any = None, config: TrackerConfig | None = None) -> None:
+        self.engine = engine
+        self.config = config or TrackerConfig()
+        self.fusion = StreamingFusion(self.config.fusion)
+        self.stats = TrackerStats()
+        self.state = NO_HEADSET
+        self.sample_rate = 427.0
+        self._tracked = False  # fusion's tracked flag at the previous IMU sample
+        self._t_handoff = 0.0
+        self._xbuf: list[NDArray[np.float32]] = []
+        self._n_since_pose = 0
+        self._segment = -1
+        self._last_pos: tuple | None = None  # last emitted wrist pose (world)
+        self._last_quat: tuple | None = None
+        self._model_pos: tuple | None = None
+        self._frame: F.HandoffFrame | None = None
+        self._frame_lanes: tuple = ((0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0))
+        self._blend_from: tuple[tuple, tuple, float] | None = None
+        if engine is not None:
+            engine.info.check_stream(F.FEATURE_LAYOUT_VERSION, None, STEP_SAMPLES)
+
+    @property
+    def frame_latency(self) -> float:
+        """Seconds after its timestamp that a headset frame becomes visible to IMU samples."""
+        return float(self.config.fusion.resample.latency)
+
+    def state_name(self) -> str:
+        return self.state
+
+    def set_stream_rate(self, hz: float) -> None:
+        """The wristband's true sample rate (HELLO). A model trained for another rate is an error."""
+        if not (math.isfinite(hz) and hz > 0):
+            raise ModelMismatchError(f"wristband reports an invalid sample rate {hz!r}")
+        if self.engine is not None:
+            self.engine.info.check_stream(
+                F.FEATURE_LAYOUT_VERSION, hz, STEP_SAMPLES, self.config.rate_tolerance
+            )
+        self.sample_rate = float(hz)
+
+    # ================================================================================ headset
+    def on_frame(self, t: float, head: Any, tracked: bool, hand: Any) -> list[PoseOut]:
+        """One headset frame (already on the stream timeline). Returns the headset pose to forward."""
+        if head is not None:
+            self.fusion.push_head(t, head.p, head.q)
+        if hand is not None or not tracked:
+            if tracked and hand is not None:
+                self.fusion.push_hand(t, hand.p, hand.q, True)
+            else:
+                self.fusion.push_hand(t, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), False)
+        hist = self.fusion.history
+        if len(hist) > 256:  # only the last S_LEN matter live; StreamingFusion keeps them all (a leak)
+            del hist[: -F.S_LEN]
+        if not (tracked and hand is not None):
+            return []
+        p = tuple(float(v) for v in hand.p)
+        q = tuple(float(v) for v in hand.q)
+        if not all(math.isfinite(v) for v in (*p, *q)) or sum(v * v for v in q) < 1e-12:
+            self.stats.nonfinite_frames += 1
+            return []
+        if self.state in (OUT_OF_VIEW, LOST) and self._blend_from is None:
+            if self.state == OUT_OF_VIEW and self._last_pos is not None and self._last_quat is not None:
+                self._blend_from = (self._last_pos, self._last_quat, t)
+        return [self._headset_pose(t, p, geo.lq_normalize(q))]
+
+    def _headset_pose(self, t: float, p: tuple, q: tuple) -> PoseOut:
+        if self._blend_from is not None:
+            p0, q0, t0 = self._blend_from
+            w = (t - t0) / self.config.blend_s if self.config.blend_s > 0 else 1.0
+            if w >= 1.0:
+                self._blend_from = None
+            else:
+                w = max(w, 0.0)
+                w = w * w * (3.0 - 2.0 * w)  # smoothstep: no velocity jump at either end
+                p = tuple(a + w * (b - a) for a, b in zip(p0, p, strict=True))
+                q = tuple(float(v) for v in geo.slerp(q0, q, w))
+        return self._out(t, SOURCE_HEADSET, p, q, None)
+
+    # =================================================================================== IMU
+    def on_imu(self, t: float, acc: tuple, gyro: tuple) -> tuple[PoseOut | None, PinchHit | None]:
+        r = self.fusion.push_imu(t, acc, gyro)
+        hit = self._pinch(t, r.pinch_score) if r.pinch_event else None
+        was, now = self._tracked, r.hand_tracked
+        self._tracked = now
+        if self.state == NO_HEADSET:
+            if r.head_flag == FLAG_NONE:
+                return None, hit
+            self.state = IN_VIEW
+        finite = all(math.isfinite(v) for v in (*acc, *gyro))
+        if now:
+            if self.state in (OUT_OF_VIEW, LOST):
+                self._reacquire()
+            return None, hit
+        if was and self.state == IN_VIEW:
+            self._handoff(t)
+            if self.state != OUT_OF_VIEW:
+                return None, hit
+            x0 = self.fusion.current_x()
+            if not finite:
+                return self._nan_reset(hit)
+            self._xbuf.append(x0)
+            return self._emit_between(t, r.wrist_quat), hit
+        if self.state != OUT_OF_VIEW:
+            return None, hit
+        if not finite:
+            return self._nan_reset(hit)
+        assert r.x is not None and self.engine is not None and self._frame is not None
+        self._xbuf.append(r.x)
+        if len(self._xbuf) < STEP_SAMPLES:
+            return self._emit_between(t, r.wrist_quat), hit
+        x8 = np.stack(self._xbuf)
+        self._xbuf = []
+        pose9 = self.engine.step(x8)
+        if not np.all(np.isfinite(pose9)):
+            self.stats.bad_outputs += 1
+            self._lose()
+            return None, hit
+        self.stats.steps += 1
+        self._model_pos = model_position(self._frame_lanes, pose9)
+        self._n_since_pose = 0
+        if self._blend_from is not None:  # a tracked frame is already out: do not publish HOOV over it
+            return None, hit
+        out = self._out(t, SOURCE_HOOV, self._model_pos, r.wrist_quat, t - self._t_handoff)
+        out.model_pose = pose9
+        out.step = self.engine.steps - 1
+        return out, hit
+
+    def _emit_between(self, t: float, wrist_quat: tuple) -> PoseOut | None:
+        self._n_since_pose += 1
+        if (
+            self._n_since_pose < self.config.pose_every
+            or self._model_pos is None
+            or self._blend_from is not None
+        ):
+            return None
+        self._n_since_pose = 0
+        return self._out(t, SOURCE_HOOV, self._model_pos, wrist_quat, t - self._t_handoff)
+
+    def _handoff(self, t: float) -> None:
+        if not self.fusion.history or self.fusion.last is None or self.fusion.last.head_flag == FLAG_NONE:
+            return
+        self.stats.handoffs += 1
+        self._segment += 1
+        self._t_handoff = t
+        self._xbuf = []
+        self._n_since_pose = 0
+        self._blend_from = None
+        self._model_pos = tuple(float(v) for v in self.fusion.history[-1][1])
+        if self.engine is None:
+            self.stats.lost_no_model += 1
+            self.state = LOST
+            return
+        self._frame, s = self.fusion.begin_out_of_view()
+        self._frame_lanes = frame_rotation(self._frame)
+        self.engine.reset(s)
+        self.state = OUT_OF_VIEW
+
+    def _reacquire(self) -> None:
+        self.stats.reacquired += 1
+        if self.engine is not None:
+            self.engine.clear()
+        self.fusion.end_out_of_view()
+        self._frame = None
+        self._xbuf = []
+        self.state = IN_VIEW
+
+    def _nan_reset(self, hit: PinchHit | None) -> tuple[None, PinchHit | None]:
+        self.stats.nan_resets += 1
+        self._lose()
+        return None, hit
+
+    def _lose(self) -> None:
+        if self.engine is not None:
+            self.engine.clear()
+        self.fusion.end_out_of_view()
+        self._frame = None
+        self._xbuf = []
+        self.state = LOST
+
+    def _pinch(self, t: float, score: float) -> PinchHit:
+        if self._last_pos is not None and self._last_quat is not None:
+            point = pinch_point_lanes(self._last_pos, self._last_quat)
+        else:
+            point = (0.0, 0.0, 0.0)
+        src = SOURCE_HOOV if self.state == OUT_OF_VIEW else SOURCE_HEADSET
+        return PinchHit(t=t, point=point, source=src, score=float(score))
+
+    def _out(self, t: float, source: str, p: tuple, q: tuple, since: float | None) -> PoseOut:
+        self._last_pos, self._last_quat = p, q
+        return PoseOut(
+            t=t,
+            source=source,
+            pos=p,
+            quat=q,
+            pinch_point=pinch_point_lanes(p, q),
+            since_handoff=since,
+            segment=self._segment,
+        )
+
+    # ============================================================================ stream events
+    def gap(self, n_lost: int) -> None:
+        """``n_lost`` samples were lost on the link just before the next sample."""
+        if self.state == OUT_OF_VIEW and n_lost / self.sample_rate > self.config.max_gap_s:
+            self.stats.gap_resets += 1
+            self._lose()
+
+    def link_lost(self) -> None:
+        if self.state == OUT_OF_VIEW:
+            self.stats.gap_resets += 1
+            self._lose()
+
+
+def frame_rotation(frame: F.HandoffFrame) -> tuple:
+    """(origin 3-tuple, row-major R_L 9-tuple) of a hand-off frame (``q``: local -> world)."""
+    return tuple(float(v) for v in frame.origin), geo.lq_matrix(tuple(float(v) for v in frame.q))
+
+
+def model_position(frame_lanes: tuple, pose9: NDArray[np.float64]) -> tuple:
+    """World wrist position of a step output: the position part of ``features.decode_pose`` on lane
+    forms (origin + R_L p; ~1 us instead of ~100 us; a test checks it against ``decode_pose``).
+    ``frame_lanes`` comes from :func:`frame_rotation`."""
+    origin, rl = frame_lanes
+    pw = geo.lm_apply(rl, (float(pose9[0]), float(pose9[1]), float(pose9[2])))
+    return (pw[0] + origin[0], pw[1] + origin[1], pw[2] + origin[2])
+
+
+_PINCH_OFFSET = tuple(float(v) for v in F.DEFAULT_PINCH_OFFSET)
+
+
+def pinch_point_lanes(p: tuple, q: tuple) -> tuple:
+    """``features.pinch_point`` on lane forms: ``p + R(q) (0, -0.15, 0)`` (checked against it in a test)."""
+    d = geo.lm_apply(geo.lq_matrix(q), _PINCH_OFFSET)
+    return (p[0] + d[0], p[1] + d[1], p[2] + d[2])
+
+
+# ================================================================================ offline twin
+def offline_segments(fused: FusedStream) -> list[tuple[int, int]]:
+    """Out-of-view segments ``[start, end)`` of IMU samples by the tracker's rule (no model failures)."""
+    tr = np.asarray(fused.hand_tracked, bool).tolist()
+    flag = np.asarray(fused.head_flag).tolist()
+    nh = np.asarray(fused.n_hist).tolist()
+    out: list[tuple[int, int]] = []
+    state, was, start = NO_HEADSET, False, 0
+    for i, now in enumerate(tr):
+        prev, was = was, now
+        if state == NO_HEADSET:
+            if flag[i] == FLAG_NONE:
+                continue
+            state = IN_VIEW
+        if now:
+            if state == OUT_OF_VIEW:
+                out.append((start, i))
+                state = IN_VIEW
+            continue
+        if prev and state == IN_VIEW and nh[i] > 0 and flag[i] != FLAG_NONE:
+            state, start = OUT_OF_VIEW, i
+    if state == OUT_OF_VIEW:
+        out.append((start, len(tr)))
+    return out
+
+
+def offline_poses(engine: Any, fused: FusedStream) -> list[NDArray[np.float64]]:
+    """Step-graph outputs per out-of-view segment (the offline evaluation of the same graph)."""
+    from hoov_edge.runtime.engine import offline_step_poses
+
+    out = []
+    for start, end in offline_segments(fused):
+        _, x, s = segment_features(fused, start, end)
+        out.append(offline_step_poses(engine, x, s))
+    return out

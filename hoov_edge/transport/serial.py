@@ -1,0 +1,149 @@
+"""USB CDC-ACM / UART wristband link via pyserial: COBS+CRC frames (firmware/PROTOCOL.md section 4).
+
+One reader thread owns the port: it opens it (retrying while it is absent), reads whatever arrived,
+stamps ``time.monotonic()``, feeds ``SerialFrameDecoder`` and hands complete messages to the event
+loop. When the port vanishes (cable pulled, device reset - pyserial raises ``SerialException``/
+``OSError``) it reports ``LinkEvent(False)``, closes it and keeps trying to reopen the same path every
+``reconnect_s``; on success it reports ``LinkEvent(True)`` and asks the device for a HELLO.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+import time
+
+import serial
+
+from hoov_edge.transport.base import LinkEvent, Received, Transport
+from hoov_edge.transport.codec import (
+    PING_FLAG_HELLO,
+    Message,
+    Ping,
+    SerialFrameDecoder,
+    frame_serial,
+)
+
+
+class SerialTransport(Transport):
+    name = "serial"
+
+    def __init__(
+        self,
+        port: str,
+        baudrate: int = 1_000_000,
+        reconnect_s: float = 0.2,
+        read_timeout_s: float = 0.02,
+        max_queue: int = 4096,
+    ) -> None:
+        super().__init__(max_queue=max_queue)
+        self.port = port
+        self.baudrate = baudrate
+        self.reconnect_s = reconnect_s
+        self.read_timeout_s = read_timeout_s
+        self.decoder = SerialFrameDecoder()
+        self._ser: serial.Serial | None = None
+        self._write_lock = threading.Lock()
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._ping_id = 0
+        self._last_errors: dict[str, int] = {}
+
+    def describe(self) -> str:
+        return f"serial {self.port}"
+
+    async def start(self) -> None:
+        self._bind_loop()
+        self._thread = threading.Thread(target=self._run, name=f"serial-{self.port}", daemon=True)
+        self._thread.start()
+
+    async def close(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            await asyncio.to_thread(self._thread.join, 2.0)
+        self._close_port()
+        await super().close()
+
+    async def send(self, msg: Message) -> bool:
+        return self.send_now(msg)
+
+    def send_now(self, msg: Message) -> bool:
+        """Write one command frame (from any thread); False when the port is not open."""
+        data = frame_serial(msg)
+        with self._write_lock:
+            ser = self._ser
+            if ser is None:
+                self.stats.send_errors += 1
+                return False
+            try:
+                ser.write(data)
+            except (serial.SerialException, OSError):
+                self.stats.send_errors += 1
+                return False
+        self.stats.commands_sent += 1
+        return True
+
+    # ----------------------------------------------------------------------- reader thread
+    def _open(self) -> bool:
+        try:
+            ser = serial.Serial(
+                self.port, self.baudrate, timeout=self.read_timeout_s, write_timeout=0.2, exclusive=True
+            )
+        except (serial.SerialException, OSError, ValueError):
+            return False
+        with self._write_lock:
+            self._ser = ser
+        self.decoder.reset()
+        self.stats.connected = True
+        self.stats.connects += 1
+        self._deliver_threadsafe([Received(LinkEvent(True, f"opened {self.port}"), time.monotonic())])
+        self._ping_id = (self._ping_id + 1) & 0xFFFF
+        self.send_now(Ping(id=self._ping_id, flags=PING_FLAG_HELLO))
+        return True
+
+    def _close_port(self) -> None:
+        with self._write_lock:
+            ser, self._ser = self._ser, None
+        if ser is not None:
+            try:
+                ser.close()
+            except (serial.SerialException, OSError):  # pragma: no cover
+                pass
+
+    def _sync_error_stats(self) -> None:
+        for reason, count in self.decoder.stats.as_dict().items():
+            if reason in ("frames_ok", "bytes_in"):
+                continue
+            prev = self._last_errors.get(reason, 0)
+            if count != prev:
+                self.stats.decode_errors[reason] = self.stats.decode_errors.get(reason, 0) + count - prev
+                self._last_errors[reason] = count
+
+    def _run(self) -> None:
+        while not self._stop.is_set():
+            if self._ser is None and not self._open():
+                self._stop.wait(self.reconnect_s)
+                continue
+            ser = self._ser
+            assert ser is not None
+            try:
+                waiting = ser.in_waiting
+                data = ser.read(max(1, waiting))
+            except (serial.SerialException, OSError, TypeError) as exc:
+                # TypeError: pyserial on a port closed under it; all mean "the port went away"
+                self._close_port()
+                self.stats.connected = False
+                self.stats.disconnects += 1
+                self._deliver_threadsafe(
+                    [Received(LinkEvent(False, f"{self.port}: {exc}"), time.monotonic())]
+                )
+                self._stop.wait(self.reconnect_s)
+                continue
+            if not data:
+                continue
+            now = time.monotonic()
+            self.stats.bytes_in += len(data)
+            msgs = self.decoder.feed(data)
+            self._sync_error_stats()
+            if msgs:
+                self._deliver_threadsafe([Received(m, now) for m in msgs])

@@ -1,0 +1,203 @@
+"""Headset protocol + WebSocket server + example client, over real WebSocket connections on localhost."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+
+import numpy as np
+import pytest
+
+from hoov_edge import geometry as g
+from hoov_edge.headset.client import HeadsetClient
+from hoov_edge.headset.protocol import (
+    End,
+    Frame,
+    Hello,
+    PinchEvent,
+    PoseEstimate,
+    ProtocolError,
+    Status,
+    encode,
+    from_unity,
+    make_pose,
+    parse_message,
+    to_unity,
+)
+from hoov_edge.headset.server import HeadsetServer
+
+
+def _frame(t: float, tracked: bool = True) -> Frame:
+    head = make_pose([0.0, 1.6, 0.0], [1.0, 0.0, 0.0, 0.0])
+    hand = make_pose([0.2, 1.2, -0.3], g.quat_from_axis_angle([0, 1, 0], 0.3)) if tracked else None
+    return Frame(t=t, head=head, hand_tracked=tracked, hand=hand)
+
+
+# ------------------------------------------------------------------------------------- protocol
+def test_roundtrip_frame_and_hello() -> None:
+    fr = _frame(12.5)
+    back = parse_message(encode(fr))
+    assert isinstance(back, Frame)
+    assert back.t == 12.5 and back.hand_tracked
+    assert back.hand is not None and np.allclose(back.hand.p, fr.hand.p)  # type: ignore[union-attr]
+    assert isinstance(parse_message(encode(Hello(client="x", clock="stream"))), Hello)
+    assert isinstance(parse_message(encode(End())), End)
+    untracked = parse_message(encode(_frame(1.0, tracked=False)))
+    assert isinstance(untracked, Frame) and not untracked.hand_tracked and untracked.hand is None
+
+
+@pytest.mark.parametrize(
+    "text, reason",
+    [
+        ("not json", "not JSON"),
+        ("[1,2]", "JSON object"),
+        ('{"v":2,"type":"frame"}', "version"),
+        ('{"v":1,"type":"nope"}', "unknown message type"),
+        ('{"v":1,"type":"frame","head":{"p":[0,0,0],"q":[1,0,0,0]}}', "missing 't'"),
+        ('{"v":1,"type":"frame","t":"x","head":{"p":[0,0,0],"q":[1,0,0,0]}}', "must be a number"),
+        ('{"v":1,"type":"frame","t":1,"head":{"p":[0,0],"q":[1,0,0,0]}}', "3 numbers"),
+        ('{"v":1,"type":"frame","t":1,"head":{"p":[0,0,0],"q":[0,0,0,0]}}', "zero norm"),
+        ('{"v":1,"type":"frame","t":1,"head":{"p":[0,NaN,0],"q":[1,0,0,0]}}', "finite"),
+        ('{"v":1,"type":"frame","t":1,"head":{"p":[0,0,0],"q":[1,0,0,0]},"hand":{"p":[0,0,0]}}', "tracked"),
+        ('{"v":1,"type":"hello","clock":"moon"}', "clock"),
+    ],
+)
+def test_malformed_messages_are_rejected_with_reason(text: str, reason: str) -> None:
+    with pytest.raises(ProtocolError, match=reason):
+        parse_message(text)
+
+
+def test_oversized_and_binary_garbage_rejected() -> None:
+    with pytest.raises(ProtocolError, match="too large"):
+        parse_message("x" * 100_000)
+    with pytest.raises(ProtocolError, match="UTF-8"):
+        parse_message(b"\xff\xfe\x00junk")
+
+
+def test_server_messages_encode_as_json() -> None:
+    pe = PoseEstimate(
+        t=1.0,
+        source="hoov",
+        wrist=make_pose([1, 2, 3], [1, 0, 0, 0]),
+        pinch_point=(1, 2, 3),
+        since_handoff=0.5,
+    )
+    obj = json.loads(encode(pe))
+    assert obj["v"] == 1 and obj["type"] == "pose" and obj["source"] == "hoov" and obj["since_handoff"] == 0.5
+    assert (
+        json.loads(encode(PinchEvent(t=2.0, point=(0, 1, 0), source="headset", score=5.2)))["type"] == "pinch"
+    )
+    assert json.loads(encode(Status(t=0, state="IN_VIEW", rate_hz=427, loss=0, latency_ms=0.3)))["state"] == (
+        "IN_VIEW"
+    )
+
+
+def test_unity_conversion_is_the_z_mirror() -> None:
+    rng = np.random.default_rng(0)
+    q = g.quat_normalize(rng.normal(size=(20, 4)))
+    p = rng.normal(size=(20, 3))
+    pu, qu = to_unity(p, q)
+    m = np.diag([1.0, 1.0, -1.0])
+    # Mirrored rotation matrix M R M equals the rotation of the converted quaternion ...
+    assert np.allclose(g.quat_to_matrix(qu), m @ g.quat_to_matrix(q) @ m, atol=1e-12)
+    # ... and a point rotated then converted equals the converted point rotated in Unity's frame.
+    v = rng.normal(size=(20, 3))
+    lhs = (g.quat_rotate(q, v) + p) * np.array([1, 1, -1])
+    rhs = g.quat_rotate(qu, v * np.array([1, 1, -1])) + pu
+    assert np.allclose(lhs, rhs, atol=1e-12)
+    p2, q2 = from_unity(pu, qu)
+    assert np.allclose(p2, p) and np.allclose(q2, q)
+
+
+# --------------------------------------------------------------------------------------- server
+async def _with_server(fn, **kw):  # type: ignore[no-untyped-def]
+    got: list = []
+    server = HeadsetServer(port=0, on_message=lambda c, m, t: got.append((c.id, m, t)), **kw)
+    await server.start()
+    try:
+        return await fn(server, got)
+    finally:
+        await server.stop()
+
+
+def test_clients_send_frames_and_receive_broadcasts() -> None:
+    async def body(server: HeadsetServer, got: list) -> None:
+        async with HeadsetClient(server.url) as a, HeadsetClient(server.url) as b:
+            n = await a.replay([_frame(0.01 * i) for i in range(50)], speed=None)
+            assert n == 50
+            for _ in range(100):
+                if sum(isinstance(m, (Frame, End)) for _, m, _ in got) >= 51:
+                    break
+                await asyncio.sleep(0.01)
+            frames = [m for _, m, _ in got if isinstance(m, Frame)]
+            assert [f.t for f in frames] == pytest.approx([0.01 * i for i in range(50)])
+            assert len(server.clients) == 2
+            server.publish(PinchEvent(t=1.0, point=(0, 1, 0), source="hoov", score=6.0))
+            assert await a.wait_for(lambda r: len(r.pinches) == 1)
+            assert await b.wait_for(lambda r: len(r.pinches) == 1)
+            assert b.received.pinches[0]["point"] == [0, 1, 0]
+
+    asyncio.run(_with_server(body))
+
+
+def test_junk_gets_error_reply_and_connection_stays() -> None:
+    async def body(server: HeadsetServer, got: list) -> None:
+        async with HeadsetClient(server.url) as c:
+            await c.send_raw("{{{ junk")
+            await c.send_raw(b"\x00\xff\xfe")
+            await c.send_raw('{"v":1,"type":"frame","t":1}')
+            assert await c.wait_for(lambda r: len(r.errors) == 3)
+            assert "not JSON" in c.received.errors[0]["error"]
+            # still connected: a good frame goes through and a broadcast arrives
+            await c.send(_frame(3.0))
+            for _ in range(100):
+                if any(isinstance(m, Frame) for _, m, _ in got):
+                    break
+                await asyncio.sleep(0.01)
+            assert any(isinstance(m, Frame) and m.t == 3.0 for _, m, _ in got)
+            assert server.stats.rejected == 3
+
+    asyncio.run(_with_server(body))
+
+
+def test_callback_rejection_is_an_error_reply() -> None:
+    async def body() -> None:
+        def reject(c, m, t):  # type: ignore[no-untyped-def]
+            if isinstance(m, Frame):
+                raise ValueError("time went backwards")
+
+        server = HeadsetServer(port=0, on_message=reject)
+        await server.start()
+        try:
+            async with HeadsetClient(server.url) as c:
+                await c.send(_frame(1.0))
+                assert await c.wait_for(lambda r: len(r.errors) == 1)
+                assert "time went backwards" in c.received.errors[0]["error"]
+        finally:
+            await server.stop()
+
+    asyncio.run(body())
+
+
+def test_a_client_going_away_costs_nothing_else() -> None:
+    async def body(server: HeadsetServer, got: list) -> None:
+        stay = HeadsetClient(server.url)
+        await stay.connect()
+        gone = HeadsetClient(server.url)
+        await gone.connect()
+        # the vanishing client drops its TCP connection without a closing handshake
+        assert gone._ws is not None
+        gone._ws.transport.abort()
+        for i in range(20):
+            server.publish(PinchEvent(t=float(i), point=(0, 0, 0), source="hoov", score=5.0))
+            await asyncio.sleep(0.005)
+        assert await stay.wait_for(lambda r: len(r.pinches) == 20)
+        for _ in range(100):
+            if len(server.clients) == 1:
+                break
+            await asyncio.sleep(0.01)
+        assert len(server.clients) == 1
+        assert server.stats.disconnects == 1
+        await stay.close()
+
+    asyncio.run(_with_server(body))

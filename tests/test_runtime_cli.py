@@ -1,0 +1,75 @@
+"""The runtime's CLI commands end to end in-process: record (simulated wristband + headset), run on
+that recording, a corrupt model directory, and demo/bench argument wiring."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hoov_edge.cli import main
+from hoov_edge.data.session import read_session
+from hoov_edge.runtime.testmodel import build_test_model
+
+
+@pytest.fixture(scope="module")
+def model_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return build_test_model(tmp_path_factory.mktemp("model"))
+
+
+def test_record_then_run_on_the_recording(
+    tmp_path: Path, model_dir: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "rec.mcap"
+    rc = main(["record", "--out", str(out), "--simulate", "--duration", "4", "--port", "0", "--seed", "3"])
+    assert rc == 0
+    s = read_session(out)
+    assert len(s.imu) > 0.9 * 4 * 427 and s.imu.raw_acc is not None and s.imu.t_host is not None
+    assert len(s.head) > 0.9 * 4 * 70 and len(s.hand) == len(s.head)
+    assert np.all(np.diff(s.imu.t) > 0)
+    assert s.meta["device"]["acc_sensitivity"] > 0
+    untracked = ~s.hand.tracked
+    assert np.all(np.isnan(s.hand.pos[untracked]))  # live-recording convention
+    capsys.readouterr()
+    rc = main(
+        ["run", "--model", str(model_dir), "--replay", str(out), "--speed", "0", "--port", "0", "--quiet"]
+    )
+    assert rc == 0
+    err = capsys.readouterr().err
+    assert f"{len(s.imu)} IMU samples, 0 lost" in err
+
+
+def test_run_with_a_damaged_model_is_one_clear_error(tmp_path: Path, model_dir: Path) -> None:
+    d = tmp_path / "bad"
+    d.mkdir()
+    (d / "init.onnx").write_bytes((model_dir / "init.onnx").read_bytes())
+    (d / "step.onnx").write_bytes(b"\x08\x07garbage")
+    with pytest.raises(SystemExit, match="cannot load"):
+        main(["run", "--model", str(d), "--simulate", "--duration", "2", "--port", "0"])
+
+
+def test_help_lists_runtime_commands(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    text = capsys.readouterr().out
+    for cmd in ("run", "demo", "record", "bench"):
+        assert cmd in text
+
+
+def test_runtime_packages_never_import_torch() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import hoov_edge.runtime.engine, hoov_edge.runtime.tracker, hoov_edge.runtime.pipeline\n"
+        "import hoov_edge.runtime.demo, hoov_edge.runtime.bench, hoov_edge.runtime.cli\n"
+        "import hoov_edge.runtime.offline, hoov_edge.runtime.recorder\n"
+        "import hoov_edge.transport.serial, hoov_edge.transport.ble, hoov_edge.transport.replay\n"
+        "import hoov_edge.transport.simulator, hoov_edge.headset.server, hoov_edge.headset.client\n"
+        "print('torch' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"

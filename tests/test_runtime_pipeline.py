@@ -1,0 +1,151 @@
+"""End to end: a simulated session replayed through the whole runtime (replay transport, timeline,
+StreamingFusion, tracker, onnxruntime, pinch/haptics, real WebSocket to the example client) gives the
+same step-graph outputs as the offline evaluation of the same graph on the same session.
+
+The model is the contract-following fixture (``hoov_edge.runtime.testmodel``) unless
+``HOOV_EDGE_TEST_MODEL_DIR`` names an exporter output directory (init.onnx + step.onnx).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hoov_edge.fusion import features as F
+from hoov_edge.runtime.demo import replay_through_runtime
+from hoov_edge.runtime.engine import StepEngine
+from hoov_edge.runtime.offline import offline_fused
+from hoov_edge.runtime.pipeline import PipelineConfig
+from hoov_edge.runtime.testmodel import build_test_model
+from hoov_edge.runtime.tracker import (
+    frame_rotation,
+    model_position,
+    offline_poses,
+    offline_segments,
+    pinch_point_lanes,
+)
+from hoov_edge.sim.generator import SimConfig, simulate_session
+
+
+@pytest.fixture(scope="module")
+def engine(tmp_path_factory: pytest.TempPathFactory) -> StepEngine:
+    d = os.environ.get("HOOV_EDGE_TEST_MODEL_DIR")
+    model = Path(d) if d else build_test_model(tmp_path_factory.mktemp("model"))
+    return StepEngine.from_dir(model)
+
+
+@pytest.fixture(scope="module")
+def session():  # type: ignore[no-untyped-def]
+    return simulate_session(11, SimConfig(duration=20.0))
+
+
+@pytest.fixture(scope="module")
+def replayed(engine: StepEngine, session):  # type: ignore[no-untyped-def]
+    return asyncio.run(replay_through_runtime(session, engine, speed=None))
+
+
+def test_runtime_equals_offline_evaluation(engine: StepEngine, session, replayed) -> None:  # type: ignore[no-untyped-def]
+    res = replayed
+    p = res.pipeline
+    assert p.stats.imu_samples == len(session.imu)
+    assert p.tracker.fusion.stats["late_frames"] == 0  # lockstep ordering held
+    fused = offline_fused(session)
+    segs = offline_segments(fused)
+    assert len(segs) >= 2, "the session should leave the view a few times"
+    off = offline_poses(engine, fused)
+    got: dict[int, list[np.ndarray]] = {}
+    for o in p.poses:
+        if o.model_pose is not None:
+            got.setdefault(o.segment, []).append(o.model_pose)
+    assert sorted(got) == [k for k, x in enumerate(off) if len(x)]
+    for k, ref in enumerate(off):
+        if len(ref) == 0:
+            continue
+        run = np.stack(got[k])
+        assert run.shape == ref.shape
+        np.testing.assert_array_equal(run, ref)  # same features, same graph, same results
+    assert p.tracker.stats.handoffs == len(segs)
+    # the runtime's poses went out over the WebSocket to the example client
+    assert len(res.client.poses) == p.stats.poses_out
+    hoov = [m for m in res.client.poses if m["source"] == "hoov"]
+    assert hoov and all(m["since_handoff"] >= 0 for m in hoov)
+    # pinch events: one haptic command per event, one event message per event
+    assert len(res.client.pinches) == p.stats.pinches == len(res.transport.commands)
+    assert p.stats.pinches == int(fused.pinch_event.sum())
+    # no NaN anywhere
+    assert all(np.all(np.isfinite(o.pos)) and np.all(np.isfinite(o.quat)) for o in p.poses)
+
+
+def test_out_of_view_pose_rate_and_blend(replayed) -> None:  # type: ignore[no-untyped-def]
+    poses = replayed.pipeline.poses
+    hoov_t = np.array([o.t for o in poses if o.source == "hoov"])
+    segs = {o.segment for o in poses if o.source == "hoov"}
+    for k in segs:
+        ts = np.array([o.t for o in poses if o.source == "hoov" and o.segment == k])
+        if len(ts) > 10:
+            assert np.median(np.diff(ts)) <= 1 / 90  # >= 90 Hz out of view
+    assert len(hoov_t)
+    # re-acquisition does not jump: the first headset pose after a HOOV run starts at the HOOV pose
+    for i in range(1, len(poses)):
+        if poses[i - 1].source == "hoov" and poses[i].source == "headset":
+            jump = np.linalg.norm(np.subtract(poses[i].pos, poses[i - 1].pos))
+            assert jump < 0.05, jump
+
+
+def test_lane_helpers_match_fusion(engine: StepEngine) -> None:
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        frame = F.handoff_frame(rng.normal(size=3), rng.normal(size=4))
+        pose9 = rng.normal(size=9)
+        ref_pos, _ = F.decode_pose(frame, pose9)
+        np.testing.assert_allclose(model_position(frame_rotation(frame), pose9), ref_pos, atol=1e-12)
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        p = rng.normal(size=3)
+        np.testing.assert_allclose(pinch_point_lanes(tuple(p), tuple(q)), F.pinch_point(p, q), atol=1e-12)
+
+
+def test_no_model_only_forwards_headset(session) -> None:  # type: ignore[no-untyped-def]
+    res = asyncio.run(
+        replay_through_runtime(session, None, speed=None, config=PipelineConfig(keep_outputs=True))
+    )
+    p = res.pipeline
+    assert p.stats.poses_out > 0 and all(o.source == "headset" for o in p.poses)
+    assert p.tracker.stats.lost_no_model >= 1
+    assert p.stats.pinches == len(res.client.pinches)
+
+
+def test_headset_that_vanishes_mid_replay_does_not_stall_the_runtime(engine: StepEngine) -> None:
+    from hoov_edge.headset.client import HeadsetClient, frames_from_session
+    from hoov_edge.headset.server import HeadsetServer
+    from hoov_edge.runtime.pipeline import Pipeline
+    from hoov_edge.transport.replay import ReplayTransport
+
+    short = simulate_session(12, SimConfig(duration=5.0))
+
+    async def body() -> Pipeline:
+        server = HeadsetServer(port=0)
+        await server.start()
+        pipe = Pipeline(ReplayTransport(short, speed=None), engine=engine, server=server)
+        client = HeadsetClient(server.url, clock="stream")
+        await client.connect()
+        while pipe._primary is None:
+            await asyncio.sleep(0.01)
+        run = asyncio.create_task(pipe.run())
+        frames = frames_from_session(short)
+        await client.replay(frames[: len(frames) // 3], speed=None, end=False)
+        await client.send_raw("{ junk")  # junk mid-stream: an error reply, nothing else
+        await asyncio.sleep(0.2)
+        assert client._ws is not None
+        client._ws.transport.abort()  # gone without a goodbye
+        await asyncio.wait_for(run, timeout=20.0)
+        await server.stop()
+        return pipe
+
+    pipe = asyncio.run(body())
+    assert pipe.stats.imu_samples == len(short.imu)
+    assert pipe.stats.headset_frames > 0

@@ -1,0 +1,78 @@
+"""The firmware host simulator (real firmware core, fake IMU) on a pseudo-terminal, read by the ordinary
+SerialTransport with real pyserial: HELLO, IMU batches at the device's rate, a haptic command ACKed and
+played (the simulator's knock log)."""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+from hoov_edge.transport.base import LinkEvent
+from hoov_edge.transport.clock import DeviceTimeline
+from hoov_edge.transport.codec import Ack, HapticCommand, Hello, ImuBatch
+from hoov_edge.transport.simulator import FirmwareSimulator, SimulatorError, find_or_build_simulator
+
+pytestmark = pytest.mark.skipif(not hasattr(os, "openpty"), reason="needs POSIX pseudo-terminals")
+
+
+@pytest.fixture(scope="module")
+def sim_binary(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    try:
+        return find_or_build_simulator(tmp_path_factory.mktemp("fwbuild"))
+    except SimulatorError as exc:  # pragma: no cover - only without cmake / a C compiler
+        pytest.skip(f"firmware simulator unavailable: {exc}")
+
+
+def test_simulator_stream_and_haptic_ack(sim_binary: Path, tmp_path: Path) -> None:
+    log = tmp_path / "knocks.log"
+
+    async def body() -> None:
+        with FirmwareSimulator(sim_binary, duration_s=0, log_path=str(log)) as sim:
+            tr = sim.transport()
+            await tr.start()
+            hello: Hello | None = None
+            batches: list[tuple[ImuBatch, float]] = []
+            acks: list[Ack] = []
+            sent = False
+            ack_at: int | None = None
+            end = time.monotonic() + 10.0
+            while time.monotonic() < end:
+                r = await tr.recv(timeout=0.1)
+                if r is None:
+                    continue
+                if isinstance(r.msg, Hello):
+                    hello = r.msg
+                elif isinstance(r.msg, ImuBatch):
+                    batches.append((r.msg, r.host_time))
+                elif isinstance(r.msg, Ack):
+                    acks.append(r.msg)
+                elif isinstance(r.msg, LinkEvent):
+                    continue
+                if len(batches) > 150 and not sent:
+                    assert await tr.send(HapticCommand(id=77, frequency_hz=170, cycles=4))
+                    sent = True
+                if sent and ack_at is None and any(a.cmd_id == 77 for a in acks):
+                    ack_at = len(batches)
+                # keep streaming ~0.5 s after the ACK so the knock is rendered and logged
+                if ack_at is not None and len(batches) > max(250, ack_at + 60):
+                    break
+            await tr.close()
+            assert hello is not None and hello.protocol_version == 1
+            assert len(batches) > 250
+            ack = next(a for a in acks if a.cmd_id == 77)
+            assert ack.cmd_type == HapticCommand.TYPE and ack.status == 0
+            # timeline over the real stream: no loss, rate = the HELLO's rate (within clock noise)
+            tl = DeviceTimeline(tick_ns=hello.tick_ns)
+            for b, t in batches:
+                tl.add_batch(b.first_sample_index, b.n, b.t0, b.period_ns, t, seq=b.seq)
+            assert tl.health.lost_samples == 0 and tl.health.lost_frames == 0
+            assert tl.sample_rate_host == pytest.approx(hello.sample_rate_hz, rel=0.01)
+            assert tr.stats.errors == 0
+
+    asyncio.run(body())
+    text = log.read_text()
+    assert "cmd,77," in text and "knock,77," in text, "the simulator did not play the knock"
