@@ -45,7 +45,7 @@ def test_gap_restarts_grid_and_nan_passes_through() -> None:
 def test_runtime_on_a_faster_wristband_equals_offline(tmp_path: Path) -> None:
     from hoov_edge.sim.generator import SimConfig, simulate_session
 
-    session = simulate_session(4, SimConfig(duration=12.0, imu_rate=440.0))
+    session = simulate_session(4, SimConfig(duration=12.0, imu_rate=450.0))
     engine = StepEngine.from_dir(build_test_model(tmp_path / "m"))
     res = asyncio.run(replay_through_runtime(session, engine, speed=None))
     p = res.pipeline

@@ -68,7 +68,9 @@ class PipelineConfig:
     haptic_decay_pct: int = 10
     keep_outputs: bool = False  # keep every pose/pinch output in memory (tests, demo, bench)
     measure_cpu: bool = False  # also time each sample on the thread CPU clock (bench; 2 syscalls/sample)
-    resample_tolerance: float = 0.01  # resample the IMU onto the model's rate beyond this rate mismatch
+    # Resample the IMU onto the model's rate beyond this mismatch. Training sessions already span a
+    # +-2.5 % device-rate spread (hoov_edge.sim.imu), so only streams outside what training saw are resampled.
+    resample_tolerance: float = 0.025
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
 
 
