@@ -1,0 +1,245 @@
+"""``hoov-edge bench-export``: per-step latency table of the step graphs of several targets at 1 s, 14 s and
+60 s out of view, next to the full graph's per-update latency at those durations, and MACs per step."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def save_untrained(path: str | os.PathLike[str], tiny: bool = False, seed: int = 0) -> Path:
+    """Save a fresh (random, UNTRAINED) reference network as a checkpoint, clearly labelled."""
+    import torch
+
+    from hoov_edge.export.evalset import simulated_windows
+    from hoov_edge.model import HoovConfig, build_network
+    from hoov_edge.model.checkpoint import save_checkpoint
+
+    torch.manual_seed(seed)
+    cfg = HoovConfig.tiny() if tiny else HoovConfig.paper()
+    net = build_network(cfg).eval()
+    # Feature statistics from simulated out-of-view windows (as training would set them), and a plausible
+    # output scale (hand-off-frame wrist ~0.5 m in front/below, 6D near identity), so activations and
+    # output ranges look like a trained network's for quantisation - the weights stay random.
+    ws = simulated_windows(2, 99, duration=20.0, max_tokens=256)
+    xs = np.concatenate([w.x for w in ws.windows])
+    ss = np.stack([w.s for w in ws.windows]).reshape(-1, xs.shape[1] - 3)
+    net.set_normalisation(
+        x_mean=xs.mean(0),
+        x_std=np.maximum(xs.std(0), 1e-3),
+        s_mean=ss.mean(0),
+        s_std=np.maximum(ss.std(0), 1e-3),
+        y_mean=[0.15, -0.35, -0.35, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+        y_std=[0.15] * 3 + [0.3] * 6,
+    )
+    save_checkpoint(
+        path,
+        net,
+        provenance={
+            "trained": False,
+            "note": f"UNTRAINED: random weights (torch.manual_seed({seed})); for export timing and parity "
+            "only, not a tracker",
+            "made_by": "hoov-edge zoo --make-untrained / export tests",
+        },
+        scores={},
+    )
+    return Path(path)
+
+
+def convert(profile: Any, src: Path, dst: Path, feeds: list[dict[str, np.ndarray]]) -> None:
+    from hoov_edge.export.quantize import copy_metadata, quantize_int8_dynamic, quantize_qdq, to_fp16
+
+    q = profile.quantization
+    if profile.precision == "fp16":
+        to_fp16(src, dst)
+    elif profile.precision == "int8-dynamic":
+        quantize_int8_dynamic(src, dst, per_channel=q.per_channel)
+    elif profile.precision == "qdq":
+        quantize_qdq(
+            src,
+            dst,
+            feeds,
+            activation=q.activation,
+            weight=q.weight,
+            per_channel=q.per_channel,
+            scheme=q.scheme,
+            output_range=q.output_range,
+            op_types=list(q.op_types) or None,
+        )
+    else:
+        raise ValueError(f"nothing to convert for precision {profile.precision}")
+    copy_metadata(src, dst, profile.precision_tag)
+
+
+def run_bench_export(args: argparse.Namespace) -> int:
+    import torch
+
+    from hoov_edge.export.bench import TOKEN_RATE, file_mb, pinned, time_full, time_step
+    from hoov_edge.export.evalset import simulated_windows
+    from hoov_edge.export.onnx_export import count_macs, export_graph
+    from hoov_edge.export.profiles import ProfileError, resolve_profile
+    from hoov_edge.export.quantize import collect_step_feeds
+    from hoov_edge.model import HoovConfig, build_network
+    from hoov_edge.model.checkpoint import CheckpointError, load_checkpoint
+
+    torch.set_num_threads(1)
+    try:
+        profiles = [resolve_profile(t.strip()) for t in args.targets.split(",") if t.strip()]
+    except ProfileError as exc:
+        print(f"hoov-edge bench-export: {exc}")
+        return 2
+    if args.checkpoint:
+        try:
+            net, _ = load_checkpoint(args.checkpoint)
+        except CheckpointError as exc:
+            print(f"hoov-edge bench-export: {exc}")
+            return 2
+        label = args.checkpoint
+    else:
+        torch.manual_seed(0)
+        net = build_network(HoovConfig.tiny() if args.tiny else HoovConfig.paper()).eval()
+        label = "untrained %s reference network (random weights)" % ("tiny" if args.tiny else "paper-size")
+    marks = [float(m) for m in args.marks.split(",") if m]
+    full_marks = [float(m) for m in args.full_marks.split(",") if m]
+    rows: list[dict[str, Any]] = []
+    windows = simulated_windows(1, 3, duration=20.0, max_tokens=256)
+    w0 = max(windows.windows, key=lambda w: w.tokens)
+    with tempfile.TemporaryDirectory(prefix="hoov-bench-") as tmpd:
+        tmp = Path(tmpd)
+        exported: dict[str, dict[str, Path]] = {}
+        for prof in profiles:
+            key = f"{prof.export.cache}-{prof.opset}-{prof.export.fused}-{prof.export.conv_gemm}"
+            if key not in exported:
+                d = tmp / key
+                d.mkdir()
+                paths = {}
+                for g in ("init", "step"):
+                    export_graph(
+                        net,
+                        g,
+                        d / f"{g}.onnx",
+                        opset=prof.opset,
+                        fused=prof.export.fused,
+                        cache=prof.export.cache,
+                        conv_gemm=prof.export.conv_gemm,
+                    )
+                    paths[g] = d / f"{g}.onnx"
+                exported[key] = paths
+            paths = exported[key]
+            step = paths["step"]
+            if prof.precision != "fp32" and "step" in prof.converted_graphs():
+                feeds: list[dict[str, np.ndarray]] = []
+                if prof.precision == "qdq":
+                    feeds, _ = collect_step_feeds(
+                        paths["init"], step, windows.windows, prof.quantization.calibration_steps
+                    )
+                step = tmp / f"{prof.name}_step.onnx"
+                convert(prof, paths["step"], step, feeds)
+            with pinned():
+                _, by = time_step(
+                    paths["init"], step, w0.s, w0.x, marks_s=marks, passes=args.passes, warmup=30
+                )
+            rows.append(
+                {
+                    "target": prof.name,
+                    "precision": prof.precision_tag,
+                    "cache": prof.export.cache,
+                    "size_mb": round(file_mb(step), 2),
+                    "macs": count_macs(paths["step"])["total"],
+                    "marks": {f"{m:g}": by[m].to_dict() for m in marks},
+                }
+            )
+            print(f"  measured {prof.name}", flush=True)
+        if args.baseline:
+            # the prototype's recipe in the same run: the model's own step (unfused, FIFO, Conv ops) in
+            # fp32 and INT8 dynamic on every MatMul/Gemm (attention included)
+            from hoov_edge.export.quantize import quantize_int8_dynamic
+
+            d = tmp / "baseline"
+            d.mkdir()
+            for g in ("init", "step"):
+                export_graph(net, g, d / f"{g}.onnx", opset=18, fused=False)
+            quantize_int8_dynamic(
+                d / "step.onnx", d / "step_dyn.onnx", weights_only_matmuls=False, quantize_pe_table=False
+            )
+            for name, step, prec in (
+                ("baseline", d / "step.onnx", "fp32"),
+                ("baseline", d / "step_dyn.onnx", "int8-dynamic"),
+            ):
+                with pinned():
+                    _, by = time_step(
+                        d / "init.onnx", step, w0.s, w0.x, marks_s=marks, passes=args.passes, warmup=30
+                    )
+                rows.append(
+                    {
+                        "target": name,
+                        "precision": prec,
+                        "cache": "model step",
+                        "size_mb": round(file_mb(step), 2),
+                        "macs": count_macs(d / "step.onnx")["total"],
+                        "marks": {f"{m:g}": by[m].to_dict() for m in marks},
+                    }
+                )
+                print(f"  measured baseline {prec}", flush=True)
+        full_rows: dict[str, Any] = {}
+        if full_marks:
+            fpath = tmp / "full.onnx"
+            export_graph(net, "full", fpath, opset=18, full_window=None)
+            with pinned():
+                for m in full_marks:
+                    n = round(m * TOKEN_RATE)
+                    t = time_full(fpath, w0.s, n, w0.x, runs=3 if n > 500 else 7, passes=1)
+                    full_rows[f"{m:g}"] = t.to_dict()
+                    print(f"  measured full graph at {m:g} s", flush=True)
+    print(format_bench(rows, full_rows, marks, label))
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as f:
+            json.dump({"label": label, "steps": rows, "full": full_rows}, f, indent=2)
+    return 0
+
+
+def format_bench(rows: list[dict[str, Any]], full: dict[str, Any], marks: list[float], label: str) -> str:
+    lines = [
+        f"bench-export: {label}; onnxruntime CPU EP, 1 thread, pinned, closed loop; "
+        "median of pass medians (spread of pass medians) in ms",
+        "",
+        "| graph | precision | size MB | M MACs/step | "
+        + " | ".join(f"{m:g} s out of view" for m in marks)
+        + " |",
+        "|---|---|---|---|" + "---|" * len(marks),
+    ]
+    for r in rows:
+        cells = []
+        for m in marks:
+            t = r["marks"][f"{m:g}"]
+            cells.append(f"{t['median_ms']:.3f} ({t['spread_ms'][0]:.3f}-{t['spread_ms'][1]:.3f})")
+        lines.append(
+            f"| step {r['target']} ({r['cache']}) | {r['precision']} | {r['size_mb']:.2f} | "
+            f"{r['macs'] / 1e6:.2f} | " + " | ".join(cells) + " |"
+        )
+    if full:
+        cells = []
+        for m in marks:
+            t = full.get(f"{m:g}")
+            cells.append(f"{t['median_ms']:.1f}" if t else "-")
+        lines.append("| full (per update) | fp32 | - | - | " + " | ".join(cells) + " |")
+        lines.append(
+            "full graph per update (fp32): "
+            + ", ".join(
+                f"{k} s: {v['median_ms']:.1f} ms"
+                for k, v in sorted(full.items(), key=lambda kv: float(kv[0]))
+            )
+        )
+        for r in rows:
+            for m in marks:
+                t = full.get(f"{m:g}")
+                if t:
+                    ratio = t["median_ms"] / r["marks"][f"{m:g}"]["median_ms"]
+                    lines.append(f"full / step {r['target']} {r['precision']} at {m:g} s: {ratio:.0f}x")
+    return "\n".join(lines)

@@ -1,0 +1,179 @@
+"""``hoov-edge export``, ``bench-export`` and ``zoo`` (torch / onnx are imported inside the handlers)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "export",
+        help="checkpoint -> ONNX graphs for a target profile, with parity/accuracy/latency report",
+        description="Export a training checkpoint to ONNX (init/step/full graphs) for a target profile "
+        "(export/*.toml: cpu-fp32, cpu-int8, cpu-qdq, qnn-htp, fp16, or a path), check parity against "
+        "PyTorch, accuracy in cm, latency, and write DIR/report.json. Exit 0: thresholds met; 1: "
+        "thresholds missed (files in DIR.failed); 2: bad input.",
+    )
+    p.add_argument("--checkpoint", help="checkpoint (.safetensors) from hoov-edge train")
+    p.add_argument("--target", help="profile name or path to a .toml profile")
+    p.add_argument("--out", help="output directory (replaced atomically)")
+    p.add_argument("--list-targets", action="store_true", help="list the available target profiles")
+    p.add_argument("--no-latency", action="store_true", help="skip the latency measurement")
+    p.add_argument(
+        "--advisory-latency",
+        action="store_true",
+        help="report latency thresholds but do not fail on them (shared/noisy machines)",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.set_defaults(func=_export)
+
+    b = subparsers.add_parser(
+        "bench-export",
+        help="per-step latency of step graphs (fp32/int8/QDQ) at 1/14/60 s out of view vs the full graph",
+    )
+    b.add_argument("--checkpoint", help="checkpoint; default: a fresh untrained paper-size reference network")
+    b.add_argument("--targets", default="cpu-fp32,cpu-int8,cpu-qdq", help="comma-separated profiles")
+    b.add_argument("--marks", default="1,14,60", help="seconds out of view for the step/full columns")
+    b.add_argument("--full-marks", default="1,14", help="seconds for the full graph (it gets slow)")
+    b.add_argument("--passes", type=int, default=3)
+    b.add_argument("--tiny", action="store_true", help="tiny network (smoke test)")
+    b.add_argument(
+        "--baseline",
+        action="store_true",
+        help="also time the prototype's recipe (the model's own step, unfused; INT8 on every MatMul)",
+    )
+    b.add_argument("--json", help="also write the figures to this JSON file")
+    b.set_defaults(func=_bench)
+
+    z = subparsers.add_parser(
+        "zoo",
+        help="export the default graphs of every checkpoint in models/ (cpu-fp32, cpu-int8, qnn-htp)",
+    )
+    z.add_argument("--models", default="models", help="directory with *.safetensors checkpoints")
+    z.add_argument("--out", default="models/onnx", help="output root: OUT/<checkpoint>/<target>/")
+    z.add_argument("--targets", default="cpu-fp32,cpu-int8,qnn-htp")
+    z.add_argument(
+        "--enforce-latency", action="store_true", help="fail on latency thresholds (default: advisory)"
+    )
+    z.add_argument(
+        "--make-untrained",
+        action="store_true",
+        help="first save models/untrained-paper-reference.safetensors (random weights, LABELLED untrained: "
+        "for timing and parity only)",
+    )
+    z.set_defaults(func=_zoo)
+
+
+def _export(args: argparse.Namespace) -> int:
+    from hoov_edge.export.profiles import ProfileError, available_profiles, resolve_profile
+
+    if args.list_targets:
+        for name, path in available_profiles().items():
+            print(f"{name:14s} {path}")
+        return 0
+    missing = [n for n in ("checkpoint", "target", "out") if not getattr(args, n)]
+    if missing:
+        print(f"hoov-edge export: missing --{', --'.join(missing)}", file=sys.stderr)
+        return 2
+    try:
+        profile = resolve_profile(args.target)
+    except ProfileError as exc:
+        print(f"hoov-edge export: {exc}", file=sys.stderr)
+        return 2
+    return export_one(
+        args.checkpoint,
+        profile,
+        args.out,
+        latency=not args.no_latency,
+        quiet=args.quiet,
+        enforce_latency=False if args.advisory_latency else None,
+    )
+
+
+def export_one(
+    checkpoint: str,
+    profile: object,
+    out: str,
+    *,
+    latency: bool = True,
+    quiet: bool = False,
+    enforce_latency: bool | None = None,
+) -> int:
+    from hoov_edge.export.onnx_export import ExportError
+    from hoov_edge.export.quantize import CalibrationError
+    from hoov_edge.export.report import ExportFailed, run_export
+    from hoov_edge.model.checkpoint import CheckpointError
+
+    try:
+        rep = run_export(
+            checkpoint,
+            profile,  # type: ignore[arg-type]
+            out,
+            latency=latency,
+            quiet=quiet,
+            enforce_latency=enforce_latency,
+        )
+    except CheckpointError as exc:
+        print(f"hoov-edge export: bad checkpoint: {exc}", file=sys.stderr)
+        return 2
+    except CalibrationError as exc:
+        print(f"hoov-edge export: {exc}", file=sys.stderr)
+        return 2
+    except ExportError as exc:
+        print(f"hoov-edge export: {exc}", file=sys.stderr)
+        return 2
+    except ExportFailed as exc:
+        print(f"hoov-edge export: FAILED: {exc}", file=sys.stderr)
+        return 1
+    print(summary_line(rep, out))
+    return 0
+
+
+def summary_line(rep: dict, out: str) -> str:
+    g = rep["graphs"]
+    step = g.get("step", {})
+    lat = rep.get("latency", {}).get("step", {})
+    acc = rep.get("accuracy", {})
+    parts = [f"{out}: {rep['profile']['name']} OK"]
+    if step:
+        parts.append(f"step {step['size_mb']:.2f} MB, {step['macs']['total'] / 1e6:.2f} M MACs")
+    if lat:
+        parts.append(f"{lat['median_ms']:.3f} ms/step (p99 {lat['p99_ms']:.3f})")
+    if acc:
+        parts.append(f"mean pos err change {acc['mean_pos_delta_cm']:+.4f} cm")
+    return ", ".join(parts)
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from hoov_edge.export.benchcmd import run_bench_export
+
+    return run_bench_export(args)
+
+
+def _zoo(args: argparse.Namespace) -> int:
+    from hoov_edge.export.profiles import ProfileError, resolve_profile
+
+    models = Path(args.models)
+    if args.make_untrained:
+        from hoov_edge.export.benchcmd import save_untrained
+
+        models.mkdir(parents=True, exist_ok=True)
+        path = save_untrained(models / "untrained-paper-reference.safetensors")
+        print(f"wrote {path} (UNTRAINED random weights: timing and parity only)")
+    ckpts = sorted(models.glob("*.safetensors"))
+    if not ckpts:
+        print(f"hoov-edge zoo: no *.safetensors in {models}", file=sys.stderr)
+        return 2
+    try:
+        profiles = [resolve_profile(t.strip()) for t in args.targets.split(",") if t.strip()]
+    except ProfileError as exc:
+        print(f"hoov-edge zoo: {exc}", file=sys.stderr)
+        return 2
+    rc = 0
+    for ck in ckpts:
+        for prof in profiles:
+            out = Path(args.out) / ck.stem / prof.name
+            rc = max(rc, export_one(str(ck), prof, str(out), enforce_latency=bool(args.enforce_latency)))
+    return rc

@@ -1,0 +1,137 @@
+"""Out-of-view windows for calibration, parity and accuracy checks, built from simulated sessions through the
+REAL feature pipeline (``hoov_edge.sim`` -> ``hoov_edge.fusion.pipeline.fuse_session`` ->
+``segment_features``), with ground truth poses in the hand-off frame (``features.encode_target``).
+
+numpy only (no torch). The accuracy function here is a small stand-in that the evaluation package can
+replace: mean wrist position error (cm) and mean rotation error (deg) per token over all windows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hoov_edge import geometry as g
+from hoov_edge.fusion import features as F
+from hoov_edge.fusion.pipeline import fuse_session, segment_features
+
+STEP = 8
+
+
+@dataclass(frozen=True)
+class Window:
+    """One out-of-view episode: raw X (T, 21) float32 (T multiple of 8), S (5, 18), targets (T/8, 9)."""
+
+    x: NDArray[np.float32]
+    s: NDArray[np.float32]
+    target: NDArray[np.float64]
+    seed: int
+    start: int
+
+    @property
+    def tokens(self) -> int:
+        return self.x.shape[0] // STEP
+
+
+@dataclass
+class WindowSet:
+    windows: list[Window]
+    skipped: dict[str, int] = field(default_factory=dict)
+    sessions: int = 0
+
+    def __len__(self) -> int:
+        return len(self.windows)
+
+    @property
+    def tokens(self) -> int:
+        return sum(w.tokens for w in self.windows)
+
+
+def windows_from_session(
+    session: object, seed: int, min_tokens: int, max_tokens: int, skipped: dict[str, int]
+) -> list[Window]:
+    imu, head, hand, gt = session.imu, session.head, session.hand, session.gt  # type: ignore[attr-defined]
+    fused = fuse_session(
+        imu.t, imu.acc, imu.gyro, head.t, head.pos, head.quat, hand.t, hand.pos, hand.quat, hand.tracked
+    )
+    tr = fused.hand_tracked.astype(bool)
+    n = len(tr)
+    starts = np.flatnonzero(tr[:-1] & ~tr[1:]) + 1
+    out: list[Window] = []
+    for start in starts.tolist():
+        nxt = np.flatnonzero(tr[start:])
+        end = start + (int(nxt[0]) if len(nxt) else n - start)
+        tokens = min((end - start) // STEP, max_tokens)
+        if tokens < min_tokens:
+            skipped["too_short"] = skipped.get("too_short", 0) + 1
+            continue
+        stop = start + tokens * STEP
+        try:
+            frame, x, s = segment_features(fused, start, stop)
+        except ValueError:
+            skipped["no_handoff_state"] = skipped.get("no_handoff_state", 0) + 1
+            continue
+        idx = start + STEP * np.arange(tokens) + (STEP - 1)  # pose of a token = its last sample
+        target = F.encode_target(frame, gt.wrist_pos[idx], gt.wrist_quat[idx])
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(s)) and np.all(np.isfinite(target))):
+            skipped["non_finite"] = skipped.get("non_finite", 0) + 1
+            continue
+        out.append(
+            Window(x=x.astype(np.float32), s=s.astype(np.float32), target=target, seed=seed, start=start)
+        )
+    return out
+
+
+def simulated_windows(
+    sessions: int,
+    seed: int,
+    *,
+    duration: float = 30.0,
+    fov: str = "full",
+    min_tokens: int = 8,
+    max_tokens: int = 256,
+) -> WindowSet:
+    """Out-of-view windows of ``sessions`` simulated sessions (seeds ``seed * 1000003 + i``)."""
+    from hoov_edge.sim import SimConfig, simulate_session
+
+    if sessions < 1:
+        raise ValueError("need at least one simulated session")
+    skipped: dict[str, int] = {}
+    windows: list[Window] = []
+    for i in range(sessions):
+        sd = seed * 1000003 + i
+        sess = simulate_session(seed=sd, config=SimConfig(duration=duration, fov=fov))
+        windows.extend(windows_from_session(sess, sd, min_tokens, max_tokens, skipped))
+    return WindowSet(windows=windows, skipped=skipped, sessions=sessions)
+
+
+def pose_errors(pred: NDArray, target: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per-token position error (m) and rotation error (rad) of (N, 9) predictions vs (N, 9) targets."""
+    pred = np.asarray(pred, np.float64).reshape(-1, 9)
+    target = np.asarray(target, np.float64).reshape(-1, 9)
+    pos = np.linalg.norm(pred[:, :3] - target[:, :3], axis=1)
+    qp = g.sixd_to_quat(pred[:, 3:9])
+    qt = g.sixd_to_quat(target[:, 3:9])
+    rot = g.quat_angle(qp, qt)
+    return pos, np.asarray(rot, np.float64)
+
+
+def accuracy(preds: list[NDArray], windows: list[Window]) -> dict[str, float]:
+    """Mean / median wrist position error (cm) and mean rotation error (deg) over all tokens."""
+    if len(preds) != len(windows) or not windows:
+        raise ValueError("accuracy needs one prediction array per window (and at least one window)")
+    pe, re = [], []
+    for p, w in zip(preds, windows, strict=True):
+        a, b = pose_errors(p, w.target)
+        pe.append(a)
+        re.append(b)
+    pos = np.concatenate(pe)
+    rot = np.concatenate(re)
+    return {
+        "mean_pos_cm": float(100.0 * pos.mean()),
+        "median_pos_cm": float(100.0 * np.median(pos)),
+        "mean_rot_deg": float(np.degrees(rot.mean())),
+        "tokens": len(pos),
+    }

@@ -1,0 +1,355 @@
+"""Export-ready torch modules: the ``init``, ``step`` and ``full`` graphs of a HOOV checkpoint.
+
+* :class:`FullGraph` - ``net(x, s)`` over a whole out-of-view sequence (the parity anchor).
+* :class:`InitGraph` / :class:`StepGraph` - generic wrappers around ``net.init_state`` / ``net.step`` with
+  flat arguments in ``state_spec()`` order (both variants).
+* :class:`FusedReferenceInit` / :class:`FusedReferenceStep` - the reference network's step rewritten for a
+  fast, NPU-friendly ONNX graph; the *same maths* as ``HoovReference.step`` with the constants folded:
+
+  - the feature normalisation stays explicit (Sub, Mul by 1/std): folding it into the first convolution
+    scaled its weights by up to 1000x per input channel and ruined QDQ/HTP weight quantisation;
+  - the causal convolutions are time-major Gemms (``conv_gemm``; buffers (k-1, C)), int8-quantisable;
+  - the attention scale ``1/sqrt(dh)`` is folded into the query weights and q/k/v are one Gemm (d -> 3d);
+  - the first layers of the two pose heads are one Gemm (d -> 2 * hidden); the output de-normalisation
+    ``y * y_std + y_mean`` is folded into the last head layers;
+  - tokens are 2-D rows ``(1, d)`` throughout, so the graph has no per-Gemm Reshape pairs;
+  - the KV cache update is either the model's FIFO (``cache="fifo"``: Slice + Concat, what NPUs accept) or a
+    ring buffer (``cache="ring"``: one ``Where`` per cache and an in-graph slot ``1 + t mod (W - 1)``,
+    fewer copies on the CPU). Both keep slot 0 = the RNN token and use sink replication with a constant
+    ``-log n`` bias table (no -inf, no -1e4). The attention order does not matter (the positions are added
+    before the encoder), so both give the same poses.
+
+State names/dtypes are those of ``net.state_spec()``; with ``conv_gemm`` the conv buffers are time-major
+(k-1, C) (the graph's ``hoov.state`` says so), and for ``ring``/``scatter`` the cache slot order differs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+import torch.nn.functional as F
+from torch import Tensor, nn
+
+from hoov_edge.model.layers import HoovBase, sink_bias_table
+from hoov_edge.model.reference import HoovReference
+
+CACHE_MODES = ("fifo", "ring", "scatter")
+
+
+def _c(t: Tensor) -> Tensor:
+    return t.detach().clone().to(torch.float32)
+
+
+class FullGraph(nn.Module):
+    """``x (1, T, 21), s (1, 5, 18) -> poses (1, T/8, 9)``; ``window`` = banded attention of the step."""
+
+    def __init__(self, net: HoovBase, window: int | None = None) -> None:
+        super().__init__()
+        self.net = net
+        self.window = window
+
+    def forward(self, x: Tensor, s: Tensor) -> Tensor:
+        if self.window is not None:
+            return self.net(x, s, window_tokens=self.window)
+        return self.net(x, s)
+
+
+class InitGraph(nn.Module):
+    """``s -> state tuple`` in ``state_spec()`` order (generic, either variant)."""
+
+    def __init__(self, net: HoovBase) -> None:
+        super().__init__()
+        self.net = net
+        self.names = list(net.state_spec())
+
+    def forward(self, s: Tensor) -> tuple[Tensor, ...]:
+        st = self.net.init_state(s)
+        return tuple(st[n] for n in self.names)
+
+
+class StepGraph(nn.Module):
+    """``x, *states -> pose, *states`` (generic, either variant)."""
+
+    def __init__(self, net: HoovBase) -> None:
+        super().__init__()
+        self.net = net
+        self.names = list(net.state_spec())
+
+    def forward(self, x: Tensor, *states: Tensor) -> tuple[Tensor, ...]:
+        pose, new = self.net.step(x, dict(zip(self.names, states, strict=True)))
+        return (pose, *[new[n] for n in self.names])
+
+
+def ring_bias_table(w: int) -> Tensor:
+    """Sink-replication bias rows for a ring cache of ``w`` slots (slot 0 = sink, ring slots 1..w-1 filled in
+    order 1, 2, ...): row ``c`` (real tokens, 0..w-1) gives slot 0 and the unfilled slots ``c+1..w-1``
+    ``-log n`` with ``n = w - c`` (their number), the others 0. Shape (w, w), float32."""
+    rows = torch.zeros(w, w, dtype=torch.float64)
+    for c in range(w):
+        val = -math.log(w - c)
+        rows[c, 0] = val
+        rows[c, 1 + c :] = val
+    return rows.to(torch.float32)
+
+
+class _FusedLayer(nn.Module):
+    def __init__(self, layer: nn.Module) -> None:
+        super().__init__()
+        scale = 1.0 / math.sqrt(layer.head_dim)
+        self.n_heads = layer.n_heads
+        self.head_dim = layer.head_dim
+        w = torch.cat([layer.q_proj.weight * scale, layer.k_proj.weight, layer.v_proj.weight], 0)
+        b = torch.cat([layer.q_proj.bias * scale, layer.k_proj.bias, layer.v_proj.bias], 0)
+        self.qkv = nn.Linear(w.shape[1], w.shape[0])
+        self.out = nn.Linear(layer.out_proj.in_features, layer.out_proj.out_features)
+        self.ff1 = nn.Linear(layer.ff1.in_features, layer.ff1.out_features)
+        self.ff2 = nn.Linear(layer.ff2.in_features, layer.ff2.out_features)
+        self.norm1 = nn.LayerNorm(layer.norm1.normalized_shape, eps=layer.norm1.eps)
+        self.norm2 = nn.LayerNorm(layer.norm2.normalized_shape, eps=layer.norm2.eps)
+        with torch.no_grad():
+            self.qkv.weight.copy_(w)
+            self.qkv.bias.copy_(b)
+            for dst, src in (
+                (self.out, layer.out_proj),
+                (self.ff1, layer.ff1),
+                (self.ff2, layer.ff2),
+                (self.norm1, layer.norm1),
+                (self.norm2, layer.norm2),
+            ):
+                dst.weight.copy_(src.weight)
+                dst.bias.copy_(src.bias)
+
+
+class FusedReferenceStep(nn.Module):
+    """The reference step as a fused, 2-D, constant-folded graph (see the module docstring)."""
+
+    def __init__(self, net: HoovReference, cache: str = "fifo", conv_gemm: bool = True) -> None:
+        super().__init__()
+        if not isinstance(net, HoovReference):
+            raise TypeError("FusedReferenceStep needs a HoovReference network")
+        if cache not in CACHE_MODES:
+            raise ValueError(f"cache must be one of {CACHE_MODES}, got {cache!r}")
+        cfg = net.cfg
+        self.cfg = cfg
+        self.cache = cache
+        self._model_spec = net.state_spec()
+        self.names = list(self._model_spec)
+        self.n_conv = len(net.downsampler.convs)
+        self.k1 = net.downsampler.kernel - 1
+        self.d = cfg.d_model
+        self.w = cfg.window_tokens
+        self.n_heads = cfg.n_heads
+        self.head_dim = cfg.head_dim
+        convs = nn.ModuleList()
+        for conv in net.downsampler.convs:
+            c = nn.Conv1d(conv.in_channels, conv.out_channels, conv.kernel_size[0])
+            with torch.no_grad():
+                c.weight.copy_(conv.weight)
+                c.bias.copy_(conv.bias)
+            convs.append(c)
+        self.convs = convs
+        self.conv_gemm = conv_gemm
+        # time-major convolutions as one Gemm each: rows (T, C) -> [rows t, t+1, t+2] (T, k*C) @ (k*C, out)
+        self.conv_w = nn.ParameterList(
+            nn.Parameter(
+                torch.cat([c.weight[:, :, j].t() for j in range(c.kernel_size[0])], 0).detach().clone(),
+                requires_grad=False,
+            )
+            for c in convs
+        )
+        self.conv_b = nn.ParameterList(
+            nn.Parameter(c.bias.detach().clone(), requires_grad=False) for c in convs
+        )
+        self.embed = nn.Linear(net.embed.in_features, net.embed.out_features)
+        with torch.no_grad():
+            self.embed.weight.copy_(net.embed.weight)
+            self.embed.bias.copy_(net.embed.bias)
+        self.layers = nn.ModuleList(_FusedLayer(layer) for layer in net.layers)
+        # Heads: the first layers of both heads as one Gemm, the rest separate; y de-normalisation folded.
+        ph, rh = net.pos_head.linears, net.rot_head.linears
+        self.head_layers = len(ph)
+        ys, ym = _c(net.y_std), _c(net.y_mean)
+
+        def lin(src: nn.Linear, scale: Tensor | None = None, shift: Tensor | None = None) -> nn.Linear:
+            dst = nn.Linear(src.in_features, src.out_features)
+            with torch.no_grad():
+                wt, bs = _c(src.weight), _c(src.bias)
+                if scale is not None and shift is not None:
+                    wt, bs = wt * scale[:, None], bs * scale + shift
+                dst.weight.copy_(wt)
+                dst.bias.copy_(bs)
+            return dst
+
+        if self.head_layers == 1:
+            first = nn.Linear(ph[0].in_features, 9)
+            with torch.no_grad():
+                first.weight.copy_(torch.cat([ph[0].weight, rh[0].weight], 0) * ys[:, None])
+                first.bias.copy_(torch.cat([ph[0].bias, rh[0].bias], 0) * ys + ym)
+            self.head_first = first
+        else:
+            first = nn.Linear(ph[0].in_features, ph[0].out_features + rh[0].out_features)
+            with torch.no_grad():
+                first.weight.copy_(torch.cat([ph[0].weight, rh[0].weight], 0))
+                first.bias.copy_(torch.cat([ph[0].bias, rh[0].bias], 0))
+            self.head_first = first
+            self.split = ph[0].out_features
+            n = self.head_layers
+            self.pos_rest = nn.ModuleList(
+                lin(ph[i], ys[:3], ym[:3]) if i == n - 1 else lin(ph[i]) for i in range(1, n)
+            )
+            self.rot_rest = nn.ModuleList(
+                lin(rh[i], ys[3:], ym[3:]) if i == n - 1 else lin(rh[i]) for i in range(1, n)
+            )
+        # The normalisation stays explicit (not folded into the first conv's weights): folding scales the
+        # weights by 1/std per input channel, and features with a small std (up to 1000x) then wreck
+        # per-tensor weight quantisation of the whole conv (seen on HTP/QDQ).
+        self.register_buffer("x_mean", _c(net.x_mean))
+        self.register_buffer("x_inv_std", 1.0 / _c(net.x_std))
+        self.register_buffer("pe", _c(net.pe))
+        if cache == "fifo":
+            self.register_buffer("bias_table", sink_bias_table(1, self.w - 1))
+        else:
+            self.register_buffer("bias_table", ring_bias_table(self.w))
+            self.register_buffer("slot_ids", torch.arange(self.w, dtype=torch.int32).reshape(1, 1, self.w, 1))
+            self.register_buffer("head_ids", torch.arange(self.n_heads, dtype=torch.int64))
+        self.eval()
+
+    def _convs_gemm(self, x: Tensor, st: dict[str, Tensor], new: dict[str, Tensor]) -> Tensor:
+        h = x.reshape(x.shape[1], x.shape[2])  # (8, C) time-major
+        k1 = self.k1
+        for i in range(self.n_conv):
+            hc = torch.cat([st[f"conv{i}"], h], dim=0)  # state (k-1, C) time-major, then (T + k-1, C)
+            n = hc.shape[0]
+            new[f"conv{i}"] = hc[n - k1 : n]  # explicit end: HTP mis-reads an open-ended Slice here
+            t = n - k1
+            cols = torch.cat([hc[j : j + t] for j in range(k1 + 1)], dim=1)  # (T, k*C)
+            h = F.relu(torch.matmul(cols, self.conv_w[i]) + self.conv_b[i])
+            if i % 2 == 1:
+                h = torch.amax(h.reshape(t // 2, 2, h.shape[1]), dim=1)
+        return h.reshape(1, -1)
+
+    def state_spec(self) -> dict[str, tuple[tuple[int, ...], torch.dtype]]:
+        """The graph's state: the model's, except time-major 2-D conv buffers (k-1, C) with conv_gemm."""
+        spec = dict(self._model_spec)
+        if self.conv_gemm:
+            for i in range(self.n_conv):
+                (_, c, k1), dt = spec[f"conv{i}"]
+                spec[f"conv{i}"] = ((k1, c), dt)
+        return spec
+
+    def state_spec_json(self) -> list[dict[str, object]]:
+        return [
+            {"name": n, "shape": list(shape), "dtype": str(dtype).removeprefix("torch.")}
+            for n, (shape, dtype) in self.state_spec().items()
+        ]
+
+    def _head(self, h: Tensor) -> Tensor:
+        y = self.head_first(h)
+        if self.head_layers == 1:
+            return y
+        p, r = F.relu(y[:, : self.split]), F.relu(y[:, self.split :])
+        n = len(self.pos_rest)
+        for i in range(n):
+            p, r = self.pos_rest[i](p), self.rot_rest[i](r)
+            if i < n - 1:
+                p, r = F.relu(p), F.relu(r)
+        return torch.cat([p, r], dim=1)
+
+    def forward(self, x: Tensor, *states: Tensor) -> tuple[Tensor, ...]:
+        st = dict(zip(self.names, states, strict=True))
+        new: dict[str, Tensor] = {}
+        x = (x - self.x_mean) * self.x_inv_std
+        if self.conv_gemm:
+            tok = self.embed(self._convs_gemm(x, st, new))
+        else:
+            # downsampler: (1, 8, C) -> (1, C, 8), causal convs with left-context buffers
+            h = x.transpose(1, 2)
+            for i, conv in enumerate(self.convs):
+                hc = torch.cat([st[f"conv{i}"], h], dim=2)
+                new[f"conv{i}"] = hc[:, :, hc.shape[2] - self.k1 :]
+                h = F.relu(conv(hc))
+                if i % 2 == 1:
+                    h = F.max_pool1d(h, 2)
+            tok = self.embed(h.reshape(1, -1))  # (1, d)
+        t = st["t"]
+        t1 = t + 1
+        tok = tok + torch.index_select(self.pe, 0, torch.clamp(t1, max=self.pe.shape[0] - 1).to(torch.int64))
+        c = torch.clamp(t1, max=self.w - 1).to(torch.int64)
+        bias = torch.index_select(self.bias_table, 0, c).reshape(1, 1, 1, self.w)
+        if self.cache in ("ring", "scatter"):
+            slot = torch.remainder(t, self.w - 1) + 1  # (1,) int32
+            onehot = self.slot_ids == slot.reshape(1, 1, 1, 1)  # (1, 1, W, 1) bool
+            slot_idx = slot.to(torch.int64).expand(self.n_heads)
+            zero_idx = torch.zeros_like(self.head_ids)
+        hh, dh, d = self.n_heads, self.head_dim, self.d
+        for i, layer in enumerate(self.layers):
+            qkv = layer.qkv(tok)  # (1, 3d), q pre-scaled
+            q = qkv[:, :d].reshape(1, hh, 1, dh)
+            k = qkv[:, d : 2 * d].reshape(1, hh, 1, dh)
+            v = qkv[:, 2 * d :].reshape(1, hh, 1, dh)
+            kc, vc = st[f"k{i}"], st[f"v{i}"]
+            if self.cache == "fifo":
+                kc = torch.cat([kc[:, :, 0:1], kc[:, :, 2:], k], dim=2)
+                vc = torch.cat([vc[:, :, 0:1], vc[:, :, 2:], v], dim=2)
+            elif self.cache == "ring":
+                kc = torch.where(onehot, k, kc)
+                vc = torch.where(onehot, v, vc)
+            else:  # ScatterND: one copy of the cache plus an 8 x dh write
+                kc = torch.index_put(kc, (zero_idx, self.head_ids, slot_idx), k.reshape(hh, dh))
+                vc = torch.index_put(vc, (zero_idx, self.head_ids, slot_idx), v.reshape(hh, dh))
+            new[f"k{i}"], new[f"v{i}"] = kc, vc
+            p = torch.softmax(torch.matmul(q, kc.transpose(-1, -2)) + bias, dim=-1)
+            a = torch.matmul(p, vc).reshape(1, d)
+            tok = layer.norm1(tok + layer.out(a))
+            tok = layer.norm2(tok + layer.ff2(F.relu(layer.ff1(tok))))
+        new["t"] = t1
+        return (self._head(tok), *[new[n] for n in self.names])
+
+
+class FusedReferenceInit(nn.Module):
+    """Init graph matching :class:`FusedReferenceStep`: with ``conv_gemm`` the conv buffers are time-major
+    (k-1, C)."""
+
+    def __init__(self, net: HoovReference, conv_gemm: bool = True) -> None:
+        super().__init__()
+        self.net = net
+        self.conv_gemm = conv_gemm
+        self.names = list(net.state_spec())
+
+    def forward(self, s: Tensor) -> tuple[Tensor, ...]:
+        st = self.net.init_state(s)
+        if self.conv_gemm:
+            for n in self.names:
+                if n.startswith("conv"):
+                    st[n] = st[n][0].t().contiguous()
+        return tuple(st[n] for n in self.names)
+
+
+def to_model_state(
+    net: HoovBase, state: dict[str, Tensor], fused: bool, cache: str = "fifo"
+) -> dict[str, Tensor]:
+    """Map a fused-graph state back to the model's state layout (for parity checks): time-major conv
+    buffers -> (1, C, k-1) and, for ``ring``/``scatter``, the ring slots reordered into FIFO order."""
+    if not fused:
+        return dict(state)
+    out = dict(state)
+    for n in list(out):
+        if n.startswith("conv") and out[n].dim() == 2:  # time-major (k-1, C) -> model's (1, C, k-1)
+            out[n] = out[n].t().unsqueeze(0)
+    if cache in ("ring", "scatter"):
+        w = net.cfg.window_tokens
+        t = int(state["t"].reshape(-1)[0])
+        # ring slot of the j-th most recent token; FIFO slot W-1 is the newest
+        order = [0] * w
+        for fifo_slot in range(1, w):
+            age = (w - 1) - fifo_slot  # 0 = newest
+            tok = t - 1 - age  # 0-based index of the token in that FIFO slot
+            order[fifo_slot] = 1 + (tok % (w - 1)) if tok >= 0 else fifo_slot  # copies: any sink copy
+            if tok < 0:
+                order[fifo_slot] = 0
+        idx = torch.tensor(order, dtype=torch.int64)
+        for i in range(net.cfg.n_layers):
+            out[f"k{i}"] = state[f"k{i}"].index_select(2, idx)
+            out[f"v{i}"] = state[f"v{i}"].index_select(2, idx)
+    return out

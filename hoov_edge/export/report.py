@@ -1,0 +1,548 @@
+"""``run_export``: checkpoint + target profile -> ONNX graphs + ``report.json``, all checked.
+
+Stages: load the checkpoint; export the fp32 graphs; build the evaluation (and calibration) windows from
+simulated sessions through the real feature pipeline; fp32 parity of every graph against PyTorch and of the
+step graph (closed loop) against the full graph; conversion to the profile's precision (fp16 / int8
+dynamic / static QDQ calibrated on closed-loop fp32 step states); accuracy of the converted graphs against
+the PyTorch model (mean position error in cm, rotation error in deg, and their change); per-step latency
+(CPU EP, 1 thread, pinned); the QNN HTP proof where the profile asks for it; thresholds.
+
+Everything is written into a temporary directory next to ``out`` and renamed at the end: ``out`` only ever
+holds a complete export whose thresholds were met. An export that misses thresholds is moved to
+``out.failed`` (for inspection) and :class:`ExportFailed` says which thresholds were missed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from hoov_edge import __version__
+from hoov_edge.export.bench import file_mb, pinned, time_full, time_step
+from hoov_edge.export.evalset import Window, WindowSet, accuracy, simulated_windows
+from hoov_edge.export.graphs import to_model_state
+from hoov_edge.export.onnx_export import count_macs, export_graph, op_counts
+from hoov_edge.export.profiles import Profile
+from hoov_edge.export.quantize import (
+    CalibrationError,
+    collect_step_feeds,
+    copy_metadata,
+    cpu_session,
+    quantize_int8_dynamic,
+    quantize_qdq,
+    step_state_names,
+    to_fp16,
+)
+
+
+class ExportFailed(RuntimeError):
+    """The export ran but missed thresholds (``report`` holds the details)."""
+
+    def __init__(self, message: str, report: dict[str, Any]) -> None:
+        super().__init__(message)
+        self.report = report
+
+
+class Progress:
+    """One line per stage on stderr, with elapsed time."""
+
+    def __init__(self, total: int, stream: Any = None, quiet: bool = False) -> None:
+        self.total, self.i, self.t0 = total, 0, time.monotonic()
+        self.stream = stream or sys.stderr
+        self.quiet = quiet
+
+    def __call__(self, what: str) -> None:
+        self.i += 1
+        if not self.quiet:
+            el = time.monotonic() - self.t0
+            print(f"[{self.i}/{self.total}] {el:6.1f}s  {what}", file=self.stream, flush=True)
+
+    def note(self, what: str) -> None:
+        if not self.quiet:
+            print(f"          {what}", file=self.stream, flush=True)
+
+
+# ------------------------------------------------------------------------------------------- running graphs
+def ort_step_poses(init_path: Path, step_path: Path, w: Window) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Closed-loop poses (T/8, 9) of an init+step pair over one window, and the final state."""
+    init, step = cpu_session(init_path), cpu_session(step_path)
+    names = step_state_names(step)
+    st = init.run([f"state_out.{n}" for n in names], {"s": w.s.reshape(1, 5, -1).astype(np.float32)})
+    feeds = {f"state_in.{n}": a for n, a in zip(names, st, strict=True)}
+    outs = ["pose", *[f"state_out.{n}" for n in names]]
+    poses = []
+    for k in range(w.tokens):
+        feeds["x"] = np.ascontiguousarray(w.x[8 * k : 8 * k + 8][None], np.float32)
+        r = step.run(outs, feeds)
+        poses.append(r[0].reshape(9))
+        for n, a in zip(names, r[1:], strict=True):
+            feeds[f"state_in.{n}"] = a
+    final = {n: feeds[f"state_in.{n}"] for n in names}
+    return np.asarray(poses, np.float64), final
+
+
+def ort_full_poses(full_path: Path, w: Window) -> np.ndarray:
+    sess = cpu_session(full_path)
+    r = sess.run(
+        ["poses"], {"x": w.x[None].astype(np.float32), "s": w.s.reshape(1, 5, -1).astype(np.float32)}
+    )
+    return np.asarray(r[0][0], np.float64)
+
+
+def torch_poses(net: torch.nn.Module, w: Window, window: int | None) -> np.ndarray:
+    """PyTorch poses with the step's semantics (reference: banded attention of the KV window)."""
+    x = torch.from_numpy(w.x[None].astype(np.float32))
+    s = torch.from_numpy(w.s.reshape(1, 5, -1).astype(np.float32))
+    with torch.no_grad():
+        y = net(x, s, window_tokens=window) if net.variant == "reference" else net(x, s)
+    return y[0].double().numpy()
+
+
+# --------------------------------------------------------------------------------------------- thresholds
+def _check(name: str, value: float | None, limit: float | None, cmp: str = "<=") -> dict[str, Any] | None:
+    if limit is None:
+        return None
+    ok = value is not None and math.isfinite(value) and (value <= limit if cmp == "<=" else value >= limit)
+    return {"name": name, "value": value, "limit": limit, "passed": bool(ok)}
+
+
+def _clean(o: Any) -> Any:
+    """Strict JSON: NaN/inf -> None, numpy -> python."""
+    if isinstance(o, dict):
+        return {str(k): _clean(v) for k, v in o.items()}
+    if isinstance(o, list | tuple):
+        return [_clean(v) for v in o]
+    if isinstance(o, np.generic):
+        o = o.item()
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    return o
+
+
+# ------------------------------------------------------------------------------------------------ export
+def run_export(
+    checkpoint: str | os.PathLike[str],
+    profile: Profile,
+    out: str | os.PathLike[str],
+    *,
+    quiet: bool = False,
+    overwrite: bool = True,
+    windows: WindowSet | None = None,
+    calib_windows: WindowSet | None = None,
+    latency: bool = True,
+    progress_stream: Any = None,
+    enforce_latency: bool | None = None,
+) -> dict[str, Any]:
+    """Export ``checkpoint`` for ``profile`` into directory ``out``; returns the report dict.
+
+    Raises CheckpointError (bad checkpoint), CalibrationError (no calibration data), ExportError (the
+    exporter failed) or ExportFailed (thresholds missed; the files are in ``out.failed``). ``windows`` /
+    ``calib_windows`` override the profile's simulated evaluation / calibration sets (tests)."""
+    from hoov_edge.model.checkpoint import load_checkpoint
+
+    out = Path(out)
+    if out.exists() and not overwrite:
+        raise FileExistsError(f"{out} exists (use --overwrite)")
+    p = profile
+    prog = Progress(8 + (1 if p.qnn.check else 0), progress_stream, quiet)
+    t_start = time.monotonic()
+    prog(f"loading checkpoint {checkpoint}")
+    net, meta = load_checkpoint(checkpoint)
+    torch.set_num_threads(1)
+    cfg = net.cfg
+    sha = str(meta.get("weights_sha256", ""))
+    window = cfg.window_tokens if net.variant == "reference" else None
+    full_window = window if (p.export.full_window == "step") else None
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it 0700; the export is an ordinary directory
+    report: dict[str, Any] = {
+        "hoov_edge_version": __version__,
+        "checkpoint": str(checkpoint),
+        "checkpoint_sha256": sha,
+        "checkpoint_provenance": meta.get("provenance", {}),
+        "variant": net.variant,
+        "config": cfg.to_dict(),
+        "profile": p.to_dict(),
+        "graphs": {},
+    }
+    try:
+        prog("building evaluation windows (simulated sessions -> fusion pipeline)")
+        ev = p.evaluation
+        if windows is None:
+            windows = simulated_windows(
+                ev.sessions,
+                ev.seed,
+                duration=ev.duration,
+                fov=ev.fov,
+                min_tokens=ev.min_tokens,
+                max_tokens=ev.max_tokens,
+            )
+        if len(windows) == 0:
+            raise CalibrationError("empty evaluation set: the simulated sessions gave no out-of-view window")
+        prog.note(f"{len(windows)} windows, {windows.tokens} tokens, skipped {windows.skipped}")
+        report["evaluation_set"] = {
+            "windows": len(windows),
+            "tokens": windows.tokens,
+            "skipped": windows.skipped,
+            "sessions": ev.sessions,
+            "seed": ev.seed,
+            "duration_s": ev.duration,
+            "fov": ev.fov,
+        }
+
+        if p.precision == "qdq" or p.qnn.check:
+            cal = p.calibration
+            if calib_windows is None:
+                calib_windows = simulated_windows(
+                    cal.sessions,
+                    cal.seed,
+                    duration=cal.duration,
+                    fov=cal.fov,
+                    min_tokens=cal.min_tokens,
+                    max_tokens=cal.max_tokens,
+                )
+            if len(calib_windows) == 0:
+                raise CalibrationError(
+                    "empty calibration set: the calibration sessions gave no out-of-view window"
+                )
+        fp = tmp / "fp32"
+        fp.mkdir()
+        prog(
+            f"exporting fp32 graphs {list(p.graphs)} (opset {p.opset}, {net.variant}, cache {p.export.cache})"
+        )
+        paths32: dict[str, Path] = {}
+        for g in p.graphs:
+            t0 = time.monotonic()
+            export_graph(
+                net,
+                g,
+                fp / f"{g}.onnx",
+                opset=p.opset,
+                fused=p.export.fused,
+                cache=p.export.cache,
+                conv_gemm=p.export.conv_gemm,
+                full_window=full_window,
+                checkpoint_sha256=sha,
+                # the RMT's full graph unrolls its segment loop: static T = the longest parity window
+                example_tokens=max(w.tokens for w in windows.windows) if net.variant == "rmt" else 16,
+            )
+            paths32[g] = fp / f"{g}.onnx"
+            prog.note(f"{g}: {file_mb(paths32[g]):.2f} MB in {time.monotonic() - t0:.1f}s")
+
+        # ---------------------------------------------------------------- fp32 parity
+        prog("fp32 parity: onnxruntime vs PyTorch (every graph), step (closed loop) vs full")
+        par = fp32_parity(net, paths32, windows.windows, window, full_window)
+        report["parity_fp32"] = par
+        prog.note(", ".join(f"{k} {v:.2e}" for k, v in par.items() if isinstance(v, float)))
+
+        # ---------------------------------------------------------------- conversion
+        prog(f"converting to {p.precision_tag} ({', '.join(p.converted_graphs()) or 'nothing'})")
+        final: dict[str, Path] = {}
+        feeds: list[dict[str, np.ndarray]] = []
+        calib_info: dict[str, Any] = {}
+        if p.precision == "qdq" or p.qnn.check:
+            cal = p.calibration
+            assert calib_windows is not None
+            feeds, cal_poses = collect_step_feeds(
+                paths32["init"],
+                paths32["step"],
+                calib_windows.windows,
+                p.quantization.calibration_steps,
+                cal.seed,
+            )
+            calib_info = {
+                "windows": len(calib_windows),
+                "tokens": calib_windows.tokens,
+                "feeds": len(feeds),
+                "pose_min": cal_poses.min(0).tolist(),
+                "pose_max": cal_poses.max(0).tolist(),
+                "sessions": cal.sessions,
+                "seed": cal.seed,
+            }
+            report["calibration_set"] = calib_info
+            prog.note(f"calibration: {len(feeds)} closed-loop step feeds from {len(calib_windows)} windows")
+        for g in p.graphs:
+            if g not in p.converted_graphs():
+                shutil.copy2(paths32[g], tmp / f"{g}.onnx")
+                final[g] = tmp / f"{g}.onnx"
+                continue
+            dst = tmp / f"{g}.onnx"
+            if p.precision == "fp16":
+                to_fp16(paths32[g], dst)
+            elif p.precision == "int8-dynamic":
+                quantize_int8_dynamic(paths32[g], dst, per_channel=p.quantization.per_channel)
+            elif p.precision == "qdq":
+                q = p.quantization
+                quantize_qdq(
+                    paths32[g],
+                    dst,
+                    feeds,
+                    activation=q.activation,
+                    weight=q.weight,
+                    per_channel=q.per_channel,
+                    scheme=q.scheme,
+                    output_range=q.output_range,
+                    op_types=list(q.op_types) or None,
+                )
+            copy_metadata(paths32[g], dst, p.precision_tag)
+            final[g] = dst
+        for g, path in final.items():
+            info: dict[str, Any] = {
+                "file": path.name,
+                "size_mb": round(file_mb(path), 3),
+                "precision": p.precision_tag if g in p.converted_graphs() else "fp32",
+                "ops": op_counts(path),
+            }
+            if g == "step":
+                info["macs"] = count_macs(paths32["step"])
+            report["graphs"][g] = info
+
+        # ---------------------------------------------------------------- accuracy
+        prog("accuracy on the evaluation set: PyTorch vs fp32 ONNX vs target precision")
+        report["accuracy"] = accuracy_report(net, paths32, final, windows.windows, window, p)
+        a = report["accuracy"]
+        prog.note(
+            f"mean position error: torch {a['torch']['mean_pos_cm']:.3f} cm, "
+            f"target {a['target']['mean_pos_cm']:.3f} cm (change {a['mean_pos_delta_cm']:+.4f} cm), "
+            f"rotation change {a['rot_delta_deg']:+.4f} deg"
+        )
+
+        # ---------------------------------------------------------------- latency
+        prog("latency (CPU EP, 1 thread, pinned to one core)")
+        if latency and "step" in final:
+            report["latency"] = latency_report(final, windows.windows[0], p)
+            lt = report["latency"]["step"]
+            prog.note(
+                f"step median {lt['median_ms']:.3f} ms "
+                f"(passes {lt['spread_ms'][0]:.3f}-{lt['spread_ms'][1]:.3f}), "
+                f"p99 {lt['p99_ms']:.3f} ms, {report['graphs']['step']['macs']['total'] / 1e6:.2f} M MACs"
+            )
+
+        if p.qnn.check:
+            prog(f"QNN HTP proof ({p.qnn.steps} steps, CPU fallback disabled)")
+            from hoov_edge.export.qnn import check_qnn_step
+
+            ctx = tmp / "step_qnn_ctx.onnx" if p.qnn.context_binary else None
+            qres = check_qnn_step(
+                final["step"],
+                feeds[: p.qnn.steps],
+                tolerance=p.qnn.tolerance,
+                fp32_step=paths32["step"],
+                context_path=ctx,
+                provider_options=p.qnn.provider_options,
+            )
+            report["qnn"] = qres.to_dict()
+            if qres.context_binary:
+                report["qnn"]["context_binary"] = Path(qres.context_binary).name
+            prog.note(
+                f"accepted {qres.accepted}, max |HTP - CPU| {qres.max_abs_pose_vs_cpu:.4g}, "
+                f"emulated {qres.emulated_ms_median:.0f} ms/step {qres.error}"
+            )
+
+        # ---------------------------------------------------------------- thresholds
+        prog("thresholds")
+        enforce = p.latency.enforce if enforce_latency is None else enforce_latency
+        report["thresholds"] = evaluate_thresholds(report, p)
+        for c in report["thresholds"]:
+            c["gate"] = bool(enforce or "latency" not in c["name"])
+        report["passed"] = all(c["passed"] for c in report["thresholds"] if c["gate"])
+        report["elapsed_s"] = round(time.monotonic() - t_start, 1)
+        shutil.rmtree(fp)
+        with open(tmp / "report.json", "w", encoding="utf-8") as f:
+            json.dump(_clean(report), f, indent=2, allow_nan=False)
+        missed = [c for c in report["thresholds"] if not c["passed"] and c["gate"]]
+        dest = out if not missed else out.with_name(out.name + ".failed")
+        if dest.exists():
+            shutil.rmtree(dest)
+        os.replace(tmp, dest)
+        for c in report["thresholds"]:
+            flag = "ok  " if c["passed"] else ("MISS" if c["gate"] else "miss (advisory)")
+            prog.note(f"{flag} {c['name']}: {c['value']} (limit {c['limit']})")
+        if missed:
+            names = ", ".join(f"{c['name']} = {c['value']} (limit {c['limit']})" for c in missed)
+            raise ExportFailed(f"export missed thresholds: {names}; files left in {dest}", report)
+        return report
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def fp32_parity(
+    net: torch.nn.Module,
+    paths: dict[str, Path],
+    windows: Sequence[Window],
+    window: int | None,
+    full_window: int | None,
+    n_windows: int = 3,
+) -> dict[str, Any]:
+    """Max abs differences (m / 6D units) of the fp32 graphs: init state vs ``net.init_state``, step poses
+    (closed loop) vs PyTorch, full vs PyTorch, step vs full."""
+    from hoov_edge.export.onnx_export import read_metadata
+
+    ws = sorted(windows, key=lambda w: -w.tokens)[:n_windows]
+    res: dict[str, Any] = {"windows": len(ws), "tokens": int(sum(w.tokens for w in ws))}
+    if "init" in paths:
+        impl = read_metadata(paths["init"]).get("hoov.step_impl", "model")
+        fused = impl.startswith("fused")
+        cache = impl.split("-")[1] if fused else "fifo"
+        sess = cpu_session(paths["init"])
+        names = [o.name.removeprefix("state_out.") for o in sess.get_outputs()]
+        d = 0.0
+        for w in ws:
+            st = dict(
+                zip(names, sess.run(None, {"s": w.s.reshape(1, 5, -1).astype(np.float32)}), strict=True)
+            )
+            tst = {k: torch.from_numpy(np.asarray(v)) for k, v in st.items()}
+            mapped = to_model_state(net, tst, fused, cache)
+            with torch.no_grad():
+                ref = net.init_state(torch.from_numpy(w.s.reshape(1, 5, -1).astype(np.float32)))
+            for n in names:
+                d = max(d, float((mapped[n].double() - ref[n].double()).abs().max()))
+        res["init_vs_torch"] = d
+    torch_ref = {id(w): torch_poses(net, w, window) for w in ws}
+    if "step" in paths:
+        d = 0.0
+        for w in ws:
+            sp, _ = ort_step_poses(paths["init"], paths["step"], w)
+            d = max(d, float(np.abs(sp - torch_ref[id(w)]).max()))
+        res["step_vs_torch"] = d
+    if "full" in paths:
+        d, ds = 0.0, 0.0
+        compare_step = "step" in paths
+        static_t = read_metadata(paths["full"]).get("hoov.full_tokens")
+        for w in ws:
+            if static_t is not None and w.tokens != int(static_t):
+                continue  # static-length full graph (RMT): only windows of its length
+            fpz = ort_full_poses(paths["full"], w)
+            tref = (
+                torch_ref[id(w)]
+                if window == full_window or net.variant != "reference"
+                else torch_poses(net, w, None)
+            )
+            d = max(d, float(np.abs(fpz - tref).max()))
+            if compare_step:
+                # the step equals the full graph whenever the full graph is banded like the step, or while
+                # the sequence fits the window
+                if full_window == window or net.variant != "reference" or w.tokens <= (window or 0) - 1:
+                    sp, _ = ort_step_poses(paths["init"], paths["step"], w)
+                    ds = max(ds, float(np.abs(sp - fpz).max()))
+        res["full_vs_torch"] = d
+        if compare_step:
+            res["step_vs_full"] = ds
+    return res
+
+
+def _poses_for(paths: dict[str, Path], windows: Sequence[Window]) -> list[np.ndarray]:
+    return [ort_step_poses(paths["init"], paths["step"], w)[0] for w in windows]
+
+
+def accuracy_report(
+    net: torch.nn.Module,
+    paths32: dict[str, Path],
+    final: dict[str, Path],
+    windows: Sequence[Window],
+    window: int | None,
+    p: Profile,
+) -> dict[str, Any]:
+    ws = list(windows)
+    torch_preds = [torch_poses(net, w, window) for w in ws]
+    acc_t = accuracy(torch_preds, ws)
+    out: dict[str, Any] = {"torch": acc_t}
+    if "step" in final:
+        fp32_preds = _poses_for(paths32, ws)
+        out["onnx_fp32"] = accuracy(fp32_preds, ws)
+        tgt_preds = _poses_for(final, ws) if p.converted_graphs() else fp32_preds
+        out["target"] = accuracy(tgt_preds, ws)
+        dev = np.concatenate([np.abs(a - b).max(axis=1) for a, b in zip(tgt_preds, torch_preds, strict=True)])
+        out["target_vs_torch_max_abs"] = float(dev.max())
+        out["target_vs_torch_rms"] = float(np.sqrt(np.mean(dev**2)))
+    else:
+        out["target"] = acc_t
+    out["mean_pos_delta_cm"] = out["target"]["mean_pos_cm"] - acc_t["mean_pos_cm"]
+    out["rot_delta_deg"] = out["target"]["mean_rot_deg"] - acc_t["mean_rot_deg"]
+    out["graph"] = "init+step closed loop" if "step" in final else "torch only"
+    return out
+
+
+def latency_report(final: dict[str, Path], w: Window, p: Profile) -> dict[str, Any]:
+    from hoov_edge.export.onnx_export import read_metadata
+
+    lat = p.latency
+    res: dict[str, Any] = {"threads": 1}
+    with pinned() as core:
+        res["core"] = core
+        total, _ = time_step(
+            final["init"], final["step"], w.s, w.x, steps=lat.steps, warmup=lat.warmup, passes=lat.passes
+        )
+        res["step"] = total.to_dict()
+        sess = cpu_session(final["init"])
+        feed = {"s": w.s.reshape(1, 5, -1).astype(np.float32)}
+        sess.run(None, feed)
+        ts = []
+        for _ in range(20):
+            ti = time.perf_counter_ns()
+            sess.run(None, feed)
+            ts.append((time.perf_counter_ns() - ti) / 1e6)
+        res["init_ms"] = float(np.median(ts))
+        if "full" in final and read_metadata(final["full"]).get("hoov.full_tokens") is None:
+            res["full_1s"] = time_full(final["full"], w.s, 53, w.x, runs=5).to_dict()
+    return res
+
+
+def evaluate_thresholds(report: dict[str, Any], p: Profile) -> list[dict[str, Any]]:
+    th = p.thresholds
+    par = report.get("parity_fp32", {})
+    acc = report.get("accuracy", {})
+    checks = []
+    for key in ("init_vs_torch", "step_vs_torch", "full_vs_torch"):
+        if key in par:
+            checks.append(_check(f"fp32 parity {key} (max abs)", par[key], th.parity_max_abs))
+    if "step_vs_full" in par:
+        checks.append(
+            _check(
+                "fp32 step (closed loop) vs full graph (max abs)",
+                par["step_vs_full"],
+                th.step_vs_full_max_abs,
+            )
+        )
+    checks.append(
+        _check("mean position error change (cm)", acc.get("mean_pos_delta_cm"), th.mean_pos_delta_cm)
+    )
+    if th.rot_delta_deg is not None:
+        checks.append(_check("rotation error change (deg)", acc.get("rot_delta_deg"), th.rot_delta_deg))
+    if "step" in report["graphs"]:
+        checks.append(_check("step graph size (MB)", report["graphs"]["step"]["size_mb"], th.step_size_mb))
+        lat = report.get("latency", {}).get("step", {})
+        checks.append(_check("step latency median, 1 thread (ms)", lat.get("median_ms"), th.step_latency_ms))
+    if p.qnn.check:
+        q = report.get("qnn", {})
+        checks.append(
+            {
+                "name": "QNN HTP accepts the whole step graph (CPU fallback disabled)",
+                "value": bool(q.get("accepted")),
+                "limit": True,
+                "passed": bool(q.get("accepted")),
+            }
+        )
+        checks.append(
+            _check(
+                "QNN HTP vs CPU QDQ pose (max abs)",
+                q.get("max_abs_pose_vs_cpu"),
+                th.qnn_max_abs if th.qnn_max_abs is not None else p.qnn.tolerance,
+            )
+        )
+    return [c for c in checks if c is not None]
