@@ -96,9 +96,11 @@ def test_live_serial_and_headset_in_real_time(tmp_path: Path) -> None:
         os.close(s)
     n = sum(b.n for b in batches)
     assert pipe.health.samples == n and pipe.health.lost_samples == 0 and pipe.health.lost_frames == 0
-    # this wristband runs > 1 % off the model's 427 Hz, so the runtime resamples onto the model's grid
-    ratio = min(1.0, 427.0 / hello.sample_rate_hz)
-    assert (pipe.resampler is not None) == (abs(hello.sample_rate_hz / 427.0 - 1) > 0.01)
+    # the runtime resamples onto the model's 427 Hz grid only beyond the rate spread training covers
+    tol = pipe.config.resample_tolerance
+    resampled = abs(hello.sample_rate_hz / 427.0 - 1) > tol
+    assert (pipe.resampler is not None) == resampled
+    ratio = min(1.0, 427.0 / hello.sample_rate_hz) if resampled else 1.0
     assert pipe.stats.imu_samples == pytest.approx(n * ratio, abs=3)
     assert pipe.stats.headset_frames == len(frames)
     assert pipe.tracker.stats.handoffs >= 1 and pipe.tracker.stats.steps > 10

@@ -86,7 +86,24 @@ def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -
     dt = _clock() - t0
     out["batch_streams"] = batch
     out["batch_ekf_samples_per_s"] = batch * batch_steps / dt
+    out.update(fuse_session_speed(duration=min(20.0, max(2.0, samples / FS))))
     return out
+
+
+def fuse_session_speed(seed: int = 11, duration: float = 20.0, repeats: int = 3) -> dict[str, float]:
+    """``fuse_session`` (the training-data form) on the runtime's view of a simulated session: best of
+    ``repeats`` on the process CPU clock."""
+    from hoov_edge.fusion.pipeline import fuse_session
+    from hoov_edge.runtime.offline import runtime_inputs
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    t, acc, gyro, head, hand = runtime_inputs(simulate_session(seed, SimConfig(duration=duration)))
+    best = math.inf
+    for _ in range(repeats):
+        t0 = _clock()
+        fuse_session(t, acc, gyro, *head, *hand)
+        best = min(best, _clock() - t0)
+    return {"fuse_session_us_per_sample": best / len(t) * 1e6, "fuse_session_samples_per_s": len(t) / best}
 
 
 def synthetic_head(

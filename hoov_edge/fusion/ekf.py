@@ -32,6 +32,7 @@ Bad samples (non-finite values, ``dt <= 0``) are skipped and counted; the filter
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
@@ -132,11 +133,14 @@ class EKFState:
         self.stats: dict[str, Any] = dict.fromkeys(STAT_NAMES, 0)
 
     def copy(self) -> EKFState:
-        s = EKFState()
-        for k in self.__slots__:
-            v = getattr(self, k)
-            setattr(s, k, dict(v) if isinstance(v, dict) else v)
+        s = EKFState.__new__(EKFState)
+        for k in _COPY_SLOTS:
+            setattr(s, k, getattr(self, k))
+        s.stats = dict(self.stats)
         return s
+
+
+_COPY_SLOTS = tuple(k for k in EKFState.__slots__ if k != "stats")
 
 
 def _init_p(cfg: EKFConfig, z: Any) -> tuple:
@@ -171,39 +175,71 @@ def _sym(p: list) -> list:
     return p
 
 
-def _flush(s: EKFState, cfg: EKFConfig) -> list:
+# Symmetric 6x6 results are computed on the upper triangle only (flat index, i, j for j >= i) and then
+# spread to the full row-major 36-tuple: the lower entries are the very same floats ``_sym`` would copy.
+_UPPER6 = tuple((i * 6 + j, i, j) for i in range(6) for j in range(i, 6))
+_sym_from_upper = operator.itemgetter(
+    *(_UPPER6.index((min(i, j) * 6 + max(i, j), min(i, j), max(i, j))) for i in range(6) for j in range(6))
+)
+
+
+def _m3_mul(a: tuple, b: tuple) -> tuple:
+    """``A B`` for row-major 3x3 9-tuples (each entry summed left to right over k)."""
+    return (
+        a[0] * b[0] + a[1] * b[3] + a[2] * b[6], a[0] * b[1] + a[1] * b[4] + a[2] * b[7],
+        a[0] * b[2] + a[1] * b[5] + a[2] * b[8],
+        a[3] * b[0] + a[4] * b[3] + a[5] * b[6], a[3] * b[1] + a[4] * b[4] + a[5] * b[7],
+        a[3] * b[2] + a[4] * b[5] + a[5] * b[8],
+        a[6] * b[0] + a[7] * b[3] + a[8] * b[6], a[6] * b[1] + a[7] * b[4] + a[8] * b[7],
+        a[6] * b[2] + a[7] * b[5] + a[8] * b[8],
+    )  # fmt: skip
+
+
+def _m3_mul_t(a: tuple, b: tuple) -> tuple:
+    """``A B^T`` for row-major 3x3 9-tuples (each entry summed left to right over k)."""
+    return (
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2], a[0] * b[3] + a[1] * b[4] + a[2] * b[5],
+        a[0] * b[6] + a[1] * b[7] + a[2] * b[8],
+        a[3] * b[0] + a[4] * b[1] + a[5] * b[2], a[3] * b[3] + a[4] * b[4] + a[5] * b[5],
+        a[3] * b[6] + a[4] * b[7] + a[5] * b[8],
+        a[6] * b[0] + a[7] * b[1] + a[8] * b[2], a[6] * b[3] + a[7] * b[4] + a[8] * b[5],
+        a[6] * b[6] + a[7] * b[7] + a[8] * b[8],
+    )  # fmt: skip
+
+
+def _flush(s: EKFState, cfg: EKFConfig) -> tuple:
     """Covariance at the current time: apply the accumulated Phi and Q since t_upd (exact for the attitude
-    noise; the bias random walk is added on the bias block only, its cross terms are O(N_b^2 dt^2))."""
-    p = list(s.p)
+    noise; the bias random walk is added on the bias block only, its cross terms are O(N_b^2 dt^2)).
+
+    With ``Phi = [[I, A], [0, I]]`` (``A`` = accumulated ``-R dt``): ``P_aa += A P_ab^T + P_ab A^T +
+    A P_bb A^T + Q_a I``, ``P_ab += A P_bb``, ``P_bb += Q_b I``; returned symmetric (row-major 36-tuple)."""
+    p = s.p
     a = s.sa
     pbb = (p[21], p[22], p[23], p[27], p[28], p[29], p[33], p[34], p[35])
     pab = (p[3], p[4], p[5], p[9], p[10], p[11], p[15], p[16], p[17])
-    tm = [0.0] * 9
-    u = [0.0] * 9
-    for i in range(3):
-        a0, a1, a2 = a[i * 3], a[i * 3 + 1], a[i * 3 + 2]
-        for j in range(3):
-            tm[i * 3 + j] = a0 * pbb[j] + a1 * pbb[3 + j] + a2 * pbb[6 + j]
-            u[i * 3 + j] = a0 * pab[j * 3] + a1 * pab[j * 3 + 1] + a2 * pab[j * 3 + 2]
+    tm = _m3_mul(a, pbb)  # A P_bb
+    u = _m3_mul_t(a, pab)  # A P_ab^T
+    w = _m3_mul_t(tm, a)  # A P_bb A^T
     qa = s.qa
     qb = cfg.bias_walk * cfg.bias_walk * s.sdt
-    for i in range(3):
-        t0, t1, t2 = tm[i * 3], tm[i * 3 + 1], tm[i * 3 + 2]
-        for j in range(i, 3):
-            v = (
-                p[i * 6 + j]
-                + u[i * 3 + j]
-                + u[j * 3 + i]
-                + (t0 * a[j * 3] + t1 * a[j * 3 + 1] + t2 * a[j * 3 + 2])
-            )
-            p[i * 6 + j] = v + qa if i == j else v
-        p[i * 6 + 3] = p[i * 6 + 3] + t0
-        p[i * 6 + 4] = p[i * 6 + 4] + t1
-        p[i * 6 + 5] = p[i * 6 + 5] + t2
-    p[21] = p[21] + qb
-    p[28] = p[28] + qb
-    p[35] = p[35] + qb
-    return _sym(p)
+    a00 = p[0] + u[0] + u[0] + w[0] + qa
+    a01 = p[1] + u[1] + u[3] + w[1]
+    a02 = p[2] + u[2] + u[6] + w[2]
+    a11 = p[7] + u[4] + u[4] + w[4] + qa
+    a12 = p[8] + u[5] + u[7] + w[5]
+    a22 = p[14] + u[8] + u[8] + w[8] + qa
+    b0 = (p[3] + tm[0], p[4] + tm[1], p[5] + tm[2])
+    b1 = (p[9] + tm[3], p[10] + tm[4], p[11] + tm[5])
+    b2 = (p[15] + tm[6], p[16] + tm[7], p[17] + tm[8])
+    c00, c01, c02, c11, c12, c22 = p[21] + qb, p[22], p[23], p[28] + qb, p[29], p[35] + qb
+    return (
+        a00, a01, a02, *b0,
+        a01, a11, a12, *b1,
+        a02, a12, a22, *b2,
+        b0[0], b1[0], b2[0], c00, c01, c02,
+        b0[1], b1[1], b2[1], c01, c11, c12,
+        b0[2], b1[2], b2[2], c02, c12, c22,
+    )  # fmt: skip
 
 
 def _init_lanes(s: EKFState, t: Any, gyr: tuple, acc: tuple, cfg: EKFConfig, ops: Ops, first: Any) -> None:
@@ -482,13 +518,9 @@ def _measure(s: EKFState, due: Any, cfg: EKFConfig, ops: Ops) -> None:
             k1[i] = c1 * i11 + c2 * i12
             k2[i] = c1 * i12 + c2 * i22
             dx[i] = k1[i] * r1 + k2[i] * r2
-        pn = list(p)
-        for i in range(6):
-            for j in range(i, 6):
-                pn[i * 6 + j] = p[i * 6 + j] - k1[i] * p[12 + j] + k2[i] * p[j]
-        pn = _sym(pn)
+        pn = _sym_from_upper([p[ij] - k1[i] * p[12 + j] + k2[i] * p[j] for ij, i, j in _UPPER6])
         qn, bn = _inject(q, b, tuple(dx), cfg, ops)
-        p = selt(accept, tuple(pn), p)
+        p = selt(accept, pn, p)
         q = selt(accept, qn, q)
         b = selt(accept, bn, b)
         s.awl = selt(accept, _rot_small(awl, dx), awl)
@@ -525,24 +557,25 @@ def _inv3(m: tuple) -> tuple:
 
 def _update3(p: Any, o: int, res: tuple, var: Any, ops: Ops) -> tuple[tuple, tuple]:
     """Kalman update with H selecting the 3 states at offset ``o``: returns (P, dx)."""
-    sm = tuple(
-        p[(o + i) * 6 + o + j] + var if i == j else p[(o + i) * 6 + o + j] for i in range(3) for j in range(3)
+    d = o * 6 + o
+    sm = (
+        p[d] + var, p[d + 1], p[d + 2],
+        p[d + 6], p[d + 7] + var, p[d + 8],
+        p[d + 12], p[d + 13], p[d + 14] + var,
+    )  # fmt: skip
+    s0, s1, s2, s3, s4, s5, s6, s7, s8 = _inv3(sm)
+    # K = P H^T S^-1: row i of K from row i of the 6x3 column block P[:, o:o+3]
+    k = [
+        (p0 * s0 + p1 * s3 + p2 * s6, p0 * s1 + p1 * s4 + p2 * s7, p0 * s2 + p1 * s5 + p2 * s8)
+        for p0, p1, p2 in [(p[i * 6 + o], p[i * 6 + o + 1], p[i * 6 + o + 2]) for i in range(6)]
+    ]
+    r0, r1, r2 = res
+    dx = tuple([k0 * r0 + k1 * r1 + k2 * r2 for k0, k1, k2 in k])
+    o0, o1, o2 = o * 6, (o + 1) * 6, (o + 2) * 6
+    pn = _sym_from_upper(
+        [p[ij] - k[i][0] * p[o0 + j] - k[i][1] * p[o1 + j] - k[i][2] * p[o2 + j] for ij, i, j in _UPPER6]
     )
-    si = _inv3(sm)
-    k = [0.0] * 18
-    for i in range(6):
-        p0, p1, p2 = p[i * 6 + o], p[i * 6 + o + 1], p[i * 6 + o + 2]
-        for j in range(3):
-            k[i * 3 + j] = p0 * si[j] + p1 * si[3 + j] + p2 * si[6 + j]
-    dx = tuple(k[i * 3] * res[0] + k[i * 3 + 1] * res[1] + k[i * 3 + 2] * res[2] for i in range(6))
-    pn = list(p)
-    for i in range(6):
-        k0, k1, k2 = k[i * 3], k[i * 3 + 1], k[i * 3 + 2]
-        for j in range(i, 6):
-            pn[i * 6 + j] = (
-                p[i * 6 + j] - k0 * p[o * 6 + j] - k1 * p[(o + 1) * 6 + j] - k2 * p[(o + 2) * 6 + j]
-            )
-    return tuple(_sym(pn)), dx
+    return pn, dx
 
 
 def _inject(q: tuple, b: tuple, dx: tuple, cfg: EKFConfig, ops: Ops) -> tuple[tuple, tuple]:
@@ -578,7 +611,7 @@ def _ori_update(s: EKFState, qm: tuple, sigma: Any, cfg: EKFConfig, ops: Ops) ->
         qm = (np.where(ok, qm[0], one), *(np.where(ok, v, 0.0 * one) for v in qm[1:]))
         sigma = np.where(ok, sigma, one)
     qm = g.lq_normalize(qm)
-    p = tuple(_flush(s, cfg))
+    p = _flush(s, cfg)
     e = g.lq_mul(qm, g.lq_conj(s.q))  # world-frame error rotation
     sgn = ops.where(e[0] < 0.0, -1.0, 1.0)
     ew = e[0] * sgn

@@ -94,7 +94,8 @@ class MountEstimator:
         )
         x = self.qa
         for _ in range(iters):
-            y = tuple(n[i][0] * x[0] + n[i][1] * x[1] + n[i][2] * x[2] + n[i][3] * x[3] for i in range(4))
+            x0, x1, x2, x3 = x
+            y = [r[0] * x0 + r[1] * x1 + r[2] * x2 + r[3] * x3 for r in n]
             ny = y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + y[3] * y[3]
             if not ny > 1e-30:
                 return

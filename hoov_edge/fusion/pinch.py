@@ -19,6 +19,7 @@ batch :func:`detect_pinches`; decisions are identical.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import Any
@@ -105,17 +106,18 @@ def _pinch_scalar(s: PinchState, t: float, m: float, cfg: PinchConfig) -> tuple[
         dt = t - s.t
         if not dt <= 0.1:
             dt = 0.1
-        a_hp = _alpha(cfg.hp_cutoff, dt)
+        leak, a_hp, a_lp = _coeffs(cfg.decay, cfg.hp_cutoff, cfg.adapt_tau, dt)
         lp_hp = s.lp_hp + a_hp * (m - s.lp_hp)
         x = m if cfg.mode == "reference" else m - lp_hp
         d = abs(x - s.x_prev)
     else:
         dt = 1.0 / PAPER_RATE
+        leak, _, a_lp = _coeffs(cfg.decay, cfg.hp_cutoff, cfg.adapt_tau, dt)
         lp_hp = m
         x = m if cfg.mode == "reference" else m - lp_hp
         d = 0.0
-    c = s.c * _leak(cfg.decay, dt) + d
-    clp = s.clp + (dt / (cfg.adapt_tau + dt)) * (s.c - s.clp)
+    c = s.c * leak + d
+    clp = s.clp + a_lp * (s.c - s.clp)
     if cfg.mode == "reference":
         th = cfg.threshold
     else:
@@ -128,6 +130,13 @@ def _pinch_scalar(s: PinchState, t: float, m: float, cfg: PinchConfig) -> tuple[
         s.t_event = t
     s.armed = not above  # a transient above the threshold is consumed, fired or (refractory) not
     return c, ev
+
+
+@functools.lru_cache(maxsize=1024)
+def _coeffs(decay: float, hp_cutoff: float, adapt_tau: float, dt: float) -> tuple[float, float, float]:
+    """Per-``dt`` factors of the scalar step (leak, high-pass alpha, adaptive low-pass alpha), memoised:
+    a stream's sample spacing takes few distinct values, and a cached float is the very value computed."""
+    return _leak(decay, dt), _alpha(hp_cutoff, dt), dt / (adapt_tau + dt)
 
 
 def _leak(decay: float, dt: Any) -> Any:

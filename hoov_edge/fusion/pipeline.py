@@ -35,7 +35,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
 from hoov_edge.fusion import features as F
-from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
+from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF, _ori_update
+from hoov_edge.fusion.lanes import SCALAR
 from hoov_edge.fusion.mount import MountConfig, MountEstimator
 from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
 from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleConfig
@@ -68,7 +69,7 @@ class FusionConfig:
         )
 
 
-@dataclass
+@dataclass(slots=True)
 class ImuResult:
     """Per-sample output of :meth:`StreamingFusion.push_imu` (tuples of floats; cheap)."""
 
@@ -247,8 +248,11 @@ class StreamingFusion:
 
     def _x(self, acc: tuple, gyro: tuple, hp: tuple, hq: tuple, q: tuple, wq: tuple) -> NDArray[np.float32]:
         o, rl = self._frame_lanes  # type: ignore[misc]
-        acc = tuple(v if math.isfinite(v) else 0.0 for v in acc)
-        gyro = tuple(v if math.isfinite(v) else 0.0 for v in gyro)
+        isf = math.isfinite
+        if not (isf(acc[0]) and isf(acc[1]) and isf(acc[2])):
+            acc = tuple(v if isf(v) else 0.0 for v in acc)
+        if not (isf(gyro[0]) and isf(gyro[1]) and isf(gyro[2])):
+            gyro = tuple(v if isf(v) else 0.0 for v in gyro)
         return np.array(F.x_row_lanes(o, rl, acc, gyro, hp, hq, q, wq), dtype=np.float32)
 
     # ------------------------------------------------------------------------------------------ hand-off
@@ -304,9 +308,6 @@ def _norm3(v: tuple) -> float:
 
 
 def _ori(ekf: OrientationEKF, qm: tuple, sigma: float) -> Any:
-    from hoov_edge.fusion.ekf import _ori_update
-    from hoov_edge.fusion.lanes import SCALAR
-
     return _ori_update(ekf.state, qm, sigma, ekf.config, SCALAR)
 
 

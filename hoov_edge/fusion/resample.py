@@ -23,6 +23,7 @@ sample (a test asserts equality).
 from __future__ import annotations
 
 import bisect
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -49,13 +50,11 @@ FLAG_NONE = 3  # no frame visible at all (identity pose, zeros)
 
 
 def _hermite_coeffs(
-    ops: Ops, h: Any, tk: Any, tk1: Any, tkm: Any, tk2: Any, has_m: Any, has_2: Any,
-    a: Any, b: Any, am: Any, b2: Any,
-) -> tuple:  # fmt: skip
+    ops: Ops, h: Any, dm: Any, d2: Any, has_m: Any, has_2: Any, a: Any, b: Any, am: Any, b2: Any
+) -> tuple:
     """Cubic Hermite on [tk, tk1] with Catmull-Rom tangents as a polynomial in s = (tau - tk) / h:
-    returns (c0, c1, c2, c3) with value ((c3 s + c2) s + c1) s + c0."""
-    dm = ops.where(has_m, tk1 - tkm, h)
-    d2 = ops.where(has_2, tk2 - tk, h)
+    returns (c0, c1, c2, c3) with value ((c3 s + c2) s + c1) s + c0. ``dm`` / ``d2``: the tangents'
+    time spans (``tk1 - tk-1`` / ``tk2 - tk``, or ``h`` where that neighbour is missing)."""
     d0 = h * ((b - ops.where(has_m, am, a)) / dm)
     d1 = h * ((ops.where(has_2, b2, b) - a) / d2)
     return (a, d0, 3.0 * (b - a) - 2.0 * d0 - d1, 2.0 * (a - b) + d0 + d1)
@@ -76,9 +75,13 @@ def _segment(
     qkm = _align(ops, qk, qkm)
     qk2 = _align(ops, qk1, qk2)
     h = tk1 - tk
+    dm = ops.where(has_m, tk1 - tkm, h)  # the same for every component
+    d2 = ops.where(has_2, tk2 - tk, h)
     cs = tuple(
-        _hermite_coeffs(ops, h, tk, tk1, tkm, tk2, has_m, has_2, a, b, am, b2)
-        for a, b, am, b2 in zip((*pk, *qk), (*pk1, *qk1), (*pkm, *qkm), (*pk2, *qk2), strict=True)
+        [
+            _hermite_coeffs(ops, h, dm, d2, has_m, has_2, a, b, am, b2)
+            for a, b, am, b2 in zip((*pk, *qk), (*pk1, *qk1), (*pkm, *qkm), (*pk2, *qk2), strict=True)
+        ]
     )
     return tk, h, cs
 
@@ -86,8 +89,8 @@ def _segment(
 def _eval_segment(tau: Any, seg: tuple) -> tuple[tuple, tuple]:
     tk, h, cs = seg
     s = (tau - tk) / h
-    v = tuple(((c[3] * s + c[2]) * s + c[1]) * s + c[0] for c in cs)
-    return v[:3], g.lq_normalize(v[3:])
+    p0, p1, p2, q0, q1, q2, q3 = [((c[3] * s + c[2]) * s + c[1]) * s + c[0] for c in cs]
+    return (p0, p1, p2), g.lq_normalize((q0, q1, q2, q3))
 
 
 def _extrap_lanes(
@@ -114,8 +117,10 @@ class CausalHeadResampler:
         self._seg: tuple = ()
 
     def push(self, t: float, pos: tuple, quat: tuple) -> bool:
-        vals = (t, *pos, *quat)
-        if not all(np.isfinite(vals)) or (self.t and t <= self.t[-1]):
+        isf = math.isfinite
+        if not (isf(t) and all(isf(v) for v in pos) and all(isf(v) for v in quat)) or (
+            self.t and t <= self.t[-1]
+        ):
             self.dropped += 1
             return False
         nq = quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]

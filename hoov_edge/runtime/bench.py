@@ -157,6 +157,10 @@ def run_bench(
             "session_s": s1.duration,
             "wall_s": r1["wall_s"],
             "speed_x": s1.duration / r1["wall_s"],
+            # the runtime process's own CPU time: what the replay speed would be on a core of its own
+            "cpu_s": r1["cpu_s"],
+            "cpu_speed_x": s1.duration / r1["cpu_s"] if r1["cpu_s"] > 0 else float("nan"),
+            "cpu_us_per_sample": 1e6 * r1["cpu_s"] / max(pipe.stats.imu_samples, 1),
             "imu_samples": pipe.stats.imu_samples,
             "model_steps": pipe.tracker.stats.steps,
             "poses_out": pipe.stats.poses_out,
@@ -222,7 +226,9 @@ def format_report(r: dict[str, Any]) -> str:
     rp = r["replay"]
     lines.append(
         f"replay: {rp['session_s']:.1f} s in {rp['wall_s']:.2f} s = {rp['speed_x']:.1f}x real time "
-        f"({rp['imu_samples']} samples, {rp['model_steps']} steps, {rp['poses_out']} poses)"
+        f"({rp['imu_samples']} samples, {rp['model_steps']} steps, {rp['poses_out']} poses); runtime "
+        f"process CPU {rp['cpu_s']:.2f} s = {rp['cpu_speed_x']:.1f}x "
+        f"({rp['cpu_us_per_sample']:.1f} us/sample)"
     )
     ls, lp = r["latency_step"], r["latency_sample"]
     lines.append(f"per-step latency  : p50 {ls['p50_ms']:.3f} ms  p99 {ls['p99_ms']:.3f} ms  (n={ls['n']})")

@@ -39,7 +39,7 @@ from hoov_edge.headset.protocol import (
     encode,
 )
 from hoov_edge.runtime.resample_imu import ImuResampler
-from hoov_edge.runtime.tracker import PoseOut, Tracker, TrackerConfig
+from hoov_edge.runtime.tracker import PoseOut, Tracker, TrackerConfig, finite6
 from hoov_edge.transport.base import LinkEvent, Received, Transport
 from hoov_edge.transport.clock import ClockModel, DeviceTimeline, IdentityClock, StreamHealth
 from hoov_edge.transport.codec import (
@@ -47,7 +47,7 @@ from hoov_edge.transport.codec import (
     Ack,
     HapticCommand,
     ImuBatch,
-    imu_batch_to_si,
+    si_scale_row,
 )
 from hoov_edge.transport.codec import Hello as DeviceHello
 from hoov_edge.transport.codec import Status as DeviceStatus
@@ -141,6 +141,8 @@ class Pipeline:
         self.health = StreamHealth()
         self.timeline = DeviceTimeline(clock=clock, health=self.health)
         self.device_hello: DeviceHello | None = None
+        self._si_hello: DeviceHello | None = None  # the HELLO that _si_row was computed from
+        self._si_row = np.ones(6)
         self.resampler: ImuResampler | None = None
         make = tracker_factory or Tracker
         self.tracker = make(engine=engine, config=self.config.tracker)
@@ -281,23 +283,26 @@ class Pipeline:
             return
         if tb.gap:
             self._imu.append((float(tb.host_t[0]), None, "gap", tb.gap))  # type: ignore[arg-type]
-        _, acc, gyro = imu_batch_to_si(b, self.device_hello)
+        if self._si_hello is not self.device_hello:  # raw -> SI factors (ProtocolError on a bad HELLO)
+            self._si_row = si_scale_row(self.device_hello)
+            self._si_hello = self.device_hello
         skip = b.n - tb.host_t.shape[0]  # overlap trimmed by the timeline
-        acc, gyro = acc[skip:], gyro[skip:]
+        si = b.samples[skip:].astype(np.float64) * self._si_row  # (n, 6): acc m/s^2 | gyro rad/s
         if self.recorder is not None:
-            self.recorder.imu(tb.host_t, acc, gyro, b.samples[skip:], recv_wall)
+            self.recorder.imu(tb.host_t, si[:, :3], si[:, 3:], b.samples[skip:], recv_wall)
         now = time.monotonic()
         self._rate_window.append((now, tb.host_t.shape[0]))
         self._imu_watermark = float(tb.host_t[-1])
         last = tb.host_t.shape[0] - 1
         rs = self.resampler
-        al, gl = acc.tolist(), gyro.tolist()
+        rows = si.tolist()
+        imu = self._imu
         for k, t in enumerate(tb.host_t.tolist()):
-            a, w = al[k], gl[k]
+            r = rows[k]
             if rs is None:
-                self._imu.append((t, a[0], a[1], a[2], w[0], w[1], w[2], recv_wall, k == last))
+                imu.append((t, r[0], r[1], r[2], r[3], r[4], r[5], recv_wall, k == last))
                 continue
-            outs = rs.push((t, a[0], a[1], a[2], w[0], w[1], w[2]))
+            outs = rs.push((t, r[0], r[1], r[2], r[3], r[4], r[5]))
             for j, o in enumerate(outs):
                 self._imu.append((*o, recv_wall, k == last and j == len(outs) - 1))
 
@@ -338,7 +343,7 @@ class Pipeline:
         c_in = time.thread_time() if cpu else 0.0
         acc = (s[1], s[2], s[3])
         gyro = (s[4], s[5], s[6])
-        if not all(math.isfinite(v) for v in (*acc, *gyro)):
+        if not finite6(acc, gyro):
             self.stats.nonfinite_samples += 1
         out, pinch = self.tracker.on_imu(t, acc, gyro)
         if pinch is not None:

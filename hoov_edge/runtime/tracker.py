@@ -173,7 +173,7 @@ class Tracker:
             if r.head_flag == FLAG_NONE:
                 return None, hit
             self.state = IN_VIEW
-        finite = all(math.isfinite(v) for v in (*acc, *gyro))
+        finite = finite6(acc, gyro)
         if now:
             if self.state in (OUT_OF_VIEW, LOST):
                 self._reacquire()
@@ -295,6 +295,12 @@ class Tracker:
         if self.state == OUT_OF_VIEW:
             self.stats.gap_resets += 1
             self._lose()
+
+
+def finite6(acc: tuple, gyro: tuple) -> bool:
+    """All six IMU values finite (the per-sample check, without building a generator)."""
+    isf = math.isfinite
+    return isf(acc[0]) and isf(acc[1]) and isf(acc[2]) and isf(gyro[0]) and isf(gyro[1]) and isf(gyro[2])
 
 
 def frame_rotation(frame: F.HandoffFrame) -> tuple:

@@ -557,6 +557,13 @@ def imu_batch_to_si(batch: ImuBatch, hello: Hello) -> tuple[np.ndarray, np.ndarr
     return index, raw[:, :3] * acc_scale, raw[:, 3:] * gyro_scale
 
 
+def si_scale_row(hello: Hello) -> np.ndarray:
+    """(6,) factors raw -> SI for one sample row ``[ax ay az gx gy gz]``: ``samples * row`` gives exactly the
+    values of :func:`imu_batch_to_si` (the same float64 products) in one array operation."""
+    acc_scale, gyro_scale = _scales(hello)
+    return np.array([acc_scale] * 3 + [gyro_scale] * 3, dtype=np.float64)
+
+
 def imu_batches_to_si(batches: list[ImuBatch], hello: Hello) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Many batches at once (one vectorised conversion): concatenated sample_index, acc, gyro."""
     if not batches:
