@@ -1,7 +1,6 @@
-"""``hoov-edge`` subcommands of the model area.
+"""``hoov-edge`` subcommands of the model area: ``train``, ``evaluate`` and ``bench-model``.
 
-Only ``bench-model`` lives here for now; ``train`` and ``evaluate`` are added by the training side with
-their own ``_register_<name>`` functions called from :func:`register`. torch is imported in handlers only.
+torch is imported in handlers only (``evaluate --onnx`` never imports it).
 """
 
 from __future__ import annotations
@@ -10,9 +9,9 @@ import argparse
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
+    _register_train(subparsers)
+    _register_evaluate(subparsers)
     _register_bench_model(subparsers)
-    # _register_train(subparsers)     (training engineer)
-    # _register_evaluate(subparsers)  (training engineer)
 
 
 def _register_bench_model(subparsers: argparse._SubParsersAction) -> None:
@@ -73,4 +72,337 @@ def _bench_model(args: argparse.Namespace) -> int:
         threads=args.threads,
     )
     print(format_table(rows, cfg))
+    return 0
+
+
+# ----------------------------------------------------------------------------------------- data args
+def _add_data_args(p: argparse.ArgumentParser, windows: bool = False) -> None:
+    src = p.add_mutually_exclusive_group(required=True)
+    if windows:
+        src.add_argument(
+            "--windows", metavar="DIR", help="train on every window file (*.npz) of a cache folder as it is"
+        )
+    src.add_argument(
+        "--data", metavar="DIR", help="folder of session files (*.mcap), e.g. from hoov-edge simulate"
+    )
+    src.add_argument("--simulate", type=int, metavar="N", help="simulate N sessions in memory instead")
+    p.add_argument("--sim-seed", type=int, default=0, help="run seed of --simulate (default 0)")
+    p.add_argument(
+        "--sim-duration", type=float, default=60.0, help="seconds per simulated session (default 60)"
+    )
+    p.add_argument(
+        "--sessions-per-body", type=int, default=2, help="--simulate: sessions sharing one body (default 2)"
+    )
+    p.add_argument("--cache", metavar="DIR", default=None, help="cache folder for fused windows (.npz)")
+    p.add_argument("--workers", type=int, default=1, help="processes for fusing sessions (default 1)")
+    p.add_argument(
+        "--cache-only", action="store_true", help="use only windows already in --cache (skip the others)"
+    )
+
+
+def _sources(args: argparse.Namespace) -> list:
+    from hoov_edge.data.dataset import find_sessions, sim_sources
+
+    if args.data is not None:
+        return find_sessions(args.data)
+    if args.simulate < 1:
+        raise ValueError("--simulate needs N >= 1")
+    return sim_sources(args.simulate, args.sim_seed, args.sessions_per_body, duration=args.sim_duration)
+
+
+def _progress(what: str):  # type: ignore[no-untyped-def]
+    import sys
+
+    def cb(i: int, n: int) -> None:
+        if i == n or i % max(1, n // 20) == 0:
+            print(f"{what}: {i}/{n} sessions", file=sys.stderr, flush=True)
+
+    return cb
+
+
+# ------------------------------------------------------------------------------------------------ train
+def _register_train(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "train",
+        help="train a HOOV network (reference or recurrent-memory) on sessions",
+        description=(
+            "Trains on the out-of-view intervals of the 'train' split (by body id) with FOV augmentation, "
+            "validates on the 'val' split, writes a safetensors checkpoint "
+            "(+ <out>.trainstate.pt for --resume)."
+        ),
+    )
+    _add_data_args(p, windows=True)
+    p.add_argument("--config", choices=("paper", "small", "tiny"), default="paper", help="network size")
+    p.add_argument("--variant", choices=("reference", "rmt"), default="reference")
+    p.add_argument("--init-from", metavar="CKPT", help="initialise from a checkpoint (RMT from a reference)")
+    p.add_argument("--distill", metavar="CKPT", help="teacher checkpoint for the distillation loss")
+    p.add_argument("--distill-weight", type=float, default=0.5)
+    p.add_argument("--out", required=True, metavar="CKPT", help="output checkpoint (.safetensors)")
+    p.add_argument("--resume", action="store_true", help="continue the run saved at --out")
+    stop = p.add_mutually_exclusive_group(required=True)
+    stop.add_argument("--minutes", type=float, help="wall-clock training time")
+    stop.add_argument("--steps", type=int, help="optimiser steps")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--device", default="cpu", help="cpu (default) or cuda[:i]")
+    p.add_argument("--threads", type=int, default=None, help="torch intra-op threads")
+    p.add_argument("--lr", type=float, default=3e-4, help="Adam learning rate (paper 1e-4; default 3e-4)")
+    p.add_argument("--batch-tokens", type=int, default=2048, help="padded tokens per batch (default 2048)")
+    p.add_argument(
+        "--max-tokens", type=int, default=512, help="crop windows to N tokens (default 512 = 9.6 s)"
+    )
+    p.add_argument("--warmup", type=int, default=50, help="warm-up steps")
+    p.add_argument("--detach-every", type=int, default=None, help="RMT: truncated BPTT every k segments")
+    p.add_argument("--fov-aug", type=int, default=1, help="random FOVs (40-120 deg) per training session")
+    p.add_argument("--val-every", type=float, default=180.0, help="seconds between validations/checkpoints")
+    p.add_argument("--val-every-steps", type=int, default=None)
+    p.add_argument("--no-progress", action="store_true")
+    p.add_argument(
+        "--ddp", action="store_true", help="force DistributedDataParallel (auto when WORLD_SIZE > 1)"
+    )
+    p.set_defaults(func=_train)
+
+
+def _train(args: argparse.Namespace) -> int:
+    import sys
+    from pathlib import Path
+
+    import numpy as np
+
+    from hoov_edge.data.dataset import DatasetError, training_windows
+    from hoov_edge.model.checkpoint import CheckpointError
+    from hoov_edge.model.train import TrainConfig, train
+
+    try:
+        if (args.steps is not None and args.steps < 1) or (args.minutes is not None and args.minutes <= 0):
+            raise ValueError("--steps must be >= 1 and --minutes > 0")
+        extra: dict = {}
+        if args.windows is not None:
+            from hoov_edge.data.dataset import load_window_dir, split_indices
+
+            ws, summary = load_window_dir(args.windows)
+            idx = split_indices(ws)
+            full = np.array([d.get("fov") == "full" for d in ws.info], bool)
+            tr = ws.subset(idx["train"])
+            va = ws.subset(np.intersect1d(idx["val"], np.flatnonzero(full)))
+            srcs = sorted({d.get("source") for d in ws.info})
+            extra = {"windows_dir": args.windows, **summary}
+        else:
+            srcs = _sources(args)
+            cache = args.cache
+            if cache is None and args.data is not None:
+                cache = str(Path(args.data) / ".hoov-cache")
+            tr, va = training_windows(
+                srcs,
+                cache_dir=cache,
+                workers=args.workers,
+                n_aug=args.fov_aug,
+                progress=_progress("fusing"),
+                cache_only=args.cache_only,
+            )
+        if len(tr) == 0:
+            raise DatasetError("no training windows: the train split has no out-of-view interval")
+        cfg = TrainConfig(
+            model=args.config,
+            variant=args.variant,
+            seed=args.seed,
+            steps=args.steps,
+            minutes=args.minutes,
+            lr=args.lr,
+            batch_tokens=args.batch_tokens,
+            max_tokens=args.max_tokens,
+            warmup_steps=args.warmup,
+            distill_weight=args.distill_weight,
+            detach_every=args.detach_every,
+            val_every_s=args.val_every,
+            val_every_steps=args.val_every_steps,
+            device=args.device,
+            threads=args.threads,
+            progress=not args.no_progress,
+        )
+        prov = {
+            **extra,
+            "data": args.windows or args.data or f"simulate {args.simulate} seed {args.sim_seed}",
+            "sessions": len(srcs),
+            "train_windows_not_cached": int(tr.stats.get("not_cached", 0)),
+            "fov_augmentation": f"full + {args.fov_aug} x uniform 40-120 deg per training session",
+            "split": "train/val/test by body id (hoov_edge.data.splits)",
+        }
+        res = train(
+            cfg,
+            tr,
+            va,
+            args.out,
+            init_from=args.init_from,
+            distill=args.distill,
+            resume=args.resume,
+            provenance=prov,
+            ddp=True if args.ddp else None,
+        )
+    except (DatasetError, CheckpointError, ValueError, FileNotFoundError, RuntimeError) as exc:
+        print(f"train: {exc}", file=sys.stderr)
+        return 2
+    print(f"train: {res.steps} steps in {res.seconds / 60:.1f} min -> {args.out}")
+    if res.history:
+        last = res.history[-1]
+        if "val_pos_cm" in last:
+            print(
+                f"train: validation position error {last['val_pos_cm']:.2f} cm, "
+                f"rotation {last['val_rot_deg']:.2f} deg"
+            )
+    return 0
+
+
+# --------------------------------------------------------------------------------------------- evaluate
+def _register_evaluate(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "evaluate",
+        help="the paper's metrics for checkpoints / ONNX exports and the baselines",
+        description=(
+            "Wrist position mean / median / within-user std (cm), rotation error (deg), the error at GRAB / "
+            "DROP / COMPOUND events and per out-of-view duration, per tracking FOV, for checkpoints or ONNX "
+            "models next to the hold-last, kinematic and double-integration baselines."
+        ),
+    )
+    what = p.add_mutually_exclusive_group(required=True)
+    what.add_argument("--checkpoint", nargs="+", metavar="CKPT", help="one or more checkpoints")
+    what.add_argument(
+        "--onnx", nargs="+", metavar="DIR", help="exported model dirs (init+step, or full.onnx)"
+    )
+    what.add_argument("--baselines-only", action="store_true", help="score only the baselines")
+    _add_data_args(p, windows=True)
+    p.add_argument(
+        "--split",
+        choices=("test", "val", "train", "all"),
+        default=None,
+        help="sessions to score by body split (default: test for --data, all for --simulate)",
+    )
+    p.add_argument("--fov", default="full,120,90", help="comma list of tracking FOVs (default full,120,90)")
+    p.add_argument("--graph", choices=("step", "full"), default="step", help="--onnx: which graph to run")
+    p.add_argument("--no-baselines", action="store_true")
+    p.add_argument("--max-windows", type=int, default=None, help="score at most N intervals per FOV")
+    p.add_argument("--json", action="store_true", help="print the report as JSON instead of the table")
+    p.add_argument("--report", metavar="PATH", help="also write the JSON report to PATH")
+    p.add_argument("--plot", metavar="PNG", help="error vs time since hand-off figure (first FOV)")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--threads", type=int, default=None)
+    p.set_defaults(func=_evaluate)
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    import json
+    import sys
+    from pathlib import Path
+
+    from hoov_edge.data.dataset import DatasetError, build_windows, source_split
+    from hoov_edge.evaluate.baselines import all_baselines
+    from hoov_edge.evaluate.runner import evaluate, format_table
+
+    try:
+        fovs = [f.strip() for f in args.fov.split(",") if f.strip()]
+        if not fovs:
+            raise ValueError("--fov needs at least one FOV")
+        from hoov_edge.sim import fov_spec
+
+        for f in fovs:
+            fov_spec(f)
+        predictors: dict = {}
+        if args.checkpoint:
+            import torch
+
+            from hoov_edge.evaluate.runner import TorchPredictor
+            from hoov_edge.model.checkpoint import load_checkpoint
+
+            if args.threads:
+                torch.set_num_threads(args.threads)
+            for c in args.checkpoint:
+                net, meta = load_checkpoint(c)
+                name = f"{Path(c).stem} ({meta['variant']})"
+                predictors[name] = TorchPredictor(net.to(args.device), name=name, device=args.device)
+        elif args.onnx:
+            from hoov_edge.evaluate.runner import OnnxFullPredictor, OnnxStepPredictor
+
+            for d in args.onnx:
+                name = f"{Path(d).name} (onnx {args.graph})"
+                predictors[name] = (
+                    OnnxFullPredictor(d, name) if args.graph == "full" else OnnxStepPredictor(d, name)
+                )
+        baselines = {} if args.no_baselines else all_baselines()
+        predictors.update(baselines)
+        if not predictors:
+            raise ValueError("nothing to evaluate (--no-baselines without a model)")
+        split = args.split or ("all" if args.simulate is not None else "test")
+        sets = {}
+        if args.windows is not None:
+            import numpy as np
+
+            from hoov_edge.data.dataset import load_window_dir, split_indices
+
+            allw, _ = load_window_dir(args.windows)
+            sel = np.arange(len(allw)) if split == "all" else split_indices(allw)[split]
+            fov_of = np.array([str(d.get("fov")) for d in allw.info])
+            for fov in fovs:
+                idx = sel[fov_of[sel] == fov]
+                if len(idx) == 0:
+                    raise DatasetError(f"no window of the {split!r} split at FOV {fov} in {args.windows}")
+                sets[fov] = allw.subset(idx)
+            n_sessions = len({d.get("source") for i in sel for d in [allw.info[int(i)]]})
+        else:
+            srcs = _sources(args)
+            if split != "all":
+                srcs = [s for s in srcs if source_split(s) == split]
+                if not srcs:
+                    raise DatasetError(f"no session of the {split!r} split in the data")
+            n_sessions = len(srcs)
+            cache = args.cache
+            if cache is None and args.data is not None:
+                cache = str(Path(args.data) / ".hoov-cache")
+            for fov in fovs:
+                ws = build_windows(
+                    srcs,
+                    [fov],
+                    cache_dir=cache,
+                    workers=args.workers,
+                    progress=_progress(f"fusing {fov}"),
+                    cache_only=args.cache_only,
+                )
+                if len(ws) == 0:
+                    raise DatasetError(f"no out-of-view interval at FOV {fov} in the selected sessions")
+                sets[fov] = ws
+        if args.max_windows is not None:
+            sets = {k: v.subset(range(min(len(v), args.max_windows))) for k, v in sets.items()}
+        report = evaluate(predictors, sets)
+        report["data"] = {
+            "source": args.windows or args.data or f"simulate {args.simulate} seed {args.sim_seed}",
+            "split": split,
+            "sessions": n_sessions,
+        }
+    except ImportError:
+        raise
+    except Exception as exc:  # every known failure becomes one clear line and exit code 2
+        from hoov_edge.data.dataset import DatasetError as DE
+        from hoov_edge.runtime.engine import ModelError
+
+        known = (DE, ValueError, FileNotFoundError, ModelError)
+        try:
+            from hoov_edge.model.checkpoint import CheckpointError
+
+            known = (*known, CheckpointError)
+        except ImportError:
+            pass
+        if not isinstance(exc, known):
+            raise
+        print(f"evaluate: {exc}", file=sys.stderr)
+        return 2
+    if args.report:
+        Path(args.report).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.report).write_text(json.dumps(report, indent=1, allow_nan=False))
+    if args.plot:
+        from hoov_edge.evaluate.plots import plot_error_vs_time
+
+        names = [n for n in report["fovs"][fovs[0]]["curves"] if n not in ("double-integration",)]
+        plot_error_vs_time(report, args.plot, fov=fovs[0], predictors=names, t_max=20.0)
+    if args.json:
+        print(json.dumps(report, allow_nan=False))
+    else:
+        print(format_table(report, list(baselines)))
     return 0

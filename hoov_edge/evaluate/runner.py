@@ -1,0 +1,259 @@
+"""Scoring predictors (torch checkpoints, ONNX exports, baselines) on out-of-view windows.
+
+A **predictor** is any callable ``predict(X (T, 21) float32, S (5, 18) float32) -> poses (T/8, 9)``
+([wrist position 3 m, rotation 6D] in the hand-off frame, one pose per 8 IMU samples), optionally with a
+``name`` and a batched ``predict_many(window_set) -> list of (T_i/8, 9)``. Provided here:
+
+* :class:`TorchPredictor` (``net``: a HOOV network; torch imported lazily), batched by length;
+* :class:`OnnxFullPredictor` (an exported ``full`` graph, onnxruntime; static-T graphs are padded at the
+  end, which is exact for the causal networks, longer windows are cut and counted);
+* :class:`OnnxStepPredictor` (an exported init + step pair; the runtime's own ``StepEngine``);
+* the baselines of :mod:`hoov_edge.evaluate.baselines`.
+
+:func:`evaluate` scores several predictors on window sets per FOV and returns a strict-JSON report;
+:func:`format_table` prints it as the paper's table.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hoov_edge.data.dataset import STEP, WindowSet
+from hoov_edge.evaluate import metrics as M
+
+
+class Predictor(Protocol):
+    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[Any]: ...
+
+
+def predict_all(pred: Callable[..., Any], ws: WindowSet) -> list[NDArray[np.float64]]:
+    """One (T_i/8, 9) array per window (``predict_many`` when the predictor has it)."""
+    many = getattr(pred, "predict_many", None)
+    if many is not None:
+        out = list(many(ws))
+    else:
+        out = []
+        for i in range(len(ws)):
+            xs, xe = int(ws.x_off[i]), int(ws.x_off[i + 1])
+            out.append(np.asarray(pred(ws.x[xs:xe], ws.s[i]), np.float64))
+    return out
+
+
+# ------------------------------------------------------------------------------------------ torch
+class TorchPredictor:
+    """A HOOV network (reference: full causal forward as the paper, re-run over the whole interval;
+    RMT: its segment-wise forward, equal to streaming). Windows are batched by similar length and padded
+    at the end (exact: both networks are causal)."""
+
+    def __init__(
+        self, net: Any, name: str | None = None, device: str | None = None, max_batch_tokens: int = 8192
+    ):
+        import torch
+
+        self.net = net.eval()
+        self.name = name or str(getattr(net, "variant", "model"))
+        self.device = torch.device(device) if device else next(net.parameters()).device
+        self.max_batch_tokens = int(max_batch_tokens)
+
+    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+        import torch
+
+        k = np.asarray(x).shape[0] // STEP
+        if k == 0:
+            return np.zeros((0, 9))
+        xt = torch.as_tensor(np.asarray(x, np.float32)[: k * STEP][None], device=self.device)
+        st = torch.as_tensor(np.asarray(s, np.float32).reshape(1, 5, 18), device=self.device)
+        with torch.no_grad():
+            return self.net(xt, st)[0].double().cpu().numpy()
+
+    def predict_many(self, ws: WindowSet) -> list[NDArray[np.float64]]:
+        import torch
+
+        n = len(ws)
+        k = ws.n_tokens
+        order = np.argsort(-k, kind="stable")
+        out: list[NDArray[np.float64] | None] = [None] * n
+        i = 0
+        while i < n:
+            kmax = int(k[order[i]])
+            b = max(1, self.max_batch_tokens // max(kmax, 1))
+            idx = order[i : i + b]
+            xb = np.zeros((len(idx), kmax * STEP, ws.x.shape[1]), np.float32)
+            for r, w in enumerate(idx):
+                xs, xe = int(ws.x_off[w]), int(ws.x_off[w + 1])
+                xb[r, : xe - xs] = ws.x[xs:xe]
+            with torch.no_grad():
+                yb = self.net(
+                    torch.from_numpy(xb).to(self.device), torch.from_numpy(ws.s[idx]).to(self.device)
+                )
+            yb = yb.double().cpu().numpy()
+            for r, w in enumerate(idx):
+                out[w] = yb[r, : int(k[w])]
+            i += len(idx)
+        return [o if o is not None else np.zeros((0, 9)) for o in out]
+
+
+# ------------------------------------------------------------------------------------------- ONNX
+class OnnxFullPredictor:
+    """An exported full graph (``x`` (1, T, 21), ``s`` (1, 5, 18) -> ``poses`` (1, T/8, 9)) on onnxruntime."""
+
+    def __init__(self, path: str | os.PathLike[str], name: str | None = None, threads: int = 1) -> None:
+        from hoov_edge.runtime.engine import ModelError, _open
+
+        self.path = Path(path)
+        if self.path.is_dir():
+            self.path = self.path / "full.onnx"
+        self.sess = _open(self.path, threads)
+        ins = {i.name: i for i in self.sess.get_inputs()}
+        if set(ins) != {"x", "s"}:
+            raise ModelError(f"{self.path}: inputs {sorted(ins)} != ['s', 'x'] (not a full graph?)")
+        t = ins["x"].shape[1]
+        self.static_t = int(t) if isinstance(t, int) else None
+        self.x_dtype = np.float16 if ins["x"].type == "tensor(float16)" else np.float32
+        self.s_dtype = np.float16 if ins["s"].type == "tensor(float16)" else np.float32
+        self.name = name or f"onnx-full:{self.path.parent.name}"
+        self.truncated = 0
+
+    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+        x = np.asarray(x, np.float32)
+        k = x.shape[0] // STEP
+        if k == 0:
+            return np.zeros((0, 9))
+        x = x[: k * STEP]
+        n_in = k * STEP
+        if self.static_t is not None:
+            if n_in > self.static_t:
+                self.truncated += 1
+                raise ValueError(
+                    f"{self.path}: window of {n_in} samples is longer than the graph's "
+                    f"static T {self.static_t}"
+                )
+            x = np.concatenate([x, np.zeros((self.static_t - n_in, x.shape[1]), np.float32)])
+        out = self.sess.run(
+            ["poses"], {"x": x[None].astype(self.x_dtype), "s": np.asarray(s, self.s_dtype).reshape(1, 5, 18)}
+        )[0]
+        return np.asarray(out[0, :k], np.float64)
+
+
+class OnnxStepPredictor:
+    """An exported init + step pair (a model directory), run closed-loop by the runtime's ``StepEngine``."""
+
+    def __init__(self, model_dir: str | os.PathLike[str], name: str | None = None, threads: int = 1) -> None:
+        from hoov_edge.runtime.engine import StepEngine
+
+        self.engine = StepEngine.from_dir(model_dir, threads)
+        self.name = name or f"onnx-step:{Path(model_dir).name}"
+
+    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+        from hoov_edge.runtime.engine import offline_step_poses
+
+        return offline_step_poses(self.engine, np.asarray(x, np.float32), np.asarray(s, np.float32))
+
+
+# ------------------------------------------------------------------------------------- evaluation
+def evaluate(
+    predictors: Mapping[str, Callable[..., Any]],
+    sets: Mapping[str, WindowSet],
+    *,
+    curve_bin_s: float = 0.25,
+    curve_t_max: float | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> dict[str, Any]:
+    """Score every predictor on every FOV's window set -> report (strict JSON)."""
+    report: dict[str, Any] = {"fovs": {}, "paper": M.PAPER}
+    for fov, ws in sets.items():
+        entry: dict[str, Any] = {
+            "windows": len(ws),
+            "tokens": ws.total_tokens,
+            "users": len({d.get("body") for d in ws.info}),
+            "out_of_view_s": round(
+                float(sum(float(ws.t_tok[ws.y_off[i + 1] - 1]) for i in range(len(ws)))), 3
+            ),
+            "results": {},
+            "curves": {},
+        }
+        for name, pred in predictors.items():
+            if progress:
+                progress(f"{fov}: {name}")
+            e = M.token_errors(ws, predict_all(pred, ws))
+            entry["results"][name] = M.summarize(e)
+            entry["curves"][name] = M.error_curve(e, curve_bin_s, curve_t_max)
+        report["fovs"][fov] = entry
+    return report
+
+
+def best_baseline(results: Mapping[str, Any], baselines: Sequence[str]) -> tuple[str, float] | None:
+    vals = [(b, results[b]["pos_mean_cm"]) for b in baselines if b in results and results[b]["pos_mean_cm"]]
+    return min(vals, key=lambda v: v[1]) if vals else None
+
+
+def _f(v: Any, nd: int = 2) -> str:
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    return f"{v:.{nd}f}"
+
+
+def format_table(report: Mapping[str, Any], baselines: Sequence[str] = ()) -> str:
+    """The paper's table per FOV (markdown), with the paper's numbers and the duration buckets."""
+    lines: list[str] = []
+    for fov, entry in report["fovs"].items():
+        paper = M.PAPER["pos_mean_cm"].get(str(fov))
+        lines.append(
+            f"### FOV {fov}: {entry['windows']} out-of-view intervals, {entry['users']} held-out users, "
+            f"{entry['out_of_view_s']:.0f} s out of view"
+        )
+        lines.append("")
+        lines.append(
+            "| predictor | pos mean (cm) | pos median (cm) | within-user std (cm) | rot mean (deg) | "
+            "rot median (deg) | GRAB (cm) | DROP (cm) | COMPOUND (cm) | "
+            "<= 5 s (cm) | 5-10 s (cm) | > 10 s (cm) |"
+        )
+        lines.append("|---|" + "---:|" * 11)
+        res = entry["results"]
+        for name, r in res.items():
+            ev = r.get("events_cm", {})
+            bd = r.get("by_duration", {})
+            cells = [
+                _f(r.get("pos_mean_cm")),
+                _f(r.get("pos_median_cm")),
+                _f(r.get("pos_within_user_std_cm")),
+                _f(r.get("rot_mean_deg")),
+                _f(r.get("rot_median_deg")),
+                _f(ev.get("grab")),
+                _f(ev.get("drop")),
+                _f(ev.get("compound")),
+                *(_f(bd.get(k, {}).get("pos_mean_cm")) for k in ("<= 5 s", "5-10 s", "> 10 s")),
+            ]
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        if paper is not None:
+            med = M.PAPER["pos_median_cm"].get(str(fov))
+            rot = M.PAPER["rot_mean_deg"].get(str(fov))
+            lines.append(
+                f"| paper (HOOV, real data) | {_f(paper)} | {_f(med)} | - | {_f(rot)} | "
+                "- | - | - | - | - | - | - |"
+            )
+        n_ev = next(iter(res.values()), {}).get("events_n", {}) if res else {}
+        bb = best_baseline(res, baselines)
+        lines.append("")
+        if n_ev:
+            lines.append(
+                "events: "
+                + ", ".join(f"{k.upper()} {v}" for k, v in n_ev.items())
+                + "; interval durations: "
+                + ", ".join(f"{k} {v['windows']}" for k, v in next(iter(res.values()))["by_duration"].items())
+            )
+        if bb is not None:
+            for name, r in res.items():
+                if name in baselines or r.get("pos_mean_cm") is None:
+                    continue
+                gain = 100.0 * (1.0 - r["pos_mean_cm"] / bb[1])
+                lines.append(f"{name}: {gain:+.1f} % vs the best baseline ({bb[0]}, {bb[1]:.2f} cm)")
+        lines.append("")
+    return "\n".join(lines)

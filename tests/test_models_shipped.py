@@ -1,0 +1,76 @@
+"""The shipped checkpoints in models/: they load, are the paper's size, fit the size budget, and on a small
+fixed simulated set of held-out users (generated here from a fixed seed the training never used) they meet
+error thresholds relative to the hold-last baseline that a broken model does not (checked below with the
+reference's heads re-initialised).
+
+Thresholds (mean position error / hold-last's on this set; measured when shipped: reference 0.79, RMT 0.96
+-- the RMT's 26 CPU-minutes of fine-tuning left it only slightly better than hold-last here, see its card):
+reference < 0.85, RMT < 1.15; a network with re-initialised heads must score above 1.15 (asserted)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from hoov_edge.data.dataset import build_windows, sim_sources, source_split
+from hoov_edge.evaluate.baselines import HoldLast
+from hoov_edge.evaluate.metrics import summarize, token_errors
+from hoov_edge.evaluate.runner import TorchPredictor, predict_all
+from hoov_edge.model import count_parameters
+from hoov_edge.model.checkpoint import load_checkpoint
+
+torch.set_num_threads(1)
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+SHIPPED = {"reference": MODELS / "hoov-reference.safetensors", "rmt": MODELS / "hoov-rmt.safetensors"}
+MAX_BYTES = 20 * 1024 * 1024
+RATIO = {"reference": 0.85, "rmt": 1.15}  # mean position error / the hold-last baseline's, upper bounds
+
+
+@pytest.fixture(scope="module")
+def heldout():  # type: ignore[no-untyped-def]
+    """Three 30 s sessions of test-split bodies from run seed 7 (training used run seed 1)."""
+    cands = sim_sources(80, seed=7, sessions_per_body=1, duration=30.0)
+    srcs = [s for s in cands if source_split(s) == "test"][:3]
+    assert len(srcs) == 3
+    ws = build_windows(srcs, ["full"])
+    assert len(ws) >= 5, ws.stats
+    return ws
+
+
+@pytest.mark.parametrize("variant", ["reference", "rmt"])
+def test_shipped_checkpoint(variant: str, heldout) -> None:  # type: ignore[no-untyped-def]
+    path = SHIPPED[variant]
+    assert path.is_file(), f"{path} is missing"
+    assert path.stat().st_size < MAX_BYTES
+    net, meta = load_checkpoint(path)
+    cfg = net.cfg
+    assert meta["variant"] == variant == cfg.variant
+    assert (cfg.d_model, cfg.ff, cfg.n_heads, cfg.n_layers) == (256, 2048, 8, 2)
+    assert count_parameters(net) > 4_000_000
+    assert meta["provenance"]["steps"] > 0 and meta["provenance"]["train_seconds"] > 0
+    if variant == "rmt":
+        assert meta["provenance"].get("distill_from") and meta["provenance"].get("init_from")
+    model = summarize(token_errors(heldout, predict_all(TorchPredictor(net), heldout)))
+    hold = summarize(token_errors(heldout, predict_all(HoldLast(), heldout)))
+    assert np.isfinite(model["pos_mean_cm"])
+    assert model["pos_mean_cm"] < RATIO[variant] * hold["pos_mean_cm"], (
+        model["pos_mean_cm"],
+        hold["pos_mean_cm"],
+    )
+
+
+def test_thresholds_catch_a_broken_model(heldout) -> None:  # type: ignore[no-untyped-def]
+    net, _ = load_checkpoint(SHIPPED["reference"])
+    torch.manual_seed(0)
+    with torch.no_grad():
+        for head in (net.pos_head, net.rot_head):
+            for m in head.modules():
+                if isinstance(m, torch.nn.Linear):
+                    m.reset_parameters()
+    model = summarize(token_errors(heldout, predict_all(TorchPredictor(net), heldout)))
+    hold = summarize(token_errors(heldout, predict_all(HoldLast(), heldout)))
+    assert model["pos_mean_cm"] > max(RATIO.values()) * hold["pos_mean_cm"]
