@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 
 GOLDEN = Path(__file__).parent / "data" / "perf_golden.npz"
-SEED, DURATION = 11, 4.0
+SEED, DURATION = 31, 5.0
 
 
 # The session's wire-level inputs are stored in the golden file and the session is rebuilt from them:

@@ -10,8 +10,8 @@ of vector pairs relate the two body frames through ``A = R(q_mount)^T`` only, in
 
 ``A`` is the robust Wahba solution over the pairs: each pair's weight is Cauchy-down-weighted by its
 residual under the current estimate; the accumulated profile matrix gives Horn's 4x4 quaternion matrix
-whose dominant eigenvector is found by a few warm-started power iterations per frame (plain float
-arithmetic, so the streaming form and :func:`estimate_mount` agree exactly).
+whose dominant eigenvector is solved exactly (``numpy.linalg.eigh``) whenever an axis pair is added, so the
+streaming form and :func:`estimate_mount` run the same operations on the same inputs and agree exactly.
 
 Default: axis pairs only (``up_weight = 0``). Up pairs depend on the EKF tilt, which early on carries the
 start-up error and later is pulled towards ``q_wrist * q_mount`` by the orientation updates that use this
@@ -36,10 +36,9 @@ class MountConfig:
     axis_min_angle: float = 20.0 * math.pi / 180.0  # rad between frames for a relative-rotation pair
     axis_weight: float = 4.0  # weight of an axis pair
     up_weight: float = 0.0  # weight of an up-vector pair (0: off, see the module docstring)
-    iterations: int = 3  # power iterations per frame once warm
-    warm_iterations: int = 30  # power iterations per frame for the first ``min_pairs`` frames
     min_pairs: int = 30  # up pairs before the estimate counts as calibrated
-    min_axis_pairs: int = 2  # axis pairs before the estimate counts as calibrated
+    min_axis_pairs: int = 6  # axis pairs before the estimate counts as calibrated
+    min_gap: float = 0.2  # relative eigen-gap of Horn's matrix (a well-determined rotation) to calibrate
 
 
 def _rot_l(q: tuple, v: tuple) -> tuple:
@@ -57,6 +56,7 @@ class MountEstimator:
         self.n_up = 0
         self.n_axis = 0
         self.anchor: tuple[tuple, tuple] | None = None
+        self.gap = 0.0
 
     @property
     def q_mount(self) -> NDArray[np.float64]:
@@ -68,7 +68,7 @@ class MountEstimator:
     @property
     def calibrated(self) -> bool:
         c = self.config
-        return self.n_up >= c.min_pairs and self.n_axis >= c.min_axis_pairs
+        return self.n_up >= c.min_pairs and self.n_axis >= c.min_axis_pairs and self.gap >= c.min_gap
 
     def _add(self, r: tuple, b: tuple, w: float) -> None:
         ar = _rot_l(self.qa, r)
@@ -83,23 +83,26 @@ class MountEstimator:
                 s[i * 3 + j] += wt * r[i] * b[j]
         self.wsum += wt * nr * math.sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2])
 
-    def _solve(self, iters: int) -> None:
+    def _solve(self) -> None:
+        """Exact Wahba/Horn solution: the eigenvector of the largest eigenvalue of Horn's 4x4 matrix.
+
+        (Power iterations warm-started from the previous estimate converged far too slowly when the true
+        mount is near 180 deg from the start value; see docs/fusion.md.)
+        """
         sxx, sxy, sxz, syx, syy, syz, szx, szy, szz = self.s
-        sh = self.wsum  # |eigenvalues| <= sum of |r||b| weights: N + sh I is positive semidefinite
-        n = (
-            (sxx + syy + szz + sh, syz - szy, szx - sxz, sxy - syx),
-            (syz - szy, sxx - syy - szz + sh, sxy + syx, szx + sxz),
-            (szx - sxz, sxy + syx, -sxx + syy - szz + sh, syz + szy),
-            (sxy - syx, szx + sxz, syz + szy, -sxx - syy + szz + sh),
+        n = np.array(
+            (
+                (sxx + syy + szz, syz - szy, szx - sxz, sxy - syx),
+                (syz - szy, sxx - syy - szz, sxy + syx, szx + sxz),
+                (szx - sxz, sxy + syx, -sxx + syy - szz, syz + szy),
+                (sxy - syx, szx + sxz, syz + szy, -sxx - syy + szz),
+            )
         )
-        x = self.qa
-        for _ in range(iters):
-            x0, x1, x2, x3 = x
-            y = [r[0] * x0 + r[1] * x1 + r[2] * x2 + r[3] * x3 for r in n]
-            ny = y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + y[3] * y[3]
-            if not ny > 1e-30:
-                return
-            x = g.lq_normalize(y)
+        if not np.all(np.isfinite(n)) or not np.any(n):
+            return
+        w, v = np.linalg.eigh(n)
+        x = tuple(float(c) for c in v[:, 3])
+        self.gap = float(w[3] - w[2]) / max(self.wsum, 1e-12)
         self.qa = x if x[0] >= 0.0 else (-x[0], -x[1], -x[2], -x[3])
 
     def update(self, q_wrist: tuple, q_imu: tuple, weight: float = 1.0) -> tuple:
@@ -129,8 +132,7 @@ class MountEstimator:
                 self._add(rw[1:], ri[1:], self.config.axis_weight * weight)
                 self.n_axis += 1
                 self.anchor = (qw, qi)
-        warm = self.n_up <= self.config.min_pairs
-        self._solve(self.config.warm_iterations if warm else self.config.iterations)
+                self._solve()
         return self.q_mount_lanes()
 
 

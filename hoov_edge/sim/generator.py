@@ -20,7 +20,7 @@ from hoov_edge.sim.body import Body, sample_body
 from hoov_edge.sim.tasks import CONDITIONS, TASKS, Planner, TaskParams
 
 F64 = NDArray[np.float64]
-SIM_VERSION = "1"
+SIM_VERSION = "2"
 
 
 @dataclass
@@ -174,7 +174,9 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
     gt = GroundTruth(
         t=t_true,
         wrist_pos=kin.wrist.p,
-        wrist_quat=geo.quat_canonical(geo.matrix_to_quat(kin.wrist.R)),
+        # The tracked "wrist" frame is the distal forearm at the wrist joint centre (after pronation, before
+        # wrist flexion/deviation): y along the forearm, the frame the band is rigid with (see docs/sim.md).
+        wrist_quat=geo.quat_canonical(geo.matrix_to_quat(kin.forearm.R)),
         imu_pos=ideal.pos,
         imu_quat=geo.quat_canonical(ideal.quat),
     )
@@ -189,10 +191,10 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
     lat = lat0 + (rng.uniform(-1, 1, f_true.shape[0]) * hp.hand_latency_jitter if not cfg.ideal else 0.0)
     cap = motion.kinematics(np.maximum(f_true - lat, 0.0))
     cap_head_q = geo.matrix_to_quat(cap.head.R)
-    centre = cap.wrist.p + np.einsum("nij,j->ni", cap.wrist.R, headset.HAND_CENTRE)
+    centre = cap.forearm.p + np.einsum("nij,j->ni", cap.forearm.R, headset.HAND_CENTRE)
     az, el, dist = headset.hand_angles(cap.head.p, cap_head_q, centre)
     hand = headset.make_hand_stream(
-        rng, f_rep, cap.wrist.p, geo.matrix_to_quat(cap.wrist.R), az, el, dist, spec, hp, cfg.ideal
+        rng, f_rep, cap.forearm.p, geo.matrix_to_quat(cap.forearm.R), az, el, dist, spec, hp, cfg.ideal
     )
     meta: dict[str, Any] = {
         "format": "hoov-session",
@@ -212,7 +214,8 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
         "duration_s": cfg.duration,
         "frames": {
             "world": "right-handed, y up, user faces -z at rest, metres",
-            "wrist": "y along the forearm towards the shoulder, z out through the palm",
+            "wrist": "distal forearm at the wrist joint centre: y along the forearm towards the shoulder, "
+            "z out through the palm side (pronation included, wrist flexion/deviation not)",
             "imu": "sensor frame; specific force (+g up when still)",
             "head": "OpenXR view: -z forward, +y up",
         },
