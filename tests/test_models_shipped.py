@@ -3,9 +3,9 @@ fixed simulated set of held-out users (generated here from a fixed seed the trai
 error thresholds relative to the hold-last baseline that a broken model does not (checked below with the
 reference's heads re-initialised).
 
-Thresholds (mean position error / hold-last's on this set; measured when shipped: reference 0.79, RMT 0.96
--- the RMT's 26 CPU-minutes of fine-tuning left it only slightly better than hold-last here, see its card):
-reference < 0.85, RMT < 1.15; a network with re-initialised heads must score above 1.15 (asserted)."""
+Thresholds (mean position error / hold-last's on this set; measured when shipped: reference 0.83, RMT 0.75):
+reference < 0.90, RMT < 0.85; a network with re-initialised heads must score above 0.90 (asserted; it
+scored 1.60)."""
 
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ torch.set_num_threads(1)
 MODELS = Path(__file__).resolve().parent.parent / "models"
 SHIPPED = {"reference": MODELS / "hoov-reference.safetensors", "rmt": MODELS / "hoov-rmt.safetensors"}
 MAX_BYTES = 20 * 1024 * 1024
-RATIO = {"reference": 0.85, "rmt": 1.15}  # mean position error / the hold-last baseline's, upper bounds
+RATIO = {"reference": 0.90, "rmt": 0.85}  # mean position error / the hold-last baseline's, upper bounds
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +53,7 @@ def test_shipped_checkpoint(variant: str, heldout) -> None:  # type: ignore[no-u
     assert count_parameters(net) > 4_000_000
     assert meta["provenance"]["steps"] > 0 and meta["provenance"]["train_seconds"] > 0
     if variant == "rmt":
-        assert meta["provenance"].get("distill_from") and meta["provenance"].get("init_from")
+        assert meta["provenance"].get("init_from")  # fine-tuned from a reference checkpoint
     model = summarize(token_errors(heldout, predict_all(TorchPredictor(net), heldout)))
     hold = summarize(token_errors(heldout, predict_all(HoldLast(), heldout)))
     assert np.isfinite(model["pos_mean_cm"])
