@@ -527,7 +527,10 @@ def evaluate_thresholds(report: dict[str, Any], p: Profile) -> list[dict[str, An
     if "step" in report["graphs"]:
         checks.append(_check("step graph size (MB)", report["graphs"]["step"]["size_mb"], th.step_size_mb))
         lat = report.get("latency", {}).get("step", {})
-        checks.append(_check("step latency median, 1 thread (ms)", lat.get("median_ms"), th.step_latency_ms))
+        if lat.get("median_ms") is not None:  # not measured (latency=False): nothing to judge
+            checks.append(
+                _check("step latency median, 1 thread (ms)", lat.get("median_ms"), th.step_latency_ms)
+            )
     if p.qnn.check:
         q = report.get("qnn", {})
         checks.append(

@@ -116,10 +116,10 @@ def _export_default(note: Any = None) -> Path | None:
         from hoov_edge.export.profiles import resolve_profile
     except ImportError:  # runtime-only install: no torch / onnx
         return None
-    out = Path(tempfile.mkdtemp(prefix="hoov-export-")) / "cpu-fp32"
+    out = Path(tempfile.mkdtemp(prefix="hoov-export-")) / "cpu-int8"
     if note is not None:
-        note(f"exporting {ckpt.name} for the CPU (cpu-fp32) ...")
-    rc = export_one(str(ckpt), resolve_profile("cpu-fp32"), str(out), latency=False, quiet=True)
+        note(f"exporting {ckpt.name} for the CPU (cpu-int8) ...")
+    rc = export_one(str(ckpt), resolve_profile("cpu-int8"), str(out), latency=False, quiet=True)
     if rc == 0 and (out / "step.onnx").is_file():
         return out
     failed = out.with_name(out.name + ".failed")
