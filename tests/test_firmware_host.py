@@ -213,9 +213,16 @@ def test_sim_realtime_pty_haptic_and_commands(host_build: Path, tmp_path: Path) 
     cmd = [ln.split(",") for ln in lines if ln.startswith("cmd,")]
     kn = {int(p[1]): int(p[2]) for p in (ln.split(",") for ln in lines if ln.startswith("knock,"))}
     assert [int(c[1]) for c in cmd] == [10, 12]
+    # a stalled host process (a loaded CI machine) skips the audio blocks it missed and logs an underrun
+    underruns = [int(ln.split(",")[2]) for ln in lines if ln.startswith("underrun,")]
     for c in cmd:
         kid, t_rx, t_st = int(c[1]), int(c[2]), int(c[3])
-        assert abs(kn[kid] - t_st) <= 125  # one 8 kHz sample
+        stalled = any(t_rx <= t_now <= kn[kid] for t_now in underruns)
+        # rendered at the acknowledged start, or in the next 1 ms I2S block when the host loop reached the
+        # command after that block was queued (or later, after a logged stall)
+        assert -125 <= kn[kid] - t_st <= 1000 or (stalled and kn[kid] > t_st), (kid, t_rx, t_st, kn[kid])
+        if kid == 10:  # no delay asked: the knock is heard within 2 ms of the command
+            assert kn[kid] - t_rx <= 2000 or stalled, (t_rx, kn[kid])
         assert t_rx == acks[kid].t_rx
     pcm = [ln for ln in lines if ln.startswith("pcm,")]
     samples = np.array([int(x) for ln in pcm for x in ln.split(",", 2)[2].split()])

@@ -250,6 +250,7 @@ int main(int argc, char **argv)
 		fprintf(log, "# hoov_sim haptic log v1: device times in us\n"
 			     "# cmd,<id>,<t_rx_us>,<t_start_us>,<frequency_hz>,<cycles>,<amplitude>,<decay_pct>,<delay_us>\n"
 			     "# knock,<id>,<t_first_sample_us>  (time of x[0] as actually rendered)\n"
+			     "# underrun,<t_block_due_us>,<t_now_us>  (the process stalled past the audio queue)\n"
 			     "# pcm,<t_block_us>,<s0> <s1> ... (8 kHz blocks that carry knock audio)\n");
 	}
 
@@ -411,7 +412,11 @@ int main(int argc, char **argv)
 		/* 4. the simulated I2S: render 1 ms blocks one block ahead of the clock */
 		(void)hoov_band_amp_poll(&band, now_us);
 		if ((int32_t)(audio_next - now_us) < 0) {
-			audio_next = now_us; /* catch up after a stall */
+			/* the host process stalled past the audio queue (an I2S underrun on hardware): log it, catch up */
+			if (log != NULL) {
+				fprintf(log, "underrun,%" PRIu32 ",%" PRIu32 "\n", audio_next, now_us);
+			}
+			audio_next = now_us;
 		}
 		while ((int32_t)(audio_next - (now_us + AUDIO_LATENCY_US)) <= 0) {
 			int16_t blk[AUDIO_BLOCK];
