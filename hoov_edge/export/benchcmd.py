@@ -52,31 +52,6 @@ def save_untrained(path: str | os.PathLike[str], tiny: bool = False, seed: int =
     return Path(path)
 
 
-def convert(profile: Any, src: Path, dst: Path, feeds: list[dict[str, np.ndarray]]) -> None:
-    from hoov_edge.export.quantize import copy_metadata, quantize_int8_dynamic, quantize_qdq, to_fp16
-
-    q = profile.quantization
-    if profile.precision == "fp16":
-        to_fp16(src, dst)
-    elif profile.precision == "int8-dynamic":
-        quantize_int8_dynamic(src, dst, per_channel=q.per_channel)
-    elif profile.precision == "qdq":
-        quantize_qdq(
-            src,
-            dst,
-            feeds,
-            activation=q.activation,
-            weight=q.weight,
-            per_channel=q.per_channel,
-            scheme=q.scheme,
-            output_range=q.output_range,
-            op_types=list(q.op_types) or None,
-        )
-    else:
-        raise ValueError(f"nothing to convert for precision {profile.precision}")
-    copy_metadata(src, dst, profile.precision_tag)
-
-
 def run_bench_export(args: argparse.Namespace) -> int:
     import torch
 
@@ -84,7 +59,7 @@ def run_bench_export(args: argparse.Namespace) -> int:
     from hoov_edge.export.evalset import simulated_windows
     from hoov_edge.export.onnx_export import count_macs, export_graph
     from hoov_edge.export.profiles import ProfileError, resolve_profile
-    from hoov_edge.export.quantize import collect_step_feeds
+    from hoov_edge.export.quantize import collect_step_feeds, convert_precision
     from hoov_edge.model import HoovConfig, build_network
     from hoov_edge.model.checkpoint import CheckpointError, load_checkpoint
 
@@ -140,7 +115,7 @@ def run_bench_export(args: argparse.Namespace) -> int:
                         paths["init"], step, windows.windows, prof.quantization.calibration_steps
                     )
                 step = tmp / f"{prof.name}_step.onnx"
-                convert(prof, paths["step"], step, feeds)
+                convert_precision(prof, paths["step"], step, feeds)
             with pinned():
                 _, by = time_step(
                     paths["init"], step, w0.s, w0.x, marks_s=marks, passes=args.passes, warmup=30

@@ -302,3 +302,27 @@ def copy_metadata(src: str | os.PathLike[str], dst: str | os.PathLike[str], prec
     tmp = Path(str(dst) + ".part")
     onnx.save_model(d, str(tmp))
     os.replace(tmp, dst)
+
+
+def convert_precision(profile: Any, src: Path, dst: Path, feeds: list[dict[str, np.ndarray]]) -> None:
+    """fp32 graph ``src`` -> ``dst`` in the profile's precision (fp16, INT8 dynamic, QDQ), metadata kept."""
+    q = profile.quantization
+    if profile.precision == "fp16":
+        to_fp16(src, dst)
+    elif profile.precision == "int8-dynamic":
+        quantize_int8_dynamic(src, dst, per_channel=q.per_channel)
+    elif profile.precision == "qdq":
+        quantize_qdq(
+            src,
+            dst,
+            feeds,
+            activation=q.activation,
+            weight=q.weight,
+            per_channel=q.per_channel,
+            scheme=q.scheme,
+            output_range=q.output_range,
+            op_types=list(q.op_types) or None,
+        )
+    else:
+        raise ValueError(f"nothing to convert for precision {profile.precision}")
+    copy_metadata(src, dst, profile.precision_tag)

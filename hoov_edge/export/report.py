@@ -37,12 +37,9 @@ from hoov_edge.export.profiles import Profile
 from hoov_edge.export.quantize import (
     CalibrationError,
     collect_step_feeds,
-    copy_metadata,
+    convert_precision,
     cpu_session,
-    quantize_int8_dynamic,
-    quantize_qdq,
     step_state_names,
-    to_fp16,
 )
 
 
@@ -281,24 +278,7 @@ def run_export(
                 final[g] = tmp / f"{g}.onnx"
                 continue
             dst = tmp / f"{g}.onnx"
-            if p.precision == "fp16":
-                to_fp16(paths32[g], dst)
-            elif p.precision == "int8-dynamic":
-                quantize_int8_dynamic(paths32[g], dst, per_channel=p.quantization.per_channel)
-            elif p.precision == "qdq":
-                q = p.quantization
-                quantize_qdq(
-                    paths32[g],
-                    dst,
-                    feeds,
-                    activation=q.activation,
-                    weight=q.weight,
-                    per_channel=q.per_channel,
-                    scheme=q.scheme,
-                    output_range=q.output_range,
-                    op_types=list(q.op_types) or None,
-                )
-            copy_metadata(paths32[g], dst, p.precision_tag)
+            convert_precision(p, paths32[g], dst, feeds)
             final[g] = dst
         for g, path in final.items():
             info: dict[str, Any] = {
