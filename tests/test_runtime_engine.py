@@ -164,4 +164,7 @@ def test_exported_model_runs() -> None:  # pragma: no cover - depends on the exp
     p = offline_step_poses(eng, x, s)
     assert p.shape == (32, 9) and np.all(np.isfinite(p))
     if (d / "full.onnx").is_file():
-        np.testing.assert_allclose(p, run_full_graph(d / "full.onnx", x, s), atol=2e-3)
+        # fp32: the step graph reproduces the full graph; quantised graphs quantise activations per call
+        # (dynamic) or per graph (QDQ), so step and full differ by quantisation noise
+        atol = 1e-4 if eng.info.precision == "fp32" else 2e-2
+        np.testing.assert_allclose(p, run_full_graph(d / "full.onnx", x, s), atol=atol)

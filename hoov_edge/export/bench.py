@@ -1,8 +1,10 @@
 """Latency of exported graphs on the onnxruntime CPU provider, 1 thread (no torch).
 
 Method (notes/export-prototype.md section 0): ``intra_op_num_threads=1``, sequential, ``ORT_ENABLE_ALL``,
-no spinning; the process pinned to one core (``os.sched_setaffinity``); step graphs timed closed-loop (each
-call's ``state_out`` fed back as the next ``state_in``) with ``perf_counter_ns`` around ``run``; warm-up,
+no spinning; the process pinned to one core (``os.sched_setaffinity``); step graphs timed closed-loop
+through the runtime's :class:`~hoov_edge.runtime.engine.StepEngine` (IOBinding; each step's ``state_out``
+is written into the buffers the next step reads as ``state_in``) with ``perf_counter_ns`` around
+``StepEngine.step``; warm-up,
 then several passes: the figure is the median of the pass medians, with the spread of the pass medians.
 The machine is shared: repeat and report spread.
 
@@ -22,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from hoov_edge.export.quantize import cpu_session, step_state_names
+from hoov_edge.export.quantize import cpu_session
 
 TOKEN_RATE = 427.0 / 8.0  # tokens per second at the paper's 427 Hz
 
@@ -78,12 +80,6 @@ def summarise(passes: Sequence[Sequence[float]]) -> Timing:
     )
 
 
-def _init_state(init_path: str | os.PathLike[str], s: np.ndarray, names: list[str]) -> dict[str, np.ndarray]:
-    sess = cpu_session(init_path)
-    outs = sess.run([f"state_out.{n}" for n in names], {"s": np.asarray(s, np.float32).reshape(1, 5, -1)})
-    return {f"state_in.{n}": a for n, a in zip(names, outs, strict=True)}
-
-
 def _xs(x: np.ndarray | None, n: int, seed: int = 0) -> np.ndarray:
     if x is not None and len(x) >= 8:
         reps = int(np.ceil(8 * n / len(x)))
@@ -106,25 +102,24 @@ def time_step(
 ) -> tuple[Timing, dict[float, Timing]]:
     """Closed-loop step latency. Without ``marks_s``: ``passes`` x ``steps`` steps after ``warmup``. With
     marks: every pass streams up to the last mark and times the ``mark_window`` steps before each mark."""
-    step = cpu_session(step_path)
-    names = step_state_names(step)
-    outs = ["pose", *[f"state_out.{n}" for n in names]]
-    ins = [f"state_in.{n}" for n in names]
+    # the runtime's own engine: IOBinding, state ping-ponging between preallocated buffers
+    from hoov_edge.runtime.engine import StepEngine
+
+    eng = StepEngine(init_path, step_path)
     marks = sorted(round(m * TOKEN_RATE) for m in marks_s)
     n_total = warmup + (max(marks) if marks else steps)
     xs = _xs(x, n_total)
     all_passes: list[list[float]] = []
     mark_passes: dict[int, list[list[float]]] = {m: [] for m in marks}
+    s1 = np.asarray(s, np.float32).reshape(1, 5, -1)
     for _ in range(passes):
-        feeds = _init_state(init_path, s, names)
+        eng.reset(s1)
         ts: list[float] = []
         for i in range(n_total):
-            feeds["x"] = xs[i]
+            xi = xs[i]
             t0 = time.perf_counter_ns()
-            r = step.run(outs, feeds)
+            eng.step(xi)
             ts.append((time.perf_counter_ns() - t0) / 1e6)
-            for name, a in zip(ins, r[1:], strict=True):
-                feeds[name] = a
         timed = ts[warmup:]
         all_passes.append(timed)
         for m in marks:

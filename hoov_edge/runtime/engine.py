@@ -219,7 +219,29 @@ class StepEngine:
         self._x_dtype = xt if xt is not None else np.float32
         st = _io_types(self._init)["s"][1]
         self._s_dtype = st if st is not None else np.float32
-        self._feeds: dict[str, NDArray[Any]] = {}
+        # Step I/O lives in preallocated buffers bound to the step session (IOBinding): the state
+        # ping-pongs between two buffer sets, so a step allocates nothing and copies no state on the
+        # host (state_in of step k+1 is the memory that step k wrote its state_out into).
+        self._x = np.zeros((1, self.info.step_samples, X_DIM), self._x_dtype)
+        self._pose = np.zeros((1, POSE_DIM), np.float32)
+        self._bufs = [
+            {sp.name: np.zeros(sp.shape, _DTYPES[sp.dtype]) for sp in self.info.state} for _ in range(2)
+        ]
+        x_val = ort.OrtValue.ortvalue_from_numpy(self._x)
+        pose_val = ort.OrtValue.ortvalue_from_numpy(self._pose)
+        vals = [{n: ort.OrtValue.ortvalue_from_numpy(a) for n, a in b.items()} for b in self._bufs]
+        self._bindings = []
+        for k in range(2):
+            b = self._step.io_binding()
+            b.bind_ortvalue_input("x", x_val)
+            b.bind_ortvalue_output("pose", pose_val)
+            for n in self._names:
+                b.bind_ortvalue_input(f"state_in.{n}", vals[k][n])
+                b.bind_ortvalue_output(f"state_out.{n}", vals[1 - k][n])
+            self._bindings.append(b)
+        self._values = (x_val, pose_val, vals)  # keep the OrtValues alive with their bindings
+        self._cur = 0  # the buffer set that holds the current state
+        self._ready = False
         self.steps = 0
 
     @classmethod
@@ -273,7 +295,7 @@ class StepEngine:
     # ------------------------------------------------------------------------------------ run
     @property
     def ready(self) -> bool:
-        return bool(self._feeds)
+        return self._ready
 
     def reset(self, s: NDArray[Any]) -> None:
         """Initial state from S (5, 18) (or (1, 5, 18)), via the init graph."""
@@ -281,31 +303,34 @@ class StepEngine:
         if not np.all(np.isfinite(s_arr)):
             raise ValueError("S contains NaN/inf")
         outs = self._init.run(self._init_outputs, {"s": s_arr})
-        self._feeds = dict(zip(self._state_in, outs, strict=True))
+        self._cur = 0
+        for name, arr in zip(self._names, outs, strict=True):
+            np.copyto(self._bufs[0][name], arr)
+        self._ready = True
         self.steps = 0
 
     def clear(self) -> None:
-        self._feeds = {}
+        self._ready = False
         self.steps = 0
 
     def step(self, x8: NDArray[Any]) -> NDArray[np.float64]:
         """One model step on 8 raw feature rows (8, 21); returns pose (9,) float64 (pos 3 m, rot 6D)."""
-        if not self._feeds:
+        if not self._ready:
             raise RuntimeError("StepEngine.step before reset(S)")
-        feeds = self._feeds
-        feeds["x"] = np.ascontiguousarray(
-            np.asarray(x8).reshape(1, self.info.step_samples, X_DIM), self._x_dtype
-        )
-        outs = self._step.run(self._step_outputs, feeds)
-        del feeds["x"]
-        for name, arr in zip(self._state_in, outs[1:], strict=True):
-            feeds[name] = arr
+        x8 = np.asarray(x8)
+        if x8.size != self._x.size:
+            raise ValueError(f"a step takes {self.info.step_samples} x {X_DIM} feature rows, got {x8.shape}")
+        np.copyto(self._x, x8.reshape(self._x.shape), casting="same_kind")
+        self._step.run_with_iobinding(self._bindings[self._cur])
+        self._cur ^= 1
         self.steps += 1
-        return np.asarray(outs[0], dtype=np.float64).reshape(POSE_DIM)
+        return self._pose.astype(np.float64).reshape(POSE_DIM)
 
     def state(self) -> dict[str, NDArray[Any]]:
         """A copy of the current state (tests, debugging)."""
-        return {k.removeprefix("state_in."): v.copy() for k, v in self._feeds.items()}
+        if not self._ready:
+            return {}
+        return {k: v.copy() for k, v in self._bufs[self._cur].items()}
 
 
 def offline_step_poses(engine: StepEngine, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
