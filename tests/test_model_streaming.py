@@ -155,6 +155,34 @@ def test_rmt_step_equals_segment_forward() -> None:
 
 
 @torch.no_grad()
+def test_rmt_split_step_equals_step() -> None:
+    """step_token every step + segment_end only when p reaches L (the two-graph host loop) == step."""
+    torch.manual_seed(40)
+    cfg = HoovConfig.tiny("rmt", rmt_segment=4, rmt_memory=3)
+    net = _with_stats(HoovRMT(cfg), 41)
+    n_tok = 3 * cfg.rmt_segment + 3
+    x, s = _inputs(n_tok, 42)
+    full = net(x, s)
+    a = net.init_state(s)
+    b = net.init_state(s)
+    boundaries = 0
+    for i in range(n_tok):
+        x8 = x[:, 8 * i : 8 * i + 8]
+        pa, a = net.step(x8, a)
+        pb, b = net.step_token(x8, b)
+        assert int(b["p"]) == (i % cfg.rmt_segment) + 1  # counts up to L, never wraps by itself
+        if int(b["p"]) == cfg.rmt_segment:
+            b = net.segment_end(b)
+            boundaries += 1
+        assert (pa - pb).abs().max() < ATOL
+        assert (pb - full[:, i]).abs().max() < ATOL
+        assert list(a) == list(b)
+        for k in a:
+            assert torch.allclose(a[k].float(), b[k].float(), atol=ATOL), k
+    assert boundaries == 3
+
+
+@torch.no_grad()
 def test_rmt_memory_carries_information_across_segments() -> None:
     """Outputs in segment 3 depend on inputs from segment 1 (only through the memory)."""
     torch.manual_seed(13)

@@ -56,6 +56,10 @@ class Timing:
     p90_ms: float
     pass_medians_ms: list[float] = field(default_factory=list)
     n: int = 0
+    # split RMT only: the segment-boundary graph (run every L steps, after the pose) and the mean cost of a
+    # step with the boundaries spread over the steps
+    segment_median_ms: float | None = None
+    amortised_mean_ms: float | None = None
 
     @property
     def spread(self) -> tuple[float, float]:
@@ -112,6 +116,7 @@ def time_step(
     all_passes: list[list[float]] = []
     mark_passes: dict[int, list[list[float]]] = {m: [] for m in marks}
     s1 = np.asarray(s, np.float32).reshape(1, 5, -1)
+    seg: list[float] = []  # segment-boundary graph runs (split RMT), ms
     for _ in range(passes):
         eng.reset(s1)
         ts: list[float] = []
@@ -120,12 +125,23 @@ def time_step(
             t0 = time.perf_counter_ns()
             eng.step(xi)
             ts.append((time.perf_counter_ns() - t0) / 1e6)
+            if eng.pending:  # split RMT: the segment boundary runs after the pose, as in the runtime
+                t0 = time.perf_counter_ns()
+                eng.flush()
+                seg.append((time.perf_counter_ns() - t0) / 1e6)
         timed = ts[warmup:]
         all_passes.append(timed)
         for m in marks:
             mark_passes[m].append(timed[max(0, m - mark_window) : m])
     total = summarise(all_passes)
     by_mark = {float(ms): summarise(mark_passes[m]) for ms, m in zip(sorted(marks_s), marks, strict=True)}
+    if seg:
+        n_steps = passes * n_total
+        timed_all = np.concatenate([np.asarray(p, np.float64) for p in all_passes])
+        amortised = float(timed_all.mean()) + float(np.sum(seg)) / n_steps
+        for t in (total, *by_mark.values()):
+            t.segment_median_ms = float(np.median(seg))
+            t.amortised_mean_ms = amortised
     return total, by_mark
 
 

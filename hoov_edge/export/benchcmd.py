@@ -89,12 +89,13 @@ def run_bench_export(args: argparse.Namespace) -> int:
         tmp = Path(tmpd)
         exported: dict[str, dict[str, Path]] = {}
         for prof in profiles:
-            key = f"{prof.export.cache}-{prof.opset}-{prof.export.fused}-{prof.export.conv_gemm}"
+            split = prof.split_for(net.variant)
+            key = f"{prof.export.cache}-{prof.opset}-{prof.export.fused}-{prof.export.conv_gemm}-{split}"
             if key not in exported:
                 d = tmp / key
                 d.mkdir()
                 paths = {}
-                for g in ("init", "step"):
+                for g in ("init", "step", "segment") if split else ("init", "step"):
                     export_graph(
                         net,
                         g,
@@ -103,19 +104,24 @@ def run_bench_export(args: argparse.Namespace) -> int:
                         fused=prof.export.fused,
                         cache=prof.export.cache,
                         conv_gemm=prof.export.conv_gemm,
+                        split_segment=split,
                     )
                     paths[g] = d / f"{g}.onnx"
                 exported[key] = paths
             paths = exported[key]
             step = paths["step"]
-            if prof.precision != "fp32" and "step" in prof.converted_graphs():
+            if prof.precision != "fp32" and "step" in prof.converted_graphs(net.variant):
                 feeds: list[dict[str, np.ndarray]] = []
                 if prof.precision == "qdq":
                     feeds, _ = collect_step_feeds(
                         paths["init"], step, windows.windows, prof.quantization.calibration_steps
                     )
-                step = tmp / f"{prof.name}_step.onnx"
+                conv_dir = tmp / prof.name  # the converted step (and segment) graph next to each other
+                conv_dir.mkdir()
+                step = conv_dir / "step.onnx"
                 convert_precision(prof, paths["step"], step, feeds)
+                if split:
+                    convert_precision(prof, paths["segment"], conv_dir / "segment.onnx", feeds)
             with pinned():
                 _, by = time_step(
                     paths["init"], step, w0.s, w0.x, marks_s=marks, passes=args.passes, warmup=30
@@ -128,6 +134,9 @@ def run_bench_export(args: argparse.Namespace) -> int:
                     "size_mb": round(file_mb(step), 2),
                     "macs": count_macs(paths["step"])["total"],
                     "marks": {f"{m:g}": by[m].to_dict() for m in marks},
+                    "split": split,
+                    "segment_macs": count_macs(paths["segment"])["total"] if split else 0,
+                    "segment_tokens": net.cfg.rmt_segment if split else 0,
                 }
             )
             print(f"  measured {prof.name}", flush=True)
@@ -163,7 +172,9 @@ def run_bench_export(args: argparse.Namespace) -> int:
                 )
                 print(f"  measured baseline {prec}", flush=True)
         full_rows: dict[str, Any] = {}
-        if full_marks:
+        if full_marks and net.variant != "reference":
+            print("  (full graph timed for the reference only: the RMT's full graph has a static length)")
+        elif full_marks:
             fpath = tmp / "full.onnx"
             export_graph(net, "full", fpath, opset=18, full_window=None)
             with pinned():
@@ -198,6 +209,16 @@ def format_bench(rows: list[dict[str, Any]], full: dict[str, Any], marks: list[f
             f"| step {r['target']} ({r['cache']}) | {r['precision']} | {r['size_mb']:.2f} | "
             f"{r['macs'] / 1e6:.2f} | " + " | ".join(cells) + " |"
         )
+    for r in rows:
+        if r.get("split"):
+            t = r["marks"][f"{marks[-1]:g}"]
+            lines.append(
+                f"step {r['target']}: token step above; the segment graph "
+                f"({r['segment_macs'] / 1e6:.2f} M MACs) "
+                f"runs once every {r['segment_tokens']} steps after the pose, median "
+                f"{t['segment_median_ms']:.3f} ms; mean cost per step with it spread "
+                f"{t['amortised_mean_ms']:.3f} ms"
+            )
     if full:
         cells = []
         for m in marks:

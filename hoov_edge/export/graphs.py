@@ -2,7 +2,8 @@
 
 * :class:`FullGraph` - ``net(x, s)`` over a whole out-of-view sequence (the parity anchor).
 * :class:`InitGraph` / :class:`StepGraph` - generic wrappers around ``net.init_state`` / ``net.step`` with
-  flat arguments in ``state_spec()`` order (both variants).
+  flat arguments in ``state_spec()`` order (both variants); for the RMT, ``StepGraph(token_only=True)`` and
+  :class:`SegmentGraph` are the two halves of a step (token, and the segment boundary every L tokens).
 * :class:`FusedReferenceInit` / :class:`FusedReferenceStep` - the reference network's step rewritten for a
   fast, NPU-friendly ONNX graph; the *same maths* as ``HoovReference.step`` with the constants folded:
 
@@ -69,16 +70,36 @@ class InitGraph(nn.Module):
 
 
 class StepGraph(nn.Module):
-    """``x, *states -> pose, *states`` (generic, either variant)."""
+    """``x, *states -> pose, *states`` (generic, either variant). ``token_only`` (RMT): the token half
+    (``net.step_token``) - the host then runs :class:`SegmentGraph` whenever ``p`` reaches L."""
 
-    def __init__(self, net: HoovBase) -> None:
+    def __init__(self, net: HoovBase, token_only: bool = False) -> None:
         super().__init__()
         self.net = net
         self.names = list(net.state_spec())
+        if token_only and not hasattr(net, "step_token"):
+            raise TypeError(f"a token-only step needs the rmt variant, not {net.variant!r}")
+        self.token_only = token_only
 
     def forward(self, x: Tensor, *states: Tensor) -> tuple[Tensor, ...]:
-        pose, new = self.net.step(x, dict(zip(self.names, states, strict=True)))
+        st = dict(zip(self.names, states, strict=True))
+        pose, new = self.net.step_token(x, st) if self.token_only else self.net.step(x, st)  # type: ignore[operator]
         return (pose, *[new[n] for n in self.names])
+
+
+class SegmentGraph(nn.Module):
+    """RMT segment boundary: ``*states -> *states`` (``net.segment_end``), run by the host when ``p == L``."""
+
+    def __init__(self, net: HoovBase) -> None:
+        super().__init__()
+        if not hasattr(net, "segment_end"):
+            raise TypeError(f"a segment graph needs the rmt variant, not {net.variant!r}")
+        self.net = net
+        self.names = list(net.state_spec())
+
+    def forward(self, *states: Tensor) -> tuple[Tensor, ...]:
+        new = self.net.segment_end(dict(zip(self.names, states, strict=True)))  # type: ignore[operator]
+        return tuple(new[n] for n in self.names)
 
 
 def ring_bias_table(w: int) -> Tensor:

@@ -27,12 +27,15 @@ from hoov_edge.export.graphs import (
     FusedReferenceInit,
     FusedReferenceStep,
     InitGraph,
+    SegmentGraph,
     StepGraph,
 )
 from hoov_edge.model.config import STEP_SAMPLES
 from hoov_edge.model.layers import HoovBase
 
-GRAPHS = ("init", "step", "full")
+GRAPHS = ("init", "step", "segment", "full")
+#: the state counter and the boundary the host watches for a split RMT step (step + segment graphs)
+SEGMENT_COUNTER = "p"
 #: longest full-graph input the dynamic export allows (IMU tokens); the PE table clamps beyond its rows
 FULL_MAX_TOKENS = 8192
 
@@ -76,6 +79,15 @@ def graph_metadata(
     if extra:
         meta.update(extra)
     return meta
+
+
+def segment_metadata(net: HoovBase) -> dict[str, str]:
+    """What a host needs to run a split RMT step: the boundary graph's file, when, and on which counter."""
+    return {
+        "hoov.segment_graph": "segment.onnx",
+        "hoov.segment_tokens": str(net.cfg.rmt_segment),
+        "hoov.segment_counter": SEGMENT_COUNTER,
+    }
 
 
 def set_metadata(model: onnx.ModelProto, meta: dict[str, str]) -> None:
@@ -142,10 +154,19 @@ def export_graph(
     full_window: int | None = None,
     checkpoint_sha256: str = "",
     example_tokens: int = 16,
+    split_segment: bool = False,
 ) -> onnx.ModelProto:
-    """Export one graph of ``net`` to ``path`` (fp32) and return the ONNX model (metadata set)."""
+    """Export one graph of ``net`` to ``path`` (fp32) and return the ONNX model (metadata set).
+
+    ``split_segment`` (RMT only): the ``step`` graph is the token half of a step and the ``segment``
+    graph the segment boundary, which the host runs whenever the state's ``p`` reaches
+    ``hoov.segment_tokens`` (metadata on the step graph); without it the RMT step is one graph that
+    computes the boundary in every step."""
     if graph not in GRAPHS:
         raise ValueError(f"graph must be one of {GRAPHS}, got {graph!r}")
+    split = bool(split_segment) and net.variant == "rmt"
+    if graph == "segment" and not split:
+        raise ValueError("the segment graph exists for the rmt variant with split_segment=True only")
     if not (18 <= opset <= 22):
         raise ValueError(f"opset {opset} unsupported: use 18..22 (the dynamo exporter's minimum is 18)")
     cfg = net.cfg
@@ -163,7 +184,10 @@ def export_graph(
             step_m: torch.nn.Module = FusedReferenceStep(net, cache, conv_gemm)
             impl = f"fused-{cache}" + ("-convgemm" if conv_gemm else "")
         else:
-            init_m, step_m, impl = InitGraph(net), StepGraph(net), "model"
+            init_m, step_m, impl = InitGraph(net), StepGraph(net, token_only=split), "model"
+        if split:
+            impl = "model-split"
+            extra.update(segment_metadata(net))
         extra["hoov.step_impl"] = impl
         if graph == "init":
             model = _torch_export(init_m, (s,), ["s"], [f"state_out.{n}" for n in names], opset)
@@ -178,6 +202,23 @@ def export_graph(
                 ["pose", *[f"state_out.{n}" for n in names]],
                 opset,
             )
+    elif graph == "segment":
+        with torch.no_grad():
+            st0 = InitGraph(net)(s)
+        spec = list(net.state_spec())
+        st0 = tuple(
+            torch.full_like(t, cfg.rmt_segment) if n == SEGMENT_COUNTER else t
+            for n, t in zip(spec, st0, strict=True)
+        )
+        model = _torch_export(
+            SegmentGraph(net),
+            st0,
+            [f"state_in.{n}" for n in names],
+            [f"state_out.{n}" for n in names],
+            opset,
+        )
+        extra.update(segment_metadata(net))
+        extra["hoov.step_impl"] = "model-split"
     else:
         module = FullGraph(net, full_window if net.variant == "reference" else None)
         x = torch.zeros(1, STEP_SAMPLES * example_tokens, cfg.x_dim)

@@ -34,6 +34,10 @@ class ExportSection:
     )
     conv_gemm: bool = True  # causal convs as time-major Gemms (int8-quantisable, fewer copies)
     full_window: str = "step"  # "step": full graph banded like the step (exact parity); "none": paper's
+    # RMT: the step as two graphs, the token half (`step`) every step and the segment boundary (`segment`)
+    # only every L steps (~8x less compute per step than the one-graph step, which computes the boundary in
+    # every step); the reference has no segment graph and ignores it
+    rmt_split: bool = False
 
 
 @dataclass(frozen=True)
@@ -111,10 +115,23 @@ class Profile:
             return f"qdq-{self.quantization.activation}"
         return self.precision
 
-    def converted_graphs(self) -> tuple[str, ...]:
+    def converted_graphs(self, variant: str = "reference") -> tuple[str, ...]:
         if self.precision == "fp32":
             return ()
-        return tuple(g for g in self.quantization.graphs if g in self.graphs)
+        return tuple(g for g in self.quantization.graphs if g in self.graphs_for(variant)) + (
+            ("segment",) if self.split_for(variant) and "step" in self.quantization.graphs else ()
+        )
+
+    def split_for(self, variant: str) -> bool:
+        """Whether a network of ``variant`` is exported with a separate segment-boundary graph."""
+        return self.export.rmt_split and variant == "rmt" and "step" in self.graphs
+
+    def graphs_for(self, variant: str) -> tuple[str, ...]:
+        """The graphs exported for a network of ``variant`` (``segment`` right after ``step`` when split)."""
+        if not self.split_for(variant):
+            return self.graphs
+        i = self.graphs.index("step") + 1
+        return (*self.graphs[:i], "segment", *self.graphs[i:])
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -254,6 +271,11 @@ def validate(p: Profile) -> None:
             bad.append("qnn.steps must be >= 1")
         if "step" not in p.graphs:
             bad.append("qnn.check needs the step graph")
+    if p.export.rmt_split and p.precision == "qdq":
+        bad.append(
+            "export.rmt_split with precision 'qdq': the segment graph has no calibration (use the one-graph "
+            "RMT step, rmt_split = false, for QDQ / NPU targets)"
+        )
     if p.precision == "fp16" and p.export.cache == "ring":
         pass  # allowed (GPU), noted in the docs
     for name, d in (("calibration", p.calibration), ("evaluation", p.evaluation)):

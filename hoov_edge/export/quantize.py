@@ -85,6 +85,8 @@ def collect_step_feeds(
     if n_feeds < 1:
         raise CalibrationError("calibration needs at least one step feed")
     init, step = cpu_session(init_path), cpu_session(step_path)
+    if "hoov.segment_graph" in step.get_modelmeta().custom_metadata_map:
+        raise CalibrationError("a split RMT step (step + segment graphs) cannot be QDQ-calibrated here")
     names = step_state_names(step)
     outs = ["pose", *[f"state_out.{n}" for n in names]]
     candidates: list[tuple[int, int]] = []
@@ -283,6 +285,9 @@ def quantize_qdq(
                 calibrate_method=CalibrationMethod.MinMax,
                 extra_options=extra,
             )
+    # the quantiser drops metadata_props (and QNN preprocessing needs a metadata-free copy): restore the
+    # contract's hoov.* metadata, so a QDQ graph is a hoov-edge graph like any other
+    copy_metadata(src_path, dst, f"qdq-{activation}")
 
 
 def _generic_excludes(path: str) -> list[str]:

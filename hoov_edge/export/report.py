@@ -39,8 +39,8 @@ from hoov_edge.export.quantize import (
     collect_step_feeds,
     convert_precision,
     cpu_session,
-    step_state_names,
 )
+from hoov_edge.runtime.engine import StepEngine
 
 
 class ExportFailed(RuntimeError):
@@ -72,21 +72,12 @@ class Progress:
 
 # ------------------------------------------------------------------------------------------- running graphs
 def ort_step_poses(init_path: Path, step_path: Path, w: Window) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Closed-loop poses (T/8, 9) of an init+step pair over one window, and the final state."""
-    init, step = cpu_session(init_path), cpu_session(step_path)
-    names = step_state_names(step)
-    st = init.run([f"state_out.{n}" for n in names], {"s": w.s.reshape(1, 5, -1).astype(np.float32)})
-    feeds = {f"state_in.{n}": a for n, a in zip(names, st, strict=True)}
-    outs = ["pose", *[f"state_out.{n}" for n in names]]
-    poses = []
-    for k in range(w.tokens):
-        feeds["x"] = np.ascontiguousarray(w.x[8 * k : 8 * k + 8][None], np.float32)
-        r = step.run(outs, feeds)
-        poses.append(r[0].reshape(9))
-        for n, a in zip(names, r[1:], strict=True):
-            feeds[f"state_in.{n}"] = a
-    final = {n: feeds[f"state_in.{n}"] for n in names}
-    return np.asarray(poses, np.float64), final
+    """Closed-loop poses (T/8, 9) of an init+step pair over one window, and the final state, through the
+    runtime's engine (which also runs a split RMT's segment graph, found next to the step graph)."""
+    eng = StepEngine(init_path, step_path)
+    eng.reset(w.s.reshape(1, 5, -1))
+    poses = [eng.step(w.x[8 * k : 8 * k + 8]) for k in range(w.tokens)]
+    return np.asarray(poses, np.float64).reshape(-1, 9), eng.state()
 
 
 def ort_full_poses(full_path: Path, w: Window) -> np.ndarray:
@@ -160,6 +151,7 @@ def run_export(
     cfg = net.cfg
     sha = str(meta.get("weights_sha256", ""))
     window = cfg.window_tokens if net.variant == "reference" else None
+    graphs, converted = p.graphs_for(net.variant), p.converted_graphs(net.variant)
     full_window = window if (p.export.full_window == "step") else None
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
@@ -218,11 +210,9 @@ def run_export(
                 )
         fp = tmp / "fp32"
         fp.mkdir()
-        prog(
-            f"exporting fp32 graphs {list(p.graphs)} (opset {p.opset}, {net.variant}, cache {p.export.cache})"
-        )
+        prog(f"exporting fp32 graphs {list(graphs)} (opset {p.opset}, {net.variant}, cache {p.export.cache})")
         paths32: dict[str, Path] = {}
-        for g in p.graphs:
+        for g in graphs:
             t0 = time.monotonic()
             export_graph(
                 net,
@@ -234,6 +224,7 @@ def run_export(
                 conv_gemm=p.export.conv_gemm,
                 full_window=full_window,
                 checkpoint_sha256=sha,
+                split_segment=p.split_for(net.variant),
                 # the RMT's full graph unrolls its segment loop: static T = the longest parity window
                 example_tokens=max(w.tokens for w in windows.windows) if net.variant == "rmt" else 16,
             )
@@ -247,7 +238,7 @@ def run_export(
         prog.note(", ".join(f"{k} {v:.2e}" for k, v in par.items() if isinstance(v, float)))
 
         # ---------------------------------------------------------------- conversion
-        prog(f"converting to {p.precision_tag} ({', '.join(p.converted_graphs()) or 'nothing'})")
+        prog(f"converting to {p.precision_tag} ({', '.join(converted) or 'nothing'})")
         final: dict[str, Path] = {}
         feeds: list[dict[str, np.ndarray]] = []
         calib_info: dict[str, Any] = {}
@@ -272,8 +263,8 @@ def run_export(
             }
             report["calibration_set"] = calib_info
             prog.note(f"calibration: {len(feeds)} closed-loop step feeds from {len(calib_windows)} windows")
-        for g in p.graphs:
-            if g not in p.converted_graphs():
+        for g in graphs:
+            if g not in converted:
                 shutil.copy2(paths32[g], tmp / f"{g}.onnx")
                 final[g] = tmp / f"{g}.onnx"
                 continue
@@ -284,7 +275,7 @@ def run_export(
             info: dict[str, Any] = {
                 "file": path.name,
                 "size_mb": round(file_mb(path), 3),
-                "precision": p.precision_tag if g in p.converted_graphs() else "fp32",
+                "precision": p.precision_tag if g in converted else "fp32",
                 "ops": op_counts(path),
             }
             if g == "step":
@@ -445,7 +436,7 @@ def accuracy_report(
     if "step" in final:
         fp32_preds = _poses_for(paths32, ws)
         out["onnx_fp32"] = accuracy(fp32_preds, ws)
-        tgt_preds = _poses_for(final, ws) if p.converted_graphs() else fp32_preds
+        tgt_preds = _poses_for(final, ws) if p.converted_graphs(net.variant) else fp32_preds
         out["target"] = accuracy(tgt_preds, ws)
         dev = np.concatenate([np.abs(a - b).max(axis=1) for a, b in zip(tgt_preds, torch_preds, strict=True)])
         out["target_vs_torch_max_abs"] = float(dev.max())

@@ -17,9 +17,11 @@ Streaming (``init_state`` / ``step``) needs the memory and the current segment's
 compute and state per step, however long the hand is out of view). Each layer's cache has M + L slots:
 the read memory's K/V, then a FIFO of the segment's tokens whose unused slots hold copies of memory slot 0
 (sink replication: a constant bias row gathered by the in-segment counter ``p`` gives the n copies
-``-log n``). Every step also computes the write memory (over the cache + the write tokens) and the next
-segment's read K/V, and keeps them only when the segment is complete, selected by arithmetic on ``p`` —
-one graph, no If/Loop.
+``-log n``). A step is two halves: :meth:`HoovRMT.step_token` (one token through the layers) and, when the
+token completes the segment, :meth:`HoovRMT.segment_end` (the write memory over the cache, the next
+segment's read K/V). :meth:`HoovRMT.step` runs both and keeps the boundary by arithmetic on ``p`` (one
+graph, no If/Loop); the export can also emit the halves as a ``step`` and a ``segment`` graph, the host
+running the second only every L steps (about 8x less compute per step on average).
 """
 
 from __future__ import annotations
@@ -160,49 +162,64 @@ class HoovRMT(HoovBase):
         state["t"] = torch.zeros(1, dtype=torch.int32, device=s.device)
         return state
 
-    def step(self, x8: Tensor, state: dict[str, Tensor]) -> tuple[Tensor, dict[str, Tensor]]:
-        """x8 (1, 8, 21) raw and the state -> pose (1, 9) and the new state (same keys/shapes/dtypes)."""
+    def step_token(self, x8: Tensor, state: dict[str, Tensor]) -> tuple[Tensor, dict[str, Tensor]]:
+        """The token half of a step: x8 (1, 8, 21) raw -> pose (1, 9) and the state with this token in the
+        segment's cache and ``p + 1`` (which may reach L: then :meth:`segment_end` is due). The memory is
+        untouched; one token goes through the layers (constant, small compute)."""
         cfg = self.cfg
-        m, seg_len = cfg.rmt_memory, cfg.rmt_segment
-        slots = m + seg_len
+        m = cfg.rmt_memory
         names = self.conv_state_names()
         e, conv_new = self.token_step(x8, [state[n] for n in names])
         p = state["p"]  # tokens already in this segment, 0..L-1
         h = e + self.pe_rows(p + 1)[None]
-        bias = torch.index_select(self.seg_bias, 0, p.to(torch.int64)).reshape(1, 1, 1, slots)
-        # The new token and the write memory (always computed; kept only at the end of a segment) go
-        # through each layer together: one set of projections/FFN for 1 + M rows, two attentions.
-        mem = state["mem"]
-        bias_w = torch.cat([bias, torch.zeros(1, 1, 1, m, dtype=bias.dtype, device=bias.device)], dim=3)
-        rows = torch.cat([h, mem + self.write_emb], dim=1)  # (1, 1 + M, d)
-        caches: list[tuple[Tensor, Tensor]] = []
+        bias = torch.index_select(self.seg_bias, 0, p.to(torch.int64)).reshape(1, 1, 1, m + cfg.rmt_segment)
+        new: dict[str, Tensor] = dict(zip(names, conv_new, strict=True))
+        for i, layer in enumerate(self.layers):
+            q, k, v = layer.qkv(h)
+            kc, vc = state[f"k{i}"], state[f"v{i}"]
+            kc = torch.cat([kc[:, :, :m], kc[:, :, m + 1 :], k], dim=2)
+            vc = torch.cat([vc[:, :, :m], vc[:, :, m + 1 :], v], dim=2)
+            new[f"k{i}"], new[f"v{i}"] = kc, vc
+            h = layer.finish(h, layer.attend(q, kc, vc, bias))
+        new["mem"] = state["mem"]
+        new["p"] = p + 1
+        new["t"] = state["t"] + 1
+        return self.pose(h).reshape(1, 9), {n: new[n] for n in state}
+
+    def segment_end(self, state: dict[str, Tensor]) -> dict[str, Tensor]:
+        """The segment boundary, for a state whose segment is complete (``p == L``): the write memory
+        attends to everything in the segment (read memory, the L tokens, itself) and becomes the next
+        segment's memory; its read K/V start a fresh cache; ``p = 0``. The other entries pass through."""
+        m = self.cfg.rmt_memory
+        rows = state["mem"] + self.write_emb  # (1, M, d)
         for i, layer in enumerate(self.layers):
             q, k, v = layer.qkv(rows)
-            kc, vc = state[f"k{i}"], state[f"v{i}"]
-            kc = torch.cat([kc[:, :, :m], kc[:, :, m + 1 :], k[:, :, 0:1]], dim=2)
-            vc = torch.cat([vc[:, :, :m], vc[:, :, m + 1 :], v[:, :, 0:1]], dim=2)
-            caches.append((kc, vc))
-            a_tok = layer.attend(q[:, :, 0:1], kc, vc, bias)
-            kw = torch.cat([kc, k[:, :, 1:]], dim=2)
-            vw = torch.cat([vc, v[:, :, 1:]], dim=2)
-            a_w = layer.attend(q[:, :, 1:], kw, vw, bias_w)
-            rows = layer.finish(rows, torch.cat([a_tok, a_w], dim=1))
-        pose = self.pose(rows[:, 0:1]).reshape(1, 9)
-        w = rows[:, 1:]
-        fresh = self._fresh_cache(w)
+            kw = torch.cat([state[f"k{i}"], k], dim=2)
+            vw = torch.cat([state[f"v{i}"], v], dim=2)
+            rows = layer.finish(rows, layer.attend(q, kw, vw, None))
+        new = dict(state)
+        new["mem"] = rows
+        new.update(self._fresh_cache(rows))
+        new["p"] = torch.zeros_like(state["p"])
+        assert rows.shape[1] == m
+        return new
 
-        p1 = p + 1
-        end_i = (p1 >= seg_len).to(torch.int32)  # 1 when this token completes the segment
-        end = end_i.to(torch.float32)
-        keep = 1.0 - end
-        new: dict[str, Tensor] = dict(zip(names, conv_new, strict=True))
-        new["mem"] = w * end.reshape(1, 1, 1) + mem * keep.reshape(1, 1, 1)
-        for i, (kc, vc) in enumerate(caches):
-            e4, k4 = end.reshape(1, 1, 1, 1), keep.reshape(1, 1, 1, 1)
-            new[f"k{i}"] = fresh[f"k{i}"] * e4 + kc * k4
-            new[f"v{i}"] = fresh[f"v{i}"] * e4 + vc * k4
-        new["p"] = p1 * (1 - end_i)
-        new["t"] = state["t"] + 1
+    def step(self, x8: Tensor, state: dict[str, Tensor]) -> tuple[Tensor, dict[str, Tensor]]:
+        """x8 (1, 8, 21) raw and the state -> pose (1, 9) and the new state (same keys/shapes/dtypes).
+
+        :meth:`step_token`, then :meth:`segment_end` kept only when this token completes the segment,
+        selected by arithmetic on ``p`` (one graph, no If/Loop: what an NPU needs, at the price of the
+        boundary's compute in every step). A host can instead run the two halves as two graphs and the
+        boundary only every L steps (the export's ``segment`` graph)."""
+        pose, tok = self.step_token(x8, state)
+        fin = self.segment_end(tok)
+        end_i = (tok["p"] >= self.cfg.rmt_segment).to(torch.int32)  # 1 when the segment is complete
+        end, keep = end_i.to(torch.float32), 1.0 - end_i.to(torch.float32)
+        new = dict(tok)
+        for name in ["mem", *(f"{kv}{i}" for i in range(self.cfg.n_layers) for kv in "kv")]:
+            shape = (1,) * tok[name].dim()
+            new[name] = fin[name] * end.reshape(shape) + tok[name] * keep.reshape(shape)
+        new["p"] = tok["p"] * (1 - end_i)
         return pose, new
 
 

@@ -243,6 +243,42 @@ class StepEngine:
         self._cur = 0  # the buffer set that holds the current state
         self._ready = False
         self.steps = 0
+        self.segments = 0
+        self._pending = False
+        self._segment: ort.InferenceSession | None = None
+        self._seg_bindings: list[Any] = []
+        self.segment_path: Path | None = None
+        self.segment_tokens = 0
+        self._counter = ""
+        self._open_segment(self._step.get_modelmeta().custom_metadata_map, vals, threads)
+
+    def _open_segment(self, meta: dict[str, str], vals: list[dict[str, Any]], threads: int) -> None:
+        """A split RMT step (``hoov.segment_graph``): the boundary graph, run when the counter reaches L."""
+        name = meta.get("hoov.segment_graph")
+        if not name:
+            return
+        self.segment_path = self.step_path.parent / name
+        try:
+            self.segment_tokens = int(meta["hoov.segment_tokens"])
+            self._counter = meta["hoov.segment_counter"]
+        except (KeyError, ValueError) as exc:
+            raise ModelError(
+                f"{self.step_path}: hoov.segment_graph without a valid segment_tokens/counter"
+            ) from exc
+        if self._counter not in self._names or self.segment_tokens < 1:
+            raise ModelError(f"{self.step_path}: segment counter {self._counter!r} is not a state / L < 1")
+        self._segment = _open(self.segment_path, threads)
+        seg_in, seg_out = _io_types(self._segment), _io_types(self._segment, outputs=True)
+        for sp in self.info.state:
+            for table, name_ in ((seg_in, f"state_in.{sp.name}"), (seg_out, f"state_out.{sp.name}")):
+                if name_ not in table or tuple(table[name_][0]) != sp.shape:
+                    raise ModelError(f"{self.segment_path}: {name_} missing or not {sp.shape}")
+        for k in range(2):
+            b = self._segment.io_binding()
+            for n in self._names:
+                b.bind_ortvalue_input(f"state_in.{n}", vals[k][n])
+                b.bind_ortvalue_output(f"state_out.{n}", vals[1 - k][n])
+            self._seg_bindings.append(b)
 
     @classmethod
     def from_dir(cls, model: str | os.PathLike[str], threads: int = 1) -> StepEngine:
@@ -307,10 +343,12 @@ class StepEngine:
         for name, arr in zip(self._names, outs, strict=True):
             np.copyto(self._bufs[0][name], arr)
         self._ready = True
+        self._pending = False
         self.steps = 0
 
     def clear(self) -> None:
         self._ready = False
+        self._pending = False
         self.steps = 0
 
     def step(self, x8: NDArray[Any]) -> NDArray[np.float64]:
@@ -321,15 +359,37 @@ class StepEngine:
         if x8.size != self._x.size:
             raise ValueError(f"a step takes {self.info.step_samples} x {X_DIM} feature rows, got {x8.shape}")
         np.copyto(self._x, x8.reshape(self._x.shape), casting="same_kind")
+        if self._pending:
+            self.flush()
         self._step.run_with_iobinding(self._bindings[self._cur])
         self._cur ^= 1
         self.steps += 1
+        if (
+            self._segment is not None
+            and int(self._bufs[self._cur][self._counter].flat[0]) >= self.segment_tokens
+        ):
+            self._pending = True  # the segment is complete: flush() runs the boundary graph
         return self._pose.astype(np.float64).reshape(POSE_DIM)
 
+    @property
+    def pending(self) -> bool:
+        """A segment boundary is due (split RMT): call :meth:`flush` when idle, or the next step will."""
+        return self._pending
+
+    def flush(self) -> None:
+        """Run the deferred segment boundary, if one is due: a host calls this after it has sent the pose,
+        so the boundary's compute (every L steps) is not in the pose's latency."""
+        if self._pending and self._segment is not None:
+            self._segment.run_with_iobinding(self._seg_bindings[self._cur])
+            self._cur ^= 1
+            self.segments += 1
+        self._pending = False
+
     def state(self) -> dict[str, NDArray[Any]]:
-        """A copy of the current state (tests, debugging)."""
+        """A copy of the current state (tests, debugging); a due segment boundary is applied first."""
         if not self._ready:
             return {}
+        self.flush()
         return {k: v.copy() for k, v in self._bufs[self._cur].items()}
 
 

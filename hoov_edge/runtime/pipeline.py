@@ -360,6 +360,8 @@ class Pipeline:
             self.stats.sample_latency_s.append(dt)
             if cpu:
                 self.stats.sample_cpu_s.append(time.thread_time() - c_in)
+        if getattr(self.engine, "pending", False):
+            self.engine.flush()  # a split RMT's segment boundary, after the pose has gone out
 
     def _emit(self, outs: list[PoseOut]) -> None:
         for o in outs:

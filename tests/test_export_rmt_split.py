@@ -1,0 +1,81 @@
+"""The RMT step as two graphs (token step + segment boundary), run by the runtime's engine."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from hoov_edge.export.onnx_export import count_macs, export_graph, read_metadata
+from hoov_edge.export.profiles import ProfileError, resolve_profile, validate
+from hoov_edge.model import HoovConfig, HoovRMT
+from hoov_edge.runtime.engine import ModelError, StepEngine
+
+
+@pytest.fixture(scope="module")
+def rmt(tmp_path_factory: pytest.TempPathFactory) -> tuple[HoovRMT, Path, Path]:
+    torch.set_num_threads(1)
+    torch.manual_seed(3)
+    net = HoovRMT(HoovConfig.tiny("rmt", rmt_segment=4, rmt_memory=3)).eval()
+    split = tmp_path_factory.mktemp("split")
+    one = tmp_path_factory.mktemp("one")
+    for g in ("init", "step", "segment"):
+        export_graph(net, g, split / f"{g}.onnx", split_segment=True)
+    for g in ("init", "step"):
+        export_graph(net, g, one / f"{g}.onnx")
+    return net, split, one
+
+
+def test_split_engine_equals_torch_over_several_segments(rmt: tuple[HoovRMT, Path, Path]) -> None:
+    net, split, one = rmt
+    n_tok = 4 * 4 + 3
+    x, s = torch.randn(1, 8 * n_tok, 21), torch.randn(1, 5, 18)
+    with torch.no_grad():
+        ref = net(x, s)[0].double().numpy()
+    for d in (split, one):
+        eng = StepEngine.from_dir(d)
+        eng.reset(s.numpy()[0])
+        poses = np.stack([eng.step(x[0, 8 * i : 8 * i + 8].numpy()) for i in range(n_tok)])
+        assert np.abs(poses - ref).max() < 1e-4, d
+    eng = StepEngine.from_dir(split)
+    assert eng.segment_tokens == 4
+    eng.reset(s.numpy()[0])
+    for i in range(4):
+        eng.step(x[0, 8 * i : 8 * i + 8].numpy())
+    assert eng.pending and eng.segments == 0  # boundary due after the 4th token, not yet run
+    st = eng.state()  # applies it
+    assert not eng.pending and eng.segments == 1 and int(st["p"][0]) == 0
+
+
+def test_split_step_is_the_token_half(rmt: tuple[HoovRMT, Path, Path]) -> None:
+    _, split, one = rmt
+    meta = read_metadata(split / "step.onnx")
+    assert meta["hoov.segment_graph"] == "segment.onnx" and meta["hoov.segment_tokens"] == "4"
+    assert "hoov.segment_graph" not in read_metadata(one / "step.onnx")
+    token, whole = count_macs(split / "step.onnx")["total"], count_macs(one / "step.onnx")["total"]
+    seg = count_macs(split / "segment.onnx")["total"]
+    assert token < 0.5 * whole  # the one-graph step pays the boundary in every step
+    assert token + seg / 4 < whole
+
+
+def test_split_engine_needs_its_segment_graph(rmt: tuple[HoovRMT, Path, Path], tmp_path: Path) -> None:
+    _, split, _ = rmt
+    for g in ("init", "step"):
+        (tmp_path / f"{g}.onnx").write_bytes((split / f"{g}.onnx").read_bytes())
+    with pytest.raises(ModelError, match="segment.onnx"):
+        StepEngine.from_dir(tmp_path)
+
+
+def test_profiles_split_rmt_only() -> None:
+    p = resolve_profile("cpu-int8")
+    assert p.export.rmt_split
+    assert p.graphs_for("reference") == ("init", "step", "full")
+    assert p.graphs_for("rmt") == ("init", "step", "segment", "full")
+    assert "segment" in p.converted_graphs("rmt") and "segment" not in p.converted_graphs("reference")
+    q = resolve_profile("cpu-qdq")
+    bad = dataclasses.replace(q, export=dataclasses.replace(q.export, rmt_split=True))
+    with pytest.raises(ProfileError, match="rmt_split"):
+        validate(bad)
