@@ -65,7 +65,7 @@ def test_split_engine_needs_its_segment_graph(rmt: tuple[HoovRMT, Path, Path], t
     _, split, _ = rmt
     for g in ("init", "step"):
         (tmp_path / f"{g}.onnx").write_bytes((split / f"{g}.onnx").read_bytes())
-    with pytest.raises(ModelError, match="segment.onnx"):
+    with pytest.raises(ModelError, match=r"segment\.onnx"):
         StepEngine.from_dir(tmp_path)
 
 
