@@ -79,3 +79,25 @@ def test_profiles_split_rmt_only() -> None:
     bad = dataclasses.replace(q, export=dataclasses.replace(q.export, rmt_split=True))
     with pytest.raises(ProfileError, match="rmt_split"):
         validate(bad)
+
+
+def test_zoo_table_lists_every_export(tmp_path: Path) -> None:
+    import json
+
+    from hoov_edge.export.cli import zoo_table
+
+    rep = {
+        "profile": {"name": "cpu-int8", "precision": "int8-dynamic"},
+        "graphs": {"step": {"size_mb": 5.7}, "segment": {"size_mb": 7.1}},
+        "latency": {
+            "step": {"median_ms": 0.7, "p99_ms": 1.2, "segment_median_ms": 2.3, "amortised_mean_ms": 0.9}
+        },
+        "accuracy": {"target": {"mean_pos_cm": 16.5}, "mean_pos_delta_cm": 0.08, "rot_delta_deg": 0.06},
+    }
+    d = tmp_path / "hoov-rmt" / "cpu-int8"
+    d.mkdir(parents=True)
+    (d / "report.json").write_text(json.dumps(rep))
+    table = zoo_table(tmp_path).splitlines()
+    assert len(table) == 3
+    assert "| hoov-rmt | cpu-int8 (int8-dynamic) | step 5.70, segment 7.10 |" in table[2]
+    assert "segment 2.30 every L; mean 0.900" in table[2] and "16.50 cm (+0.080)" in table[2]

@@ -63,6 +63,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="first save models/untrained-paper-reference.safetensors (random weights, LABELLED untrained: "
         "for timing and parity only)",
     )
+    z.add_argument("--table", help="also write the Markdown table of the exports to this file")
     z.set_defaults(func=_zoo)
 
 
@@ -176,4 +177,41 @@ def _zoo(args: argparse.Namespace) -> int:
         for prof in profiles:
             out = Path(args.out) / ck.stem / prof.name
             rc = max(rc, export_one(str(ck), prof, str(out), enforce_latency=bool(args.enforce_latency)))
+    table = zoo_table(Path(args.out))
+    print(table)
+    if args.table:
+        Path(args.table).write_text(table + "\n", encoding="utf-8")
     return rc
+
+
+def zoo_table(root: Path) -> str:
+    """Markdown table of every ``root/<checkpoint>/<target>/report.json``: target, graphs, sizes, step latency
+    (for a split RMT also the segment graph and the mean per step), accuracy change against PyTorch."""
+    import json
+
+    rows = [
+        "| checkpoint | target | graphs (MB) | step ms median / p99 (1 thread) | mean position error "
+        "(change vs PyTorch) | rotation change |",
+        "|---|---|---|---|---|---|",
+    ]
+    for rep_path in sorted(root.glob("*/*/report.json")):
+        r = json.loads(rep_path.read_text(encoding="utf-8"))
+        graphs = ", ".join(f"{g} {v['size_mb']:.2f}" for g, v in r.get("graphs", {}).items())
+        lat = r.get("latency", {}).get("step", {})
+        lat_s = f"{lat['median_ms']:.3f} / {lat['p99_ms']:.3f}" if lat else "-"
+        if lat.get("segment_median_ms") is not None:
+            lat_s += f"; segment {lat['segment_median_ms']:.2f} every L; mean {lat['amortised_mean_ms']:.3f}"
+        q = r.get("qnn") or {}
+        if q.get("accepted"):
+            lat_s += "; HTP: whole graph accepted"
+        a = r.get("accuracy", {})
+        tgt = a.get("target", {})
+        nan = float("nan")
+        acc_s = f"{tgt.get('mean_pos_cm', nan):.2f} cm ({a.get('mean_pos_delta_cm', nan):+.3f})"
+        rot_s = f"{a.get('rot_delta_deg', nan):+.3f} deg"
+        prec = r["profile"]["precision"]
+        rows.append(
+            f"| {rep_path.parent.parent.name} | {r['profile']['name']} ({prec}) | {graphs} | {lat_s} | "
+            f"{acc_s} | {rot_s} |"
+        )
+    return "\n".join(rows)
