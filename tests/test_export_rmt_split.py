@@ -16,26 +16,28 @@ from hoov_edge.runtime.engine import ModelError, StepEngine
 
 
 @pytest.fixture(scope="module")
-def rmt(tmp_path_factory: pytest.TempPathFactory) -> tuple[HoovRMT, Path, Path]:
+def rmt(tmp_path_factory: pytest.TempPathFactory) -> tuple[HoovRMT, Path, Path, Path]:
     torch.set_num_threads(1)
     torch.manual_seed(3)
     net = HoovRMT(HoovConfig.tiny("rmt", rmt_segment=4, rmt_memory=3)).eval()
     split = tmp_path_factory.mktemp("split")
+    unfused = tmp_path_factory.mktemp("unfused")
     one = tmp_path_factory.mktemp("one")
     for g in ("init", "step", "segment"):
         export_graph(net, g, split / f"{g}.onnx", split_segment=True)
+        export_graph(net, g, unfused / f"{g}.onnx", split_segment=True, fused=False)
     for g in ("init", "step"):
         export_graph(net, g, one / f"{g}.onnx")
-    return net, split, one
+    return net, split, one, unfused
 
 
-def test_split_engine_equals_torch_over_several_segments(rmt: tuple[HoovRMT, Path, Path]) -> None:
-    net, split, one = rmt
+def test_split_engine_equals_torch_over_several_segments(rmt: tuple[HoovRMT, Path, Path, Path]) -> None:
+    net, split, one, unfused = rmt
     n_tok = 4 * 4 + 3
     x, s = torch.randn(1, 8 * n_tok, 21), torch.randn(1, 5, 18)
     with torch.no_grad():
         ref = net(x, s)[0].double().numpy()
-    for d in (split, one):
+    for d in (split, one, unfused):  # fused token step, one-graph step, the model's own token step
         eng = StepEngine.from_dir(d)
         eng.reset(s.numpy()[0])
         poses = np.stack([eng.step(x[0, 8 * i : 8 * i + 8].numpy()) for i in range(n_tok)])
@@ -50,9 +52,10 @@ def test_split_engine_equals_torch_over_several_segments(rmt: tuple[HoovRMT, Pat
     assert not eng.pending and eng.segments == 1 and int(st["p"][0]) == 0
 
 
-def test_split_step_is_the_token_half(rmt: tuple[HoovRMT, Path, Path]) -> None:
-    _, split, one = rmt
+def test_split_step_is_the_token_half(rmt: tuple[HoovRMT, Path, Path, Path]) -> None:
+    _, split, one, _ = rmt
     meta = read_metadata(split / "step.onnx")
+    assert meta["hoov.step_impl"] == "fused-split-convgemm"
     assert meta["hoov.segment_graph"] == "segment.onnx" and meta["hoov.segment_tokens"] == "4"
     assert "hoov.segment_graph" not in read_metadata(one / "step.onnx")
     token, whole = count_macs(split / "step.onnx")["total"], count_macs(one / "step.onnx")["total"]
@@ -61,8 +64,8 @@ def test_split_step_is_the_token_half(rmt: tuple[HoovRMT, Path, Path]) -> None:
     assert token + seg / 4 < whole
 
 
-def test_split_engine_needs_its_segment_graph(rmt: tuple[HoovRMT, Path, Path], tmp_path: Path) -> None:
-    _, split, _ = rmt
+def test_split_engine_needs_its_segment_graph(rmt: tuple[HoovRMT, Path, Path, Path], tmp_path: Path) -> None:
+    _, split, _, _ = rmt
     for g in ("init", "step"):
         (tmp_path / f"{g}.onnx").write_bytes((split / f"{g}.onnx").read_bytes())
     with pytest.raises(ModelError, match=r"segment\.onnx"):

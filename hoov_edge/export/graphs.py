@@ -142,18 +142,14 @@ class _FusedLayer(nn.Module):
                 dst.bias.copy_(src.bias)
 
 
-class FusedReferenceStep(nn.Module):
-    """The reference step as a fused, 2-D, constant-folded graph (see the module docstring)."""
+class _FusedParts(nn.Module):
+    """What the fused steps of both variants share: time-major conv Gemms, fused q/k/v, merged heads with
+    the output de-normalisation folded, explicit input normalisation (see the module docstring)."""
 
-    def __init__(self, net: HoovReference, cache: str = "fifo", conv_gemm: bool = True) -> None:
+    def __init__(self, net: HoovBase, conv_gemm: bool = True) -> None:
         super().__init__()
-        if not isinstance(net, HoovReference):
-            raise TypeError("FusedReferenceStep needs a HoovReference network")
-        if cache not in CACHE_MODES:
-            raise ValueError(f"cache must be one of {CACHE_MODES}, got {cache!r}")
         cfg = net.cfg
         self.cfg = cfg
-        self.cache = cache
         self._model_spec = net.state_spec()
         self.names = list(self._model_spec)
         self.n_conv = len(net.downsampler.convs)
@@ -227,14 +223,21 @@ class FusedReferenceStep(nn.Module):
         # per-tensor weight quantisation of the whole conv (seen on HTP/QDQ).
         self.register_buffer("x_mean", _c(net.x_mean))
         self.register_buffer("x_inv_std", 1.0 / _c(net.x_std))
-        self.register_buffer("pe", _c(net.pe))
-        if cache == "fifo":
-            self.register_buffer("bias_table", sink_bias_table(1, self.w - 1))
-        else:
-            self.register_buffer("bias_table", ring_bias_table(self.w))
-            self.register_buffer("slot_ids", torch.arange(self.w, dtype=torch.int32).reshape(1, 1, self.w, 1))
-            self.register_buffer("head_ids", torch.arange(self.n_heads, dtype=torch.int64))
-        self.eval()
+
+    def _tokens(self, x: Tensor, st: dict[str, Tensor], new: dict[str, Tensor]) -> Tensor:
+        """Raw x (1, 8, C) -> the embedded token (1, d); the conv buffers' new values go into ``new``."""
+        x = (x - self.x_mean) * self.x_inv_std
+        if self.conv_gemm:
+            return self.embed(self._convs_gemm(x, st, new))
+        # downsampler: (1, 8, C) -> (1, C, 8), causal convs with left-context buffers
+        h = x.transpose(1, 2)
+        for i, conv in enumerate(self.convs):
+            hc = torch.cat([st[f"conv{i}"], h], dim=2)
+            new[f"conv{i}"] = hc[:, :, hc.shape[2] - self.k1 :]
+            h = F.relu(conv(hc))
+            if i % 2 == 1:
+                h = F.max_pool1d(h, 2)
+        return self.embed(h.reshape(1, -1))  # (1, d)
 
     def _convs_gemm(self, x: Tensor, st: dict[str, Tensor], new: dict[str, Tensor]) -> Tensor:
         h = x.reshape(x.shape[1], x.shape[2])  # (8, C) time-major
@@ -277,22 +280,30 @@ class FusedReferenceStep(nn.Module):
                 p, r = F.relu(p), F.relu(r)
         return torch.cat([p, r], dim=1)
 
+
+class FusedReferenceStep(_FusedParts):
+    """The reference step as a fused, 2-D, constant-folded graph (see the module docstring)."""
+
+    def __init__(self, net: HoovReference, cache: str = "fifo", conv_gemm: bool = True) -> None:
+        if not isinstance(net, HoovReference):
+            raise TypeError("FusedReferenceStep needs a HoovReference network")
+        if cache not in CACHE_MODES:
+            raise ValueError(f"cache must be one of {CACHE_MODES}, got {cache!r}")
+        super().__init__(net, conv_gemm)
+        self.cache = cache
+        self.register_buffer("pe", _c(net.pe))
+        if cache == "fifo":
+            self.register_buffer("bias_table", sink_bias_table(1, self.w - 1))
+        else:
+            self.register_buffer("bias_table", ring_bias_table(self.w))
+            self.register_buffer("slot_ids", torch.arange(self.w, dtype=torch.int32).reshape(1, 1, self.w, 1))
+            self.register_buffer("head_ids", torch.arange(self.n_heads, dtype=torch.int64))
+        self.eval()
+
     def forward(self, x: Tensor, *states: Tensor) -> tuple[Tensor, ...]:
         st = dict(zip(self.names, states, strict=True))
         new: dict[str, Tensor] = {}
-        x = (x - self.x_mean) * self.x_inv_std
-        if self.conv_gemm:
-            tok = self.embed(self._convs_gemm(x, st, new))
-        else:
-            # downsampler: (1, 8, C) -> (1, C, 8), causal convs with left-context buffers
-            h = x.transpose(1, 2)
-            for i, conv in enumerate(self.convs):
-                hc = torch.cat([st[f"conv{i}"], h], dim=2)
-                new[f"conv{i}"] = hc[:, :, hc.shape[2] - self.k1 :]
-                h = F.relu(conv(hc))
-                if i % 2 == 1:
-                    h = F.max_pool1d(h, 2)
-            tok = self.embed(h.reshape(1, -1))  # (1, d)
+        tok = self._tokens(x, st, new)
         t = st["t"]
         t1 = t + 1
         tok = tok + torch.index_select(self.pe, 0, torch.clamp(t1, max=self.pe.shape[0] - 1).to(torch.int64))
@@ -328,11 +339,56 @@ class FusedReferenceStep(nn.Module):
         return (self._head(tok), *[new[n] for n in self.names])
 
 
-class FusedReferenceInit(nn.Module):
-    """Init graph matching :class:`FusedReferenceStep`: with ``conv_gemm`` the conv buffers are time-major
-    (k-1, C)."""
+class FusedRMTStep(_FusedParts):
+    """The RMT's token step (:meth:`HoovRMT.step_token`) as a fused graph: the shared fused parts, the
+    segment's ``[M memory | L FIFO]`` cache updated by Slice/Concat, the bias row gathered by ``p``, and
+    only the ``L + 1`` position rows the RMT ever uses (positions restart in every segment). The segment
+    boundary stays :class:`SegmentGraph` (it passes the conv buffers through, whatever their layout)."""
 
-    def __init__(self, net: HoovReference, conv_gemm: bool = True) -> None:
+    def __init__(self, net: HoovBase, conv_gemm: bool = True) -> None:
+        if net.variant != "rmt":
+            raise TypeError("FusedRMTStep needs a HoovRMT network")
+        super().__init__(net, conv_gemm)
+        self.m, self.seg = net.cfg.rmt_memory, net.cfg.rmt_segment
+        self.register_buffer("pe", _c(net.pe[: self.seg + 1]))
+        self.register_buffer("bias_table", _c(net.seg_bias))
+        self.eval()
+
+    def forward(self, x: Tensor, *states: Tensor) -> tuple[Tensor, ...]:
+        st = dict(zip(self.names, states, strict=True))
+        new: dict[str, Tensor] = {}
+        tok = self._tokens(x, st, new)
+        p = st["p"]
+        pi = p.to(torch.int64)
+        tok = tok + torch.index_select(self.pe, 0, torch.clamp(pi + 1, max=self.seg))
+        slots = self.m + self.seg
+        bias = torch.index_select(self.bias_table, 0, torch.clamp(pi, max=self.seg - 1)).reshape(
+            1, 1, 1, slots
+        )
+        hh, dh, d, m = self.n_heads, self.head_dim, self.d, self.m
+        for i, layer in enumerate(self.layers):
+            qkv = layer.qkv(tok)  # (1, 3d), q pre-scaled
+            q = qkv[:, :d].reshape(1, hh, 1, dh)
+            k = qkv[:, d : 2 * d].reshape(1, hh, 1, dh)
+            v = qkv[:, 2 * d :].reshape(1, hh, 1, dh)
+            kc, vc = st[f"k{i}"], st[f"v{i}"]
+            kc = torch.cat([kc[:, :, :m], kc[:, :, m + 1 :], k], dim=2)
+            vc = torch.cat([vc[:, :, :m], vc[:, :, m + 1 :], v], dim=2)
+            new[f"k{i}"], new[f"v{i}"] = kc, vc
+            a = torch.matmul(torch.softmax(torch.matmul(q, kc.transpose(-1, -2)) + bias, dim=-1), vc)
+            tok = layer.norm1(tok + layer.out(a.reshape(1, d)))
+            tok = layer.norm2(tok + layer.ff2(F.relu(layer.ff1(tok))))
+        new["mem"] = st["mem"]
+        new["p"] = p + 1
+        new["t"] = st["t"] + 1
+        return (self._head(tok), *[new[n] for n in self.names])
+
+
+class FusedReferenceInit(nn.Module):
+    """Init graph matching :class:`FusedReferenceStep` / :class:`FusedRMTStep` (either variant): with
+    ``conv_gemm`` the conv buffers are time-major (k-1, C)."""
+
+    def __init__(self, net: HoovBase, conv_gemm: bool = True) -> None:
         super().__init__()
         self.net = net
         self.conv_gemm = conv_gemm

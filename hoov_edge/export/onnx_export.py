@@ -26,6 +26,7 @@ from hoov_edge.export.graphs import (
     FullGraph,
     FusedReferenceInit,
     FusedReferenceStep,
+    FusedRMTStep,
     InitGraph,
     SegmentGraph,
     StepGraph,
@@ -172,21 +173,25 @@ def export_graph(
     cfg = net.cfg
     net.eval()
     names = state_names(net)
-    use_fused = fused and net.variant == "reference"
+    # fused step graphs: the reference's, and the RMT's token step (split only: the one-graph RMT step keeps
+    # the model's own code)
+    use_fused = fused and (net.variant == "reference" or split)
     s = torch.zeros(1, cfg.s_len, cfg.s_dim)
     extra: dict[str, str] = {}
-    state_json = (
-        FusedReferenceStep(net, cache, conv_gemm).state_spec_json() if use_fused else net.state_spec_json()
-    )
+    fused_step: torch.nn.Module | None = None
+    if use_fused:
+        fused_step = FusedReferenceStep(net, cache, conv_gemm) if not split else FusedRMTStep(net, conv_gemm)
+    state_json = fused_step.state_spec_json() if fused_step is not None else net.state_spec_json()
+    if split:
+        impl = "fused-split" + ("-convgemm" if conv_gemm else "") if use_fused else "model-split"
+    elif use_fused:
+        impl = f"fused-{cache}" + ("-convgemm" if conv_gemm else "")
+    else:
+        impl = "model"
+    init_m: torch.nn.Module = FusedReferenceInit(net, conv_gemm) if use_fused else InitGraph(net)
     if graph in ("init", "step"):
-        if use_fused:
-            init_m: torch.nn.Module = FusedReferenceInit(net, conv_gemm)
-            step_m: torch.nn.Module = FusedReferenceStep(net, cache, conv_gemm)
-            impl = f"fused-{cache}" + ("-convgemm" if conv_gemm else "")
-        else:
-            init_m, step_m, impl = InitGraph(net), StepGraph(net, token_only=split), "model"
+        step_m: torch.nn.Module = fused_step if fused_step is not None else StepGraph(net, token_only=split)
         if split:
-            impl = "model-split"
             extra.update(segment_metadata(net))
         extra["hoov.step_impl"] = impl
         if graph == "init":
@@ -204,7 +209,7 @@ def export_graph(
             )
     elif graph == "segment":
         with torch.no_grad():
-            st0 = InitGraph(net)(s)
+            st0 = init_m(s)  # the step's state layout (time-major conv buffers when fused)
         spec = list(net.state_spec())
         st0 = tuple(
             torch.full_like(t, cfg.rmt_segment) if n == SEGMENT_COUNTER else t
@@ -218,7 +223,7 @@ def export_graph(
             opset,
         )
         extra.update(segment_metadata(net))
-        extra["hoov.step_impl"] = "model-split"
+        extra["hoov.step_impl"] = impl
     else:
         module = FullGraph(net, full_window if net.variant == "reference" else None)
         x = torch.zeros(1, STEP_SAMPLES * example_tokens, cfg.x_dim)
