@@ -82,6 +82,27 @@ def graph_metadata(
     return meta
 
 
+def inplace_states(model: onnx.ModelProto) -> list[str]:
+    """States a host may bind as one buffer for ``state_in`` and ``state_out``: those whose only reader is
+    a ScatterND that writes ``state_out`` directly (it updates rows in place when input and output are the
+    same buffer; onnxruntime then skips its copy of the cache). A Concat/Slice cache is never in place."""
+    out: list[str] = []
+    for i in model.graph.input:
+        if not i.name.startswith("state_in."):
+            continue
+        name = i.name.removeprefix("state_in.")
+        readers = [n for n in model.graph.node if i.name in n.input]
+        if (
+            len(readers) == 1
+            and readers[0].op_type == "ScatterND"
+            and readers[0].input[0] == i.name
+            and list(readers[0].output) == [f"state_out.{name}"]
+            and i.name not in {o.name for o in model.graph.output}
+        ):
+            out.append(name)
+    return out
+
+
 def segment_metadata(net: HoovBase) -> dict[str, str]:
     """What a host needs to run a split RMT step: the boundary graph's file, when, and on which counter."""
     return {
@@ -237,6 +258,10 @@ def export_graph(
         extra["hoov.full_window"] = (
             str(full_window) if (full_window and net.variant == "reference") else "none"
         )
+    if graph == "step":
+        inplace = inplace_states(model)
+        if inplace:
+            extra["hoov.inplace_state"] = json.dumps(inplace)
     set_metadata(model, graph_metadata(net, graph, "fp32", checkpoint_sha256, extra, state_json))
     onnx.checker.check_model(model)
     save_model(model, path)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
 import logging
 import os
 import tempfile
@@ -301,6 +302,14 @@ def copy_metadata(src: str | os.PathLike[str], dst: str | os.PathLike[str], prec
     d = onnx.load(str(dst))
     meta = {p.key: p.value for p in s.metadata_props}
     meta["hoov.precision"] = precision
+    if "hoov.inplace_state" in meta:  # re-derived: quantisation may put readers in front of the cache
+        from hoov_edge.export.onnx_export import inplace_states
+
+        still = inplace_states(d)
+        if still:
+            meta["hoov.inplace_state"] = json.dumps(still)
+        else:
+            del meta["hoov.inplace_state"]
     del d.metadata_props[:]
     for k, v in meta.items():
         d.metadata_props.add(key=k, value=v)

@@ -230,16 +230,19 @@ class StepEngine:
         x_val = ort.OrtValue.ortvalue_from_numpy(self._x)
         pose_val = ort.OrtValue.ortvalue_from_numpy(self._pose)
         vals = [{n: ort.OrtValue.ortvalue_from_numpy(a) for n, a in b.items()} for b in self._bufs]
-        self._bindings = []
-        for k in range(2):
-            b = self._step.io_binding()
-            b.bind_ortvalue_input("x", x_val)
-            b.bind_ortvalue_output("pose", pose_val)
-            for n in self._names:
-                b.bind_ortvalue_input(f"state_in.{n}", vals[k][n])
-                b.bind_ortvalue_output(f"state_out.{n}", vals[1 - k][n])
-            self._bindings.append(b)
         self._values = (x_val, pose_val, vals)  # keep the OrtValues alive with their bindings
+        self._pingpong = self._bind(frozenset())
+        self._bindings = self._pingpong
+        # States the exporter declares safe to update in place (hoov.inplace_state: the KV caches of a
+        # ScatterND cache, whose only reader is the ScatterND that writes them): bound as the same buffer
+        # for state_in and state_out, so the cache is never copied. Verified bit for bit at load.
+        meta = self._step.get_modelmeta().custom_metadata_map
+        try:
+            declared = frozenset(json.loads(meta.get("hoov.inplace_state", "[]")))
+        except (json.JSONDecodeError, TypeError):
+            declared = frozenset()
+        self.inplace: frozenset[str] = frozenset()
+        self._inplace_declared = declared & set(self._names)
         self._cur = 0  # the buffer set that holds the current state
         self._ready = False
         self.steps = 0
@@ -251,6 +254,46 @@ class StepEngine:
         self.segment_tokens = 0
         self._counter = ""
         self._open_segment(self._step.get_modelmeta().custom_metadata_map, vals, threads)
+        if self._inplace_declared and self._segment is None and self._inplace_ok(self._inplace_declared):
+            self.inplace = self._inplace_declared
+            self._bindings = self._bind(self.inplace)
+
+    def _bind(self, inplace: frozenset[str]) -> list[Any]:
+        """Two step bindings (state in set k -> out set 1-k); ``inplace`` states always live in set 0."""
+        x_val, pose_val, vals = self._values
+        out = []
+        for k in range(2):
+            b = self._step.io_binding()
+            b.bind_ortvalue_input("x", x_val)
+            b.bind_ortvalue_output("pose", pose_val)
+            for n in self._names:
+                src, dst = (vals[0][n], vals[0][n]) if n in inplace else (vals[k][n], vals[1 - k][n])
+                b.bind_ortvalue_input(f"state_in.{n}", src)
+                b.bind_ortvalue_output(f"state_out.{n}", dst)
+            out.append(b)
+        return out
+
+    def _inplace_ok(self, names: frozenset[str], steps: int = 12) -> bool:
+        """Run ``steps`` steps with copied and with in-place state from a random start: identical poses and
+        states, bit for bit, or the engine keeps copying."""
+        rng = np.random.default_rng(0)
+        xs = rng.normal(0.0, 1.0, (steps, *self._x.shape)).astype(self._x.dtype)
+        s = rng.normal(0.0, 1.0, (1, *S_SHAPE)).astype(self._s_dtype)
+        runs = []
+        for bindings in (self._pingpong, self._bind(names)):
+            self._bindings = bindings
+            self.reset(s)
+            poses = [self.step(x) for x in xs]
+            runs.append((np.stack(poses), self._gather(names)))
+        self._bindings = self._pingpong
+        self.clear()
+        (p0, s0), (p1, s1) = runs
+        return bool(np.array_equal(p0, p1) and all(np.array_equal(s0[k], s1[k]) for k in s0))
+
+    def _gather(self, inplace: frozenset[str]) -> dict[str, NDArray[Any]]:
+        return {
+            n: (self._bufs[0][n] if n in inplace else self._bufs[self._cur][n]).copy() for n in self._names
+        }
 
     def _open_segment(self, meta: dict[str, str], vals: list[dict[str, Any]], threads: int) -> None:
         """A split RMT step (``hoov.segment_graph``): the boundary graph, run when the counter reaches L."""
@@ -390,7 +433,7 @@ class StepEngine:
         if not self._ready:
             return {}
         self.flush()
-        return {k: v.copy() for k, v in self._bufs[self._cur].items()}
+        return self._gather(self.inplace)
 
 
 def offline_step_poses(engine: StepEngine, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
