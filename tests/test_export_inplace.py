@@ -90,3 +90,18 @@ def test_an_unsafe_alias_is_caught_at_load(exports: dict[str, Path]) -> None:
     eng = DropsUpdate.from_dir(exports["scatter"])
     assert eng.inplace == frozenset()
     np.testing.assert_array_equal(_poses(eng), _poses(StepEngine.from_dir(exports["scatter"])))
+
+
+def test_weight_floors_cover_every_weight_matrix(exports: dict[str, Path]) -> None:
+    from hoov_edge.export.floors import format_floors, measure_floors, weight_shapes
+
+    step = exports["scatter"] / "step.onnx"
+    shapes = weight_shapes(step)
+    m = onnx.load(str(step))
+    consts = {i.name for i in m.graph.initializer if len(i.dims) == 2}
+    n_weight = sum(1 for n in m.graph.node if n.op_type in ("MatMul", "Gemm") and n.input[1] in consts)
+    assert len(shapes) == n_weight > 0
+    f = measure_floors(step, runs=5)
+    assert f["macs"] == sum(a * b for a, b in shapes)
+    assert f["gemv_fp32_ms"] > 0 and f["ort_fp32_ms"] > 0 and f["ort_int8_ms"] > 0
+    assert "MB fp32" in format_floors(f)

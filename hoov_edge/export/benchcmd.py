@@ -171,6 +171,13 @@ def run_bench_export(args: argparse.Namespace) -> int:
                     }
                 )
                 print(f"  measured baseline {prec}", flush=True)
+        floors: dict[str, Any] | None = None
+        if getattr(args, "floors", False) and exported:
+            from hoov_edge.export.floors import format_floors, measure_floors
+
+            with pinned():
+                floors = measure_floors(next(iter(exported.values()))["step"])
+            print("  measured the weight floors", flush=True)
         full_rows: dict[str, Any] = {}
         if full_marks and net.variant != "reference":
             print("  (full graph timed for the reference only: the RMT's full graph has a static length)")
@@ -184,9 +191,11 @@ def run_bench_export(args: argparse.Namespace) -> int:
                     full_rows[f"{m:g}"] = t.to_dict()
                     print(f"  measured full graph at {m:g} s", flush=True)
     print(format_bench(rows, full_rows, marks, label))
+    if floors is not None:
+        print(format_floors(floors))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
-            json.dump({"label": label, "steps": rows, "full": full_rows}, f, indent=2)
+            json.dump({"label": label, "steps": rows, "full": full_rows, "floors": floors}, f, indent=2)
     return 0
 
 

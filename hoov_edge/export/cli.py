@@ -40,6 +40,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     b.add_argument("--passes", type=int, default=3)
     b.add_argument("--tiny", action="store_true", help="tiny network (smoke test)")
     b.add_argument(
+        "--floors",
+        action="store_true",
+        help="also print the weight-streaming floors of the step (numpy GEMV, onnxruntime MatMul chain)",
+    )
+    b.add_argument(
         "--baseline",
         action="store_true",
         help="also time the prototype's recipe (the model's own step, unfused; INT8 on every MatMul)",
