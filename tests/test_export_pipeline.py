@@ -352,6 +352,6 @@ def test_rmt_export_and_missed_thresholds_leave_no_valid_looking_output(work: di
     assert [c["name"] for c in rep["thresholds"] if not c["passed"]] == ["step graph size (MB)"]
     assert rep["parity_fp32"]["step_vs_torch"] <= 1e-4 and rep["parity_fp32"]["init_vs_torch"] <= 1e-4
     md = _meta(failed / "step.onnx")
-    assert md["hoov.variant"] == "rmt" and md["hoov.step_impl"] == "model"
+    assert md["hoov.variant"] == "rmt" and md["hoov.step_impl"] == "fused-onegraph-convgemm"
     assert md["hoov.window_tokens"] == str(net.cfg.rmt_memory + net.cfg.rmt_segment)
     assert "p" in [e["name"] for e in json.loads(md["hoov.state"])]

@@ -345,14 +345,59 @@ class FusedRMTStep(_FusedParts):
     only the ``L + 1`` position rows the RMT ever uses (positions restart in every segment). The segment
     boundary stays :class:`SegmentGraph` (it passes the conv buffers through, whatever their layout)."""
 
-    def __init__(self, net: HoovBase, conv_gemm: bool = True) -> None:
+    def __init__(self, net: HoovBase, conv_gemm: bool = True, one_graph: bool = False) -> None:
         if net.variant != "rmt":
             raise TypeError("FusedRMTStep needs a HoovRMT network")
         super().__init__(net, conv_gemm)
         self.m, self.seg = net.cfg.rmt_memory, net.cfg.rmt_segment
+        self.one_graph = one_graph
         self.register_buffer("pe", _c(net.pe[: self.seg + 1]))
         self.register_buffer("bias_table", _c(net.seg_bias))
+        if one_graph:
+            # the boundary in the same graph (HoovRMT.step): memory embeddings, and tables gathered by the
+            # new counter p + 1 (0..L) instead of comparisons: keep the boundary (1.0 at L) and the next p
+            self.register_buffer("read_emb", _c(net.read_emb))  # type: ignore[arg-type]
+            self.register_buffer("write_emb", _c(net.write_emb))  # type: ignore[arg-type]
+            end = torch.zeros(self.seg + 1, 1)
+            end[self.seg] = 1.0
+            self.register_buffer("end_table", end)
+            self.register_buffer("next_p", torch.arange(self.seg + 1, dtype=torch.int32) % self.seg)
         self.eval()
+
+    def _attend(self, q: Tensor, k: Tensor, v: Tensor) -> Tensor:
+        """Unmasked attention of rows q (H, N, dh) over k/v (H, K, dh) -> (N, d)."""
+        a = torch.matmul(torch.softmax(torch.matmul(q, k.transpose(-1, -2)), dim=-1), v)
+        return a.transpose(0, 1).reshape(q.shape[1], self.d)
+
+    def _heads(self, rows: Tensor) -> Tensor:
+        """(N, d) -> (H, N, dh)."""
+        return rows.reshape(rows.shape[0], self.n_heads, self.head_dim).transpose(0, 1)
+
+    def _segment_end(self, mem: Tensor, caches: list[tuple[Tensor, Tensor]]) -> tuple[Tensor, list[Tensor]]:
+        """HoovRMT.segment_end with the fused layers: the write memory over the full segment caches, then
+        the fresh caches (read path, sink copies of slot 0 by Concat). mem (1, M, d) -> new mem, caches."""
+        d = self.d
+        rows = mem.reshape(self.m, d) + self.write_emb
+        for i, layer in enumerate(self.layers):
+            qkv = layer.qkv(rows)
+            q, k, v = (self._heads(qkv[:, j * d : (j + 1) * d]) for j in range(3))
+            kc, vc = caches[i][0][0], caches[i][1][0]  # (H, M + L, dh)
+            a = self._attend(q, torch.cat([kc, k], dim=1), torch.cat([vc, v], dim=1))
+            rows = layer.norm1(rows + layer.out(a))
+            rows = layer.norm2(rows + layer.ff2(F.relu(layer.ff1(rows))))
+        new_mem = rows
+        h = new_mem + self.read_emb
+        fresh: list[Tensor] = []
+        last = len(self.layers) - 1
+        for i, layer in enumerate(self.layers):
+            qkv = layer.qkv(h)
+            q, k, v = (self._heads(qkv[:, j * d : (j + 1) * d]) for j in range(3))
+            fresh.append(torch.cat([k] + [k[:, 0:1]] * self.seg, dim=1)[None])
+            fresh.append(torch.cat([v] + [v[:, 0:1]] * self.seg, dim=1)[None])
+            if i < last:
+                h = layer.norm1(h + layer.out(self._attend(q, k, v)))
+                h = layer.norm2(h + layer.ff2(F.relu(layer.ff1(h))))
+        return new_mem.reshape(1, self.m, d), fresh
 
     def forward(self, x: Tensor, *states: Tensor) -> tuple[Tensor, ...]:
         st = dict(zip(self.names, states, strict=True))
@@ -381,6 +426,19 @@ class FusedRMTStep(_FusedParts):
         new["mem"] = st["mem"]
         new["p"] = p + 1
         new["t"] = st["t"] + 1
+        if self.one_graph:
+            p1 = (p + 1).to(torch.int64)
+            end = torch.index_select(self.end_table, 0, p1).reshape(1, 1, 1)  # 1.0 when the segment is full
+            keep = 1.0 - end
+            n_layers = len(self.layers)
+            caches = [(new[f"k{i}"], new[f"v{i}"]) for i in range(n_layers)]
+            mem2, fresh = self._segment_end(st["mem"], caches)
+            new["mem"] = mem2 * end + st["mem"] * keep
+            e4, k4 = end.reshape(1, 1, 1, 1), keep.reshape(1, 1, 1, 1)
+            for i in range(n_layers):
+                new[f"k{i}"] = fresh[2 * i] * e4 + new[f"k{i}"] * k4
+                new[f"v{i}"] = fresh[2 * i + 1] * e4 + new[f"v{i}"] * k4
+            new["p"] = torch.index_select(self.next_p, 0, p1)
         return (self._head(tok), *[new[n] for n in self.names])
 
 

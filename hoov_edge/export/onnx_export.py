@@ -194,21 +194,22 @@ def export_graph(
     cfg = net.cfg
     net.eval()
     names = state_names(net)
-    # fused step graphs: the reference's, and the RMT's token step (split only: the one-graph RMT step keeps
-    # the model's own code)
-    use_fused = fused and (net.variant == "reference" or split)
+    # fused step graphs: the reference's, and the RMT's (its token step when split, else token + boundary)
+    use_fused = bool(fused)
     s = torch.zeros(1, cfg.s_len, cfg.s_dim)
     extra: dict[str, str] = {}
     fused_step: torch.nn.Module | None = None
-    if use_fused:
-        fused_step = FusedReferenceStep(net, cache, conv_gemm) if not split else FusedRMTStep(net, conv_gemm)
-    state_json = fused_step.state_spec_json() if fused_step is not None else net.state_spec_json()
-    if split:
-        impl = "fused-split" + ("-convgemm" if conv_gemm else "") if use_fused else "model-split"
+    if use_fused and net.variant == "reference":
+        fused_step = FusedReferenceStep(net, cache, conv_gemm)
+        impl = f"fused-{cache}"
     elif use_fused:
-        impl = f"fused-{cache}" + ("-convgemm" if conv_gemm else "")
+        fused_step = FusedRMTStep(net, conv_gemm, one_graph=not split)
+        impl = "fused-split" if split else "fused-onegraph"
     else:
-        impl = "model"
+        impl = "model-split" if split else "model"
+    if use_fused and conv_gemm:
+        impl += "-convgemm"
+    state_json = fused_step.state_spec_json() if fused_step is not None else net.state_spec_json()
     init_m: torch.nn.Module = FusedReferenceInit(net, conv_gemm) if use_fused else InitGraph(net)
     if graph in ("init", "step"):
         step_m: torch.nn.Module = fused_step if fused_step is not None else StepGraph(net, token_only=split)

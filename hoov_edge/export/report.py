@@ -369,7 +369,7 @@ def fp32_parity(
     if "init" in paths:
         impl = read_metadata(paths["init"]).get("hoov.step_impl", "model")
         fused = impl.startswith("fused")
-        cache = impl.split("-")[1] if fused and "split" not in impl else "fifo"
+        cache = impl.split("-")[1] if fused and impl.split("-")[1] in ("ring", "scatter") else "fifo"
         sess = cpu_session(paths["init"])
         names = [o.name.removeprefix("state_out.") for o in sess.get_outputs()]
         d = 0.0
