@@ -100,7 +100,14 @@ def test_zoo_table_lists_every_export(tmp_path: Path) -> None:
     d = tmp_path / "hoov-rmt" / "cpu-int8"
     d.mkdir(parents=True)
     (d / "report.json").write_text(json.dumps(rep))
+    bad = dict(
+        rep, passed=False, thresholds=[{"name": "step graph size (MB)", "passed": False, "gate": True}]
+    )
+    f = tmp_path / "hoov-rmt" / "cpu-qdq.failed"
+    f.mkdir()
+    (f / "report.json").write_text(json.dumps(bad))
     table = zoo_table(tmp_path).splitlines()
-    assert len(table) == 3
+    assert len(table) == 4
+    assert "**FAILED**: step graph size (MB)" in table[3]
     assert "| hoov-rmt | cpu-int8 (int8-dynamic) | step 5.70, segment 7.10 |" in table[2]
     assert "segment 2.30 every L; mean 0.900" in table[2] and "16.50 cm (+0.080)" in table[2]

@@ -215,8 +215,11 @@ def zoo_table(root: Path) -> str:
         acc_s = f"{tgt.get('mean_pos_cm', nan):.2f} cm ({a.get('mean_pos_delta_cm', nan):+.3f})"
         rot_s = f"{a.get('rot_delta_deg', nan):+.3f} deg"
         prec = r["profile"]["precision"]
-        rows.append(
-            f"| {rep_path.parent.parent.name} | {r['profile']['name']} ({prec}) | {graphs} | {lat_s} | "
-            f"{acc_s} | {rot_s} |"
-        )
+        target = f"{r['profile']['name']} ({prec})"
+        if not r.get("passed", True):
+            missed = [
+                c["name"] for c in r.get("thresholds", []) if not c.get("passed") and c.get("gate", True)
+            ]
+            target += " **FAILED**: " + "; ".join(missed)
+        rows.append(f"| {rep_path.parent.parent.name} | {target} | {graphs} | {lat_s} | {acc_s} | {rot_s} |")
     return "\n".join(rows)
