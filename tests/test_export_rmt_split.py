@@ -111,3 +111,29 @@ def test_zoo_table_lists_every_export(tmp_path: Path) -> None:
     assert "**FAILED**: step graph size (MB)" in table[3]
     assert "| hoov-rmt | cpu-int8 (int8-dynamic) | step 5.70, segment 7.10 |" in table[2]
     assert "segment 2.30 every L; mean 0.900" in table[2] and "16.50 cm (+0.080)" in table[2]
+
+
+def test_one_graph_rmt_step_runs_wholly_on_qnn_htp(rmt: tuple[HoovRMT, Path, Path, Path]) -> None:
+    """The one-graph RMT step (fused, the NPU build) is accepted whole by the HTP backend with CPU fallback
+    disabled, across a segment boundary, and agrees with the CPU provider on the same QDQ model."""
+    pytest.importorskip("onnxruntime_qnn")
+    from hoov_edge.export.qnn import check_qnn_step
+    from hoov_edge.export.quantize import collect_step_feeds, quantize_qdq
+
+    net, _, one, _ = rmt
+    assert read_metadata(one / "step.onnx")["hoov.step_impl"] == "fused-onegraph-convgemm"
+
+    class W:  # a window: raw X and S
+        def __init__(self, seed: int) -> None:
+            g = torch.Generator().manual_seed(seed)
+            self.x = torch.randn(8 * 10, 21, generator=g).numpy()
+            self.s = torch.randn(5, 18, generator=g).numpy()
+
+    feeds, _ = collect_step_feeds(one / "init.onnx", one / "step.onnx", [W(1), W(2)], 12)
+    q = one / "step_qnn.onnx"
+    quantize_qdq(one / "step.onnx", q, feeds, activation="u16", weight="u8", scheme="qnn", per_channel=False)
+    boundary = [f for f in feeds if int(f["state_in.p"][0]) == net.cfg.rmt_segment - 1][:1]
+    res = check_qnn_step(q, feeds[:2] + boundary, tolerance=0.05, fp32_step=one / "step.onnx")
+    assert res.accepted, res.error
+    assert res.providers[0] == "QNNExecutionProvider"
+    assert res.steps == 3 and res.max_abs_pose_vs_cpu <= 0.05
