@@ -224,6 +224,18 @@ class _FusedParts(nn.Module):
         self.register_buffer("x_mean", _c(net.x_mean))
         self.register_buffer("x_inv_std", 1.0 / _c(net.x_std))
 
+    def _qkv_row(self, layer: nn.Module, tok: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        """One token row (1, d) -> q (pre-scaled), k, v as (1, H, 1, dh)."""
+        qkv = layer.qkv(tok)
+        hh, dh, d = self.n_heads, self.head_dim, self.d
+        return tuple(qkv[:, j * d : (j + 1) * d].reshape(1, hh, 1, dh) for j in range(3))  # type: ignore[return-value]
+
+    @staticmethod
+    def _finish(layer: nn.Module, rows: Tensor, a: Tensor) -> Tensor:
+        """Post-norm residual block after attention: rows, attention output (N, d) -> (N, d)."""
+        rows = layer.norm1(rows + layer.out(a))
+        return layer.norm2(rows + layer.ff2(F.relu(layer.ff1(rows))))
+
     def _tokens(self, x: Tensor, st: dict[str, Tensor], new: dict[str, Tensor]) -> Tensor:
         """Raw x (1, 8, C) -> the embedded token (1, d); the conv buffers' new values go into ``new``."""
         x = (x - self.x_mean) * self.x_inv_std
@@ -316,10 +328,7 @@ class FusedReferenceStep(_FusedParts):
             zero_idx = torch.zeros_like(self.head_ids)
         hh, dh, d = self.n_heads, self.head_dim, self.d
         for i, layer in enumerate(self.layers):
-            qkv = layer.qkv(tok)  # (1, 3d), q pre-scaled
-            q = qkv[:, :d].reshape(1, hh, 1, dh)
-            k = qkv[:, d : 2 * d].reshape(1, hh, 1, dh)
-            v = qkv[:, 2 * d :].reshape(1, hh, 1, dh)
+            q, k, v = self._qkv_row(layer, tok)
             kc, vc = st[f"k{i}"], st[f"v{i}"]
             if self.cache == "fifo":
                 kc = torch.cat([kc[:, :, 0:1], kc[:, :, 2:], k], dim=2)
@@ -332,9 +341,7 @@ class FusedReferenceStep(_FusedParts):
                 vc = torch.index_put(vc, (zero_idx, self.head_ids, slot_idx), v.reshape(hh, dh))
             new[f"k{i}"], new[f"v{i}"] = kc, vc
             p = torch.softmax(torch.matmul(q, kc.transpose(-1, -2)) + bias, dim=-1)
-            a = torch.matmul(p, vc).reshape(1, d)
-            tok = layer.norm1(tok + layer.out(a))
-            tok = layer.norm2(tok + layer.ff2(F.relu(layer.ff1(tok))))
+            tok = self._finish(layer, tok, torch.matmul(p, vc).reshape(1, d))
         new["t"] = t1
         return (self._head(tok), *[new[n] for n in self.names])
 
@@ -383,8 +390,7 @@ class FusedRMTStep(_FusedParts):
             q, k, v = (self._heads(qkv[:, j * d : (j + 1) * d]) for j in range(3))
             kc, vc = caches[i][0][0], caches[i][1][0]  # (H, M + L, dh)
             a = self._attend(q, torch.cat([kc, k], dim=1), torch.cat([vc, v], dim=1))
-            rows = layer.norm1(rows + layer.out(a))
-            rows = layer.norm2(rows + layer.ff2(F.relu(layer.ff1(rows))))
+            rows = self._finish(layer, rows, a)
         new_mem = rows
         h = new_mem + self.read_emb
         fresh: list[Tensor] = []
@@ -395,8 +401,7 @@ class FusedRMTStep(_FusedParts):
             fresh.append(torch.cat([k] + [k[:, 0:1]] * self.seg, dim=1)[None])
             fresh.append(torch.cat([v] + [v[:, 0:1]] * self.seg, dim=1)[None])
             if i < last:
-                h = layer.norm1(h + layer.out(self._attend(q, k, v)))
-                h = layer.norm2(h + layer.ff2(F.relu(layer.ff1(h))))
+                h = self._finish(layer, h, self._attend(q, k, v))
         return new_mem.reshape(1, self.m, d), fresh
 
     def forward(self, x: Tensor, *states: Tensor) -> tuple[Tensor, ...]:
@@ -410,19 +415,15 @@ class FusedRMTStep(_FusedParts):
         bias = torch.index_select(self.bias_table, 0, torch.clamp(pi, max=self.seg - 1)).reshape(
             1, 1, 1, slots
         )
-        hh, dh, d, m = self.n_heads, self.head_dim, self.d, self.m
+        d, m = self.d, self.m
         for i, layer in enumerate(self.layers):
-            qkv = layer.qkv(tok)  # (1, 3d), q pre-scaled
-            q = qkv[:, :d].reshape(1, hh, 1, dh)
-            k = qkv[:, d : 2 * d].reshape(1, hh, 1, dh)
-            v = qkv[:, 2 * d :].reshape(1, hh, 1, dh)
+            q, k, v = self._qkv_row(layer, tok)
             kc, vc = st[f"k{i}"], st[f"v{i}"]
             kc = torch.cat([kc[:, :, :m], kc[:, :, m + 1 :], k], dim=2)
             vc = torch.cat([vc[:, :, :m], vc[:, :, m + 1 :], v], dim=2)
             new[f"k{i}"], new[f"v{i}"] = kc, vc
             a = torch.matmul(torch.softmax(torch.matmul(q, kc.transpose(-1, -2)) + bias, dim=-1), vc)
-            tok = layer.norm1(tok + layer.out(a.reshape(1, d)))
-            tok = layer.norm2(tok + layer.ff2(F.relu(layer.ff1(tok))))
+            tok = self._finish(layer, tok, a.reshape(1, d))
         new["mem"] = st["mem"]
         new["p"] = p + 1
         new["t"] = st["t"] + 1
