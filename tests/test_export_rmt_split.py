@@ -137,3 +137,24 @@ def test_one_graph_rmt_step_runs_wholly_on_qnn_htp(rmt: tuple[HoovRMT, Path, Pat
     assert res.accepted, res.error
     assert res.providers[0] == "QNNExecutionProvider"
     assert res.steps == 3 and res.max_abs_pose_vs_cpu <= 0.05
+
+
+def test_kinematic_prior_rmt_exports_match_torch(tmp_path: Path) -> None:
+    """With the kinematic prior (state ``elbow``), the fused split and one-graph RMT exports still equal
+    the PyTorch network over several segments."""
+    torch.manual_seed(9)
+    net = HoovRMT(HoovConfig.tiny("rmt", rmt_segment=4, rmt_memory=3, kinematic_prior=True)).eval()
+    n_tok = 11
+    x, s = torch.randn(1, 8 * n_tok, 21), torch.randn(1, 5, 18)
+    with torch.no_grad():
+        ref = net(x, s)[0].double().numpy()
+    for split in (True, False):
+        d = tmp_path / ("split" if split else "one")
+        d.mkdir()
+        for g in ("init", "step", "segment") if split else ("init", "step"):
+            export_graph(net, g, d / f"{g}.onnx", split_segment=split)
+        eng = StepEngine.from_dir(d)
+        eng.reset(s.numpy()[0])
+        poses = np.stack([eng.step(x[0, 8 * i : 8 * i + 8].numpy()) for i in range(n_tok)])
+        assert np.abs(poses - ref).max() < 1e-4, split
+        assert "elbow" in eng.state()

@@ -22,10 +22,11 @@ class _Step(torch.nn.Module):
         return (pose, *[new[n] for n in self.names])
 
 
+@pytest.mark.parametrize("prior", [False, True])
 @pytest.mark.parametrize("variant", ["reference", "rmt"])
-def test_step_traces_and_matches_eager(variant: str) -> None:
+def test_step_traces_and_matches_eager(variant: str, prior: bool) -> None:
     torch.manual_seed(0)
-    net = build_network(HoovConfig.tiny(variant)).eval()
+    net = build_network(HoovConfig.tiny(variant, kinematic_prior=prior)).eval()
     wrap = _Step(net).eval()
     g = torch.Generator().manual_seed(1)
     s = torch.randn(1, 5, 18, generator=g)

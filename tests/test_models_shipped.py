@@ -3,9 +3,11 @@ fixed simulated set of held-out users (generated here from a fixed seed the trai
 error thresholds relative to the hold-last baseline that a broken model does not (checked below with the
 reference's heads re-initialised).
 
-Thresholds (mean position error / hold-last's on this set; measured when shipped: reference 0.83, RMT 0.75):
-reference < 0.90, RMT < 0.85; a network with re-initialised heads must score above 0.90 (asserted; it
-scored 1.60)."""
+Thresholds (mean position error on this set relative to the hold-last and the kinematic baselines'; measured
+when shipped, with the kinematic prior: reference 0.728 x hold-last / 0.935 x kinematic, RMT 0.752 / 0.965):
+reference < 0.80 / 0.98, RMT < 0.82 / 1.00. A reference with re-initialised heads (random residual on its
+prior) must fail both bounds (asserted; it scored 0.877 / 1.125). The networks' own prior alone (residual
+zeroed) scored 0.734 / 0.943 here: on this small set the residual adds little."""
 
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ import pytest
 import torch
 
 from hoov_edge.data.dataset import build_windows, sim_sources, source_split
-from hoov_edge.evaluate.baselines import HoldLast
+from hoov_edge.evaluate.baselines import HoldLast, Kinematic
 from hoov_edge.evaluate.metrics import summarize, token_errors
 from hoov_edge.evaluate.runner import TorchPredictor, predict_all
 from hoov_edge.model import count_parameters
@@ -27,7 +29,8 @@ torch.set_num_threads(1)
 MODELS = Path(__file__).resolve().parent.parent / "models"
 SHIPPED = {"reference": MODELS / "hoov-reference.safetensors", "rmt": MODELS / "hoov-rmt.safetensors"}
 MAX_BYTES = 20 * 1024 * 1024
-RATIO = {"reference": 0.90, "rmt": 0.85}  # mean position error / the hold-last baseline's, upper bounds
+RATIO = {"reference": 0.80, "rmt": 0.82}  # mean position error / the hold-last baseline's, upper bounds
+KIN_RATIO = {"reference": 0.98, "rmt": 1.00}  # ... / the kinematic baseline's, upper bounds
 
 
 @pytest.fixture(scope="module")
@@ -56,10 +59,15 @@ def test_shipped_checkpoint(variant: str, heldout) -> None:  # type: ignore[no-u
         assert meta["provenance"].get("init_from")  # fine-tuned from a reference checkpoint
     model = summarize(token_errors(heldout, predict_all(TorchPredictor(net), heldout)))
     hold = summarize(token_errors(heldout, predict_all(HoldLast(), heldout)))
+    kin = summarize(token_errors(heldout, predict_all(Kinematic(), heldout)))
     assert np.isfinite(model["pos_mean_cm"])
     assert model["pos_mean_cm"] < RATIO[variant] * hold["pos_mean_cm"], (
         model["pos_mean_cm"],
         hold["pos_mean_cm"],
+    )
+    assert model["pos_mean_cm"] < KIN_RATIO[variant] * kin["pos_mean_cm"], (
+        model["pos_mean_cm"],
+        kin["pos_mean_cm"],
     )
 
 
@@ -73,4 +81,6 @@ def test_thresholds_catch_a_broken_model(heldout) -> None:  # type: ignore[no-un
                     m.reset_parameters()
     model = summarize(token_errors(heldout, predict_all(TorchPredictor(net), heldout)))
     hold = summarize(token_errors(heldout, predict_all(HoldLast(), heldout)))
+    kin = summarize(token_errors(heldout, predict_all(Kinematic(), heldout)))
     assert model["pos_mean_cm"] > max(RATIO.values()) * hold["pos_mean_cm"]
+    assert model["pos_mean_cm"] > max(KIN_RATIO.values()) * kin["pos_mean_cm"]

@@ -18,7 +18,9 @@
     ring buffer (``cache="ring"``: one ``Where`` per cache and an in-graph slot ``1 + t mod (W - 1)``,
     fewer copies on the CPU). Both keep slot 0 = the RNN token and use sink replication with a constant
     ``-log n`` bias table (no -inf, no -1e4). The attention order does not matter (the positions are added
-    before the encoder), so both give the same poses.
+    before the encoder), so both give the same poses;
+  - with ``cfg.kinematic_prior`` the state ``elbow`` (from the init graph) is carried unchanged and the
+    kinematic prior of the raw x8's last sample is added to the pose (``_prior``), as the model's step.
 
 State names/dtypes are those of ``net.state_spec()``; with ``conv_gemm`` the conv buffers are time-major
 (k-1, C) (the graph's ``hoov.state`` says so), and for ``ring``/``scatter`` the cache slot order differs.
@@ -32,7 +34,8 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from hoov_edge.model.layers import HoovBase, sink_bias_table
+from hoov_edge.model.config import STEP_SAMPLES
+from hoov_edge.model.layers import X_WRIST_ROT, HoovBase, kinematic_prior_poses, sink_bias_table
 from hoov_edge.model.reference import HoovReference
 
 CACHE_MODES = ("fifo", "ring", "scatter")
@@ -223,6 +226,8 @@ class _FusedParts(nn.Module):
         # per-tensor weight quantisation of the whole conv (seen on HTP/QDQ).
         self.register_buffer("x_mean", _c(net.x_mean))
         self.register_buffer("x_inv_std", 1.0 / _c(net.x_std))
+        self.kinematic_prior = bool(cfg.kinematic_prior)  # pose = residual + prior (state "elbow")
+        self.forearm_m = float(cfg.forearm_m)
 
     def _qkv_row(self, layer: nn.Module, tok: Tensor) -> tuple[Tensor, Tensor, Tensor]:
         """One token row (1, d) -> q (pre-scaled), k, v as (1, H, 1, dh)."""
@@ -235,6 +240,13 @@ class _FusedParts(nn.Module):
         """Post-norm residual block after attention: rows, attention output (N, d) -> (N, d)."""
         rows = layer.norm1(rows + layer.out(a))
         return layer.norm2(rows + layer.ff2(F.relu(layer.ff1(rows))))
+
+    def _prior(self, pose: Tensor, x: Tensor, st: dict[str, Tensor], new: dict[str, Tensor]) -> Tensor:
+        """Kinematic prior: residual pose (1, 9) + the prior of the raw x8's last sample and the carried
+        elbow (the same maths as ``HoovBase.add_prior_step``)."""
+        new["elbow"] = st["elbow"]
+        rot6 = x[:, STEP_SAMPLES - 1 : STEP_SAMPLES, X_WRIST_ROT]
+        return pose + kinematic_prior_poses(st["elbow"], rot6, self.forearm_m).reshape(1, 9)
 
     def _tokens(self, x: Tensor, st: dict[str, Tensor], new: dict[str, Tensor]) -> Tensor:
         """Raw x (1, 8, C) -> the embedded token (1, d); the conv buffers' new values go into ``new``."""
@@ -343,7 +355,10 @@ class FusedReferenceStep(_FusedParts):
             p = torch.softmax(torch.matmul(q, kc.transpose(-1, -2)) + bias, dim=-1)
             tok = self._finish(layer, tok, torch.matmul(p, vc).reshape(1, d))
         new["t"] = t1
-        return (self._head(tok), *[new[n] for n in self.names])
+        pose = self._head(tok)
+        if self.kinematic_prior:
+            pose = self._prior(pose, x, st, new)
+        return (pose, *[new[n] for n in self.names])
 
 
 class FusedRMTStep(_FusedParts):
@@ -440,7 +455,10 @@ class FusedRMTStep(_FusedParts):
                 new[f"k{i}"] = fresh[2 * i] * e4 + new[f"k{i}"] * k4
                 new[f"v{i}"] = fresh[2 * i + 1] * e4 + new[f"v{i}"] * k4
             new["p"] = torch.index_select(self.next_p, 0, p1)
-        return (self._head(tok), *[new[n] for n in self.names])
+        pose = self._head(tok)
+        if self.kinematic_prior:
+            pose = self._prior(pose, x, st, new)
+        return (pose, *[new[n] for n in self.names])
 
 
 class FusedReferenceInit(nn.Module):

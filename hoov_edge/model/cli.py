@@ -155,6 +155,16 @@ def _register_train(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--fov-aug", type=int, default=1, help="random FOVs (40-120 deg) per training session")
     p.add_argument("--val-every", type=float, default=180.0, help="seconds between validations/checkpoints")
     p.add_argument("--val-every-steps", type=int, default=None)
+    p.add_argument(
+        "--kinematic-prior",
+        action="store_true",
+        help="learn a residual on the kinematic prior (an --init-from network without it is converted: "
+        "last head layers zeroed, output statistics of the residual targets)",
+    )
+    p.add_argument("--forearm", type=float, default=0.26, help="the prior's forearm length in m (0.26)")
+    p.add_argument(
+        "--keep-best", action="store_true", help="also keep <out>.best.safetensors (best validation)"
+    )
     p.add_argument("--no-progress", action="store_true")
     p.add_argument(
         "--ddp", action="store_true", help="force DistributedDataParallel (auto when WORLD_SIZE > 1)"
@@ -218,6 +228,9 @@ def _train(args: argparse.Namespace) -> int:
             device=args.device,
             threads=args.threads,
             progress=not args.no_progress,
+            kinematic_prior=args.kinematic_prior,
+            forearm_m=args.forearm,
+            keep_best=args.keep_best,
         )
         prov = {
             **extra,

@@ -54,6 +54,10 @@ class HoovConfig:
     # recurrent-memory variant
     rmt_segment: int = 16
     rmt_memory: int = 8
+    # kinematic prior: the de-normalised head output is a residual added to the forearm-rotation prior
+    # (elbow fixed at hand-off from S, forearm of ``forearm_m`` rotated by the EKF wrist orientation in X)
+    kinematic_prior: bool = False
+    forearm_m: float = 0.26
     # free-form notes (not used by the network)
     notes: dict[str, Any] = field(default_factory=dict, compare=False, hash=False)
 
@@ -96,6 +100,10 @@ class HoovConfig:
             problems.append("dropout must be in [0, 1)")
         if not (math.isfinite(self.sample_rate) and self.sample_rate > 0):
             problems.append("sample_rate must be a positive number (Hz)")
+        if not (math.isfinite(self.forearm_m) and 0.05 <= self.forearm_m <= 0.6):
+            problems.append("forearm_m must be a plausible forearm length (0.05..0.6 m)")
+        if self.kinematic_prior and (self.x_dim < 21 or self.s_dim < 9):
+            problems.append("kinematic_prior needs feature layout 1 (X wrist_rot 15:21, S wrist pose 0:9)")
         if problems:
             raise ValueError("invalid HoovConfig: " + "; ".join(problems))
 

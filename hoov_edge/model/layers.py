@@ -14,7 +14,50 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from hoov_edge.model.config import MASK_VALUE, HoovConfig
+from hoov_edge.model.config import MASK_VALUE, STEP_SAMPLES, HoovConfig
+
+#: Feature columns the kinematic prior reads (feature layout 1, ``hoov_edge.fusion.features``; repeated
+#: here so that the network does not import the fusion package -- a test checks they agree).
+X_WRIST_ROT = slice(15, 21)
+S_WRIST_POS = slice(0, 3)
+S_WRIST_ROT = slice(3, 9)
+
+_GS_EPS = 1e-12
+
+
+def sixd_to_matrix_torch(d6: Tensor) -> Tensor:
+    """Torch twin of ``geometry.sixd_to_matrix``: Gram-Schmidt (..., 6) -> rotation matrices (..., 3, 3).
+
+    Columns b1 = a1 / |a1|, b2 = (a2 - (b1.a2) b1) / |..|, b3 = b1 x b2, with explicit normalisation
+    (norms clamped at 1e-12 as geometry does) and a written-out cross product: plain Mul/Add/Sqrt/Div ops,
+    no data-dependent control flow, exportable.
+    """
+    a1, a2 = d6[..., 0:3], d6[..., 3:6]
+    b1 = a1 / torch.clamp(torch.sqrt(torch.sum(a1 * a1, dim=-1, keepdim=True)), min=_GS_EPS)
+    a2p = a2 - torch.sum(b1 * a2, dim=-1, keepdim=True) * b1
+    b2 = a2p / torch.clamp(torch.sqrt(torch.sum(a2p * a2p, dim=-1, keepdim=True)), min=_GS_EPS)
+    x1, y1, z1 = b1[..., 0:1], b1[..., 1:2], b1[..., 2:3]
+    x2, y2, z2 = b2[..., 0:1], b2[..., 1:2], b2[..., 2:3]
+    b3 = torch.cat([y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2], dim=-1)
+    return torch.stack([b1, b2, b3], dim=-1)
+
+
+def forearm_vector(d6: Tensor, forearm_m: float) -> Tensor:
+    """``R(d6) @ (0, L, 0)`` = L x the second Gram-Schmidt column, (..., 6) -> (..., 3)."""
+    return sixd_to_matrix_torch(d6)[..., :, 1] * forearm_m
+
+
+def kinematic_elbow(s: Tensor, forearm_m: float) -> Tensor:
+    """Raw S (B, 5, 18) -> the elbow at hand-off (B, 3): last tracked wrist position + R_wrist (0, L, 0)."""
+    last = s[:, -1]
+    return last[:, S_WRIST_POS] + forearm_vector(last[:, S_WRIST_ROT], forearm_m)
+
+
+def kinematic_prior_poses(elbow: Tensor, rot6: Tensor, forearm_m: float) -> Tensor:
+    """Elbow (B, 3) and the EKF wrist 6D of each token (B, N, 6) -> prior poses (B, N, 9):
+    position ``elbow - R(rot6) (0, L, 0)``, rotation ``rot6``."""
+    pos = elbow[:, None, :] - forearm_vector(rot6, forearm_m)
+    return torch.cat([pos, rot6], dim=-1)
 
 
 def sinusoidal_table(rows: int, d: int) -> Tensor:
@@ -296,9 +339,37 @@ class HoovBase(nn.Module):
         return self.first_token_proj(self.rnn((s - self.s_mean) / self.s_std))
 
     def pose(self, h: Tensor) -> Tensor:
-        """Encoder outputs (..., d) -> poses (..., 9) in output units (de-normalised)."""
+        """Encoder outputs (..., d) -> poses (..., 9) in output units (de-normalised); with the kinematic
+        prior this is the residual that :meth:`add_prior` adds to the prior."""
         y = torch.cat([self.pos_head(h), self.rot_head(h)], dim=-1)
         return y * self.y_std + self.y_mean
+
+    # --- kinematic prior (cfg.kinematic_prior) ----------------------------------------------------------
+    def elbow(self, s: Tensor) -> Tensor:
+        """Raw S (B, 5, 18) -> the prior's elbow (B, 3) in the hand-off frame (depends on S only)."""
+        return kinematic_elbow(s, self.cfg.forearm_m)
+
+    def prior(self, x: Tensor, elbow: Tensor) -> Tensor:
+        """Raw X (B, T, 21) and the elbow (B, 3) -> the prior pose of each token (B, T/8, 9), read at the
+        token's last sample 8j + 7 (where the step emits it)."""
+        rot6 = x[:, STEP_SAMPLES - 1 :: STEP_SAMPLES, X_WRIST_ROT]
+        return kinematic_prior_poses(elbow, rot6, self.cfg.forearm_m)
+
+    def add_prior(self, residual: Tensor, x: Tensor, s: Tensor) -> Tensor:
+        """Full forward: ``residual`` (B, T/8, 9) + the prior of (x, s) when the config asks for it."""
+        if not self.cfg.kinematic_prior:
+            return residual
+        return residual + self.prior(x, self.elbow(s))
+
+    def add_prior_step(self, residual: Tensor, x8: Tensor, elbow: Tensor) -> Tensor:
+        """Streaming step: ``residual`` (1, 9) + the prior of the step's last sample (x8 (1, 8, 21), elbow
+        from the state)."""
+        rot6 = x8[:, STEP_SAMPLES - 1 : STEP_SAMPLES, X_WRIST_ROT]
+        return residual + kinematic_prior_poses(elbow, rot6, self.cfg.forearm_m).reshape(1, 9)
+
+    def prior_state_spec(self) -> dict[str, tuple[tuple[int, ...], torch.dtype]]:
+        """Extra state of the kinematic prior: the elbow (1, 3), when the config has it."""
+        return {"elbow": ((1, 3), torch.float32)} if self.cfg.kinematic_prior else {}
 
     def pe_rows(self, index: Tensor) -> Tensor:
         """Rows of the position table for integer ``index`` (any int dtype), clamped to the table."""

@@ -49,7 +49,7 @@ class HoovReference(HoovBase):
         h = seq
         for layer in self.layers:
             h = layer(h, bias)
-        return self.pose(h[:, 1:])
+        return self.add_prior(self.pose(h[:, 1:]), x, s)
 
     # --- streaming ---------------------------------------------------------------------------------
     def state_spec(self) -> dict[str, tuple[tuple[int, ...], torch.dtype]]:
@@ -62,6 +62,7 @@ class HoovReference(HoovBase):
             spec[f"k{i}"] = (kv, torch.float32)
             spec[f"v{i}"] = (kv, torch.float32)
         spec["t"] = ((1,), torch.int32)
+        spec.update(self.prior_state_spec())
         return spec
 
     def init_state(self, s: Tensor) -> dict[str, Tensor]:
@@ -80,6 +81,8 @@ class HoovReference(HoovBase):
             state[f"v{i}"] = v.expand(1, cfg.n_heads, w, cfg.head_dim).contiguous()
             h = layer.finish(h, layer.attend(q, k, v, None))
         state["t"] = torch.zeros(1, dtype=torch.int32, device=s.device)
+        if cfg.kinematic_prior:
+            state["elbow"] = self.elbow(s)
         return state
 
     def step(self, x8: Tensor, state: dict[str, Tensor]) -> tuple[Tensor, dict[str, Tensor]]:
@@ -101,4 +104,8 @@ class HoovReference(HoovBase):
             new[f"k{i}"], new[f"v{i}"] = kc, vc
             h = layer.finish(h, layer.attend(q, kc, vc, bias))
         new["t"] = t1
-        return self.pose(h).reshape(1, 9), new
+        pose = self.pose(h).reshape(1, 9)
+        if cfg.kinematic_prior:
+            new["elbow"] = state["elbow"]
+            pose = self.add_prior_step(pose, x8, state["elbow"])
+        return pose, new

@@ -127,7 +127,7 @@ class HoovRMT(HoovBase):
                 h = layer(h, biases[n])
             outs.append(h[:, m : m + n])
             mem = h[:, m + n :]
-        poses = self.pose(torch.cat(outs, dim=1))
+        poses = self.add_prior(self.pose(torch.cat(outs, dim=1)), x, s)
         if return_memory:
             return poses, mem
         return poses
@@ -145,6 +145,7 @@ class HoovRMT(HoovBase):
             spec[f"v{i}"] = (kv, torch.float32)
         spec["p"] = ((1,), torch.int32)
         spec["t"] = ((1,), torch.int32)
+        spec.update(self.prior_state_spec())
         return spec
 
     def init_state(self, s: Tensor) -> dict[str, Tensor]:
@@ -160,6 +161,8 @@ class HoovRMT(HoovBase):
         state.update(self._fresh_cache(mem))
         state["p"] = torch.zeros(1, dtype=torch.int32, device=s.device)
         state["t"] = torch.zeros(1, dtype=torch.int32, device=s.device)
+        if cfg.kinematic_prior:
+            state["elbow"] = self.elbow(s)
         return state
 
     def step_token(self, x8: Tensor, state: dict[str, Tensor]) -> tuple[Tensor, dict[str, Tensor]]:
@@ -184,7 +187,11 @@ class HoovRMT(HoovBase):
         new["mem"] = state["mem"]
         new["p"] = p + 1
         new["t"] = state["t"] + 1
-        return self.pose(h).reshape(1, 9), {n: new[n] for n in state}
+        pose = self.pose(h).reshape(1, 9)
+        if cfg.kinematic_prior:
+            new["elbow"] = state["elbow"]  # the prior's elbow (from S) rides along unchanged
+            pose = self.add_prior_step(pose, x8, state["elbow"])
+        return pose, {n: new[n] for n in state}
 
     def segment_end(self, state: dict[str, Tensor]) -> dict[str, Tensor]:
         """The segment boundary, for a state whose segment is complete (``p == L``): the write memory

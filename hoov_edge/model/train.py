@@ -87,6 +87,9 @@ class TrainConfig:
     val_every_s: float = 180.0  # validation (and checkpoint) interval in seconds ...
     val_every_steps: int | None = None  # ... or in steps
     val_max_windows: int = 300
+    kinematic_prior: bool = False  # residual on the kinematic prior (converts an init network without it)
+    forearm_m: float = 0.26  # the prior's forearm length (m), for a network converted here
+    keep_best: bool = False  # also keep <out>.best.safetensors: the best validation so far (init included)
     device: str = "cpu"
     threads: int | None = None
     progress: bool = True
@@ -233,6 +236,49 @@ def build_net(cfg: TrainConfig, train: WindowSet) -> tuple[Any, dict[str, Any]]:
     return net, {"normalisation_from": f"{len(train)} training windows"}
 
 
+def residual_stats(net: Any, ws: WindowSet) -> tuple[np.ndarray, np.ndarray]:
+    """Mean / std over every token of ``ws`` of the residual target ``y - prior`` of ``net``'s kinematic
+    prior (the prior computed from the raw X / S exactly as the network does, float64)."""
+    from hoov_edge.model.layers import X_WRIST_ROT, kinematic_elbow, kinematic_prior_poses
+
+    if len(ws) == 0:
+        raise ValueError("no windows to compute the residual statistics from")
+    n_tok = np.asarray(ws.n_tokens, np.int64)
+    win = np.repeat(np.arange(len(ws)), n_tok)
+    j = np.arange(int(n_tok.sum())) - np.repeat(np.cumsum(n_tok) - n_tok, n_tok)
+    xi = np.asarray(ws.x_off, np.int64)[win] + STEP * j + STEP - 1
+    yi = np.asarray(ws.y_off, np.int64)[win] + j
+    s = torch.from_numpy(np.asarray(ws.s, np.float64))
+    elbow = kinematic_elbow(s, net.cfg.forearm_m)[torch.from_numpy(win)]  # (N, 3)
+    rot6 = torch.from_numpy(np.asarray(ws.x[xi, X_WRIST_ROT], np.float64))
+    prior = kinematic_prior_poses(elbow, rot6[:, None, :], net.cfg.forearm_m)[:, 0].numpy()
+    r = np.asarray(ws.y[yi], np.float64) - prior
+    m, sd = r.mean(axis=0), r.std(axis=0)
+    sd = np.maximum(sd, max(1e-6, 1e-3 * float(sd.max())))
+    return m.astype(np.float32), sd.astype(np.float32)
+
+
+def enable_kinematic_prior(net: Any, ws: WindowSet, forearm_m: float) -> tuple[Any, dict[str, Any]]:
+    """A copy of ``net`` with ``cfg.kinematic_prior`` on that outputs exactly the prior: every weight copied,
+    the last Linear of both heads zeroed (weights; bias ``-y_mean / y_std``, so the residual is 0) and
+    ``y_mean`` / ``y_std`` recomputed for the residual targets of ``ws``."""
+    cfg = net.cfg.replace(kinematic_prior=True, forearm_m=float(forearm_m))
+    new = build_network(cfg)
+    new.load_state_dict(net.state_dict(), strict=True)
+    ym, ys = residual_stats(new, ws)
+    new.set_normalisation(y_mean=ym, y_std=ys)
+    with torch.no_grad():
+        for head, sl in ((new.pos_head, slice(0, 3)), (new.rot_head, slice(3, 9))):
+            last = head.linears[-1]
+            last.weight.zero_()
+            last.bias.copy_(-new.y_mean[sl] / new.y_std[sl])
+    info = {
+        "kinematic_prior": f"enabled here: forearm {forearm_m} m, last head layers zeroed, "
+        f"y_mean/y_std of the residual targets over {len(ws)} training windows"
+    }
+    return new, info
+
+
 def net_from_init(path: str, variant: str, dropout: float | None) -> tuple[Any, dict[str, Any]]:
     src, meta = load_checkpoint(path)
     info = {
@@ -338,6 +384,9 @@ def train(
         net, init_info = build_net(cfg, train_ws)
     if net.cfg.variant != cfg.variant:
         raise CheckpointError(f"network variant {net.cfg.variant} != requested {cfg.variant}")
+    if cfg.kinematic_prior and not net.cfg.kinematic_prior and not resume:
+        net, kp_info = enable_kinematic_prior(net, train_ws, cfg.forearm_m)
+        init_info.update(kp_info)
     teacher = None
     if distill:
         teacher, tmeta = load_checkpoint(distill)
@@ -440,6 +489,33 @@ def train(
         os.replace(tmp, state_p)  # type: ignore[arg-type]
         return header
 
+    best_p = out_p.with_name(out_p.stem + ".best" + out_p.suffix) if out_p is not None else None
+    best = {"val_pos_cm": math.inf}
+    for rec0 in history:
+        if "val_pos_cm" in rec0 and rec0["val_pos_cm"] is not None:
+            best["val_pos_cm"] = min(best["val_pos_cm"], float(rec0["val_pos_cm"]))
+
+    def keep_if_best(rec: dict[str, Any]) -> None:
+        if not (cfg.keep_best and best_p is not None and out_p is not None and dctx.main):
+            return
+        v = rec.get("val_pos_cm")
+        if v is not None and float(v) < best["val_pos_cm"]:
+            best["val_pos_cm"] = float(v)
+            import shutil
+
+            shutil.copyfile(out_p, best_p)
+            say(f"  best so far (val {float(v):.3f} cm) -> {best_p}")
+
+    if cfg.keep_best and step == 0 and val_ws is not None and len(val_ws) and dctx.main:
+        rec = {"step": 0, "t": 0.0, **validate(net, val_ws, device, cfg.val_max_windows)}
+        history.append(rec)
+        say(
+            "  init "
+            + " ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in rec.items())
+        )
+        save(final=False)
+        keep_if_best(rec)
+
     last_val_t, last_val_step = time.monotonic(), step
     run_l = run_p = run_r = 0.0
     run_n = 0
@@ -509,6 +585,7 @@ def train(
             run_l = run_p = run_r = 0.0
             run_n = 0
             header = save(final=False) or header
+            keep_if_best(rec)
             last_val_t, last_val_step = time.monotonic(), step
     if bar is not None:
         bar.close()
@@ -520,6 +597,7 @@ def train(
     history.append(rec)
     say("  final " + " ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in rec.items()))
     header = save(final=True) or header
+    keep_if_best(rec)
     dctx.close()
     net.eval()
     return TrainResult(net=net, steps=step, seconds=elapsed(), history=history, header=header)
