@@ -209,12 +209,11 @@ class StepEngine:
         self.init_info = ModelInfo.from_metadata(
             self._init.get_modelmeta().custom_metadata_map, str(init_path)
         )
-        self.info = ModelInfo.from_metadata(self._step.get_modelmeta().custom_metadata_map, str(step_path))
+        step_meta = self._step.get_modelmeta().custom_metadata_map
+        self.info = ModelInfo.from_metadata(step_meta, str(step_path))
         self._validate()
         self._names = [sp.name for sp in self.info.state]
         self._init_outputs = [f"state_out.{n}" for n in self._names]
-        self._step_outputs = ["pose", *self._init_outputs]
-        self._state_in = [f"state_in.{n}" for n in self._names]
         xt = _io_types(self._step)["x"][1]
         self._x_dtype = xt if xt is not None else np.float32
         st = _io_types(self._init)["s"][1]
@@ -231,14 +230,13 @@ class StepEngine:
         pose_val = ort.OrtValue.ortvalue_from_numpy(self._pose)
         vals = [{n: ort.OrtValue.ortvalue_from_numpy(a) for n, a in b.items()} for b in self._bufs]
         self._values = (x_val, pose_val, vals)  # keep the OrtValues alive with their bindings
-        self._pingpong = self._bind(frozenset())
+        self._pingpong = self._bind(self._step, frozenset())
         self._bindings = self._pingpong
         # States the exporter declares safe to update in place (hoov.inplace_state: the KV caches of a
         # ScatterND cache, whose only reader is the ScatterND that writes them): bound as the same buffer
         # for state_in and state_out, so the cache is never copied. Verified bit for bit at load.
-        meta = self._step.get_modelmeta().custom_metadata_map
         try:
-            declared = frozenset(json.loads(meta.get("hoov.inplace_state", "[]")))
+            declared = frozenset(json.loads(step_meta.get("hoov.inplace_state", "[]")))
         except (json.JSONDecodeError, TypeError):
             declared = frozenset()
         self.inplace: frozenset[str] = frozenset()
@@ -253,19 +251,21 @@ class StepEngine:
         self.segment_path: Path | None = None
         self.segment_tokens = 0
         self._counter = ""
-        self._open_segment(self._step.get_modelmeta().custom_metadata_map, vals, threads)
+        self._open_segment(step_meta, threads)
         if self._inplace_declared and self._segment is None and self._inplace_ok(self._inplace_declared):
             self.inplace = self._inplace_declared
-            self._bindings = self._bind(self.inplace)
+            self._bindings = self._bind(self._step, self.inplace)
 
-    def _bind(self, inplace: frozenset[str]) -> list[Any]:
-        """Two step bindings (state in set k -> out set 1-k); ``inplace`` states always live in set 0."""
+    def _bind(self, sess: ort.InferenceSession, inplace: frozenset[str], step_io: bool = True) -> list[Any]:
+        """Two bindings of ``sess`` (state in set k -> out set 1-k; ``inplace`` states always live in set
+        0); ``step_io`` also binds the step's ``x`` and ``pose``."""
         x_val, pose_val, vals = self._values
         out = []
         for k in range(2):
-            b = self._step.io_binding()
-            b.bind_ortvalue_input("x", x_val)
-            b.bind_ortvalue_output("pose", pose_val)
+            b = sess.io_binding()
+            if step_io:
+                b.bind_ortvalue_input("x", x_val)
+                b.bind_ortvalue_output("pose", pose_val)
             for n in self._names:
                 src, dst = (vals[0][n], vals[0][n]) if n in inplace else (vals[k][n], vals[1 - k][n])
                 b.bind_ortvalue_input(f"state_in.{n}", src)
@@ -280,7 +280,7 @@ class StepEngine:
         xs = rng.normal(0.0, 1.0, (steps, *self._x.shape)).astype(self._x.dtype)
         s = rng.normal(0.0, 1.0, (1, *S_SHAPE)).astype(self._s_dtype)
         runs = []
-        for bindings in (self._pingpong, self._bind(names)):
+        for bindings in (self._pingpong, self._bind(self._step, names)):
             self._bindings = bindings
             self.reset(s)
             poses = [self.step(x) for x in xs]
@@ -295,7 +295,7 @@ class StepEngine:
             n: (self._bufs[0][n] if n in inplace else self._bufs[self._cur][n]).copy() for n in self._names
         }
 
-    def _open_segment(self, meta: dict[str, str], vals: list[dict[str, Any]], threads: int) -> None:
+    def _open_segment(self, meta: dict[str, str], threads: int) -> None:
         """A split RMT step (``hoov.segment_graph``): the boundary graph, run when the counter reaches L."""
         name = meta.get("hoov.segment_graph")
         if not name:
@@ -316,12 +316,7 @@ class StepEngine:
             for table, name_ in ((seg_in, f"state_in.{sp.name}"), (seg_out, f"state_out.{sp.name}")):
                 if name_ not in table or tuple(table[name_][0]) != sp.shape:
                     raise ModelError(f"{self.segment_path}: {name_} missing or not {sp.shape}")
-        for k in range(2):
-            b = self._segment.io_binding()
-            for n in self._names:
-                b.bind_ortvalue_input(f"state_in.{n}", vals[k][n])
-                b.bind_ortvalue_output(f"state_out.{n}", vals[1 - k][n])
-            self._seg_bindings.append(b)
+        self._seg_bindings = self._bind(self._segment, frozenset(), step_io=False)
 
     @classmethod
     def from_dir(cls, model: str | os.PathLike[str], threads: int = 1) -> StepEngine:
