@@ -90,22 +90,14 @@ def run_bench_export(args: argparse.Namespace) -> int:
         exported: dict[str, dict[str, Path]] = {}
         for prof in profiles:
             split = prof.split_for(net.variant)
-            key = f"{prof.export.cache}-{prof.opset}-{prof.export.fused}-{prof.export.conv_gemm}-{split}"
+            kwargs = prof.export_kwargs(net.variant)
+            key = "-".join(f"{v}" for v in kwargs.values())
             if key not in exported:
                 d = tmp / key
                 d.mkdir()
                 paths = {}
                 for g in ("init", "step", "segment") if split else ("init", "step"):
-                    export_graph(
-                        net,
-                        g,
-                        d / f"{g}.onnx",
-                        opset=prof.opset,
-                        fused=prof.export.fused,
-                        cache=prof.export.cache,
-                        conv_gemm=prof.export.conv_gemm,
-                        split_segment=split,
-                    )
+                    export_graph(net, g, d / f"{g}.onnx", **kwargs)
                     paths[g] = d / f"{g}.onnx"
                 exported[key] = paths
             paths = exported[key]

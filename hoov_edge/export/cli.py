@@ -124,10 +124,7 @@ def export_one(
     except CheckpointError as exc:
         print(f"hoov-edge export: bad checkpoint: {exc}", file=sys.stderr)
         return 2
-    except CalibrationError as exc:
-        print(f"hoov-edge export: {exc}", file=sys.stderr)
-        return 2
-    except ExportError as exc:
+    except (CalibrationError, ExportError) as exc:
         print(f"hoov-edge export: {exc}", file=sys.stderr)
         return 2
     except ExportFailed as exc:

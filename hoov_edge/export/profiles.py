@@ -122,6 +122,17 @@ class Profile:
             ("segment",) if self.split_for(variant) and "step" in self.quantization.graphs else ()
         )
 
+    def export_kwargs(self, variant: str) -> dict[str, Any]:
+        """The ``onnx_export.export_graph`` settings of this profile for a network of ``variant``."""
+        e = self.export
+        return {
+            "opset": self.opset,
+            "fused": e.fused,
+            "cache": e.cache,
+            "conv_gemm": e.conv_gemm,
+            "split_segment": self.split_for(variant),
+        }
+
     def split_for(self, variant: str) -> bool:
         """Whether a network of ``variant`` is exported with a separate segment-boundary graph."""
         return self.export.rmt_split and variant == "rmt" and "step" in self.graphs

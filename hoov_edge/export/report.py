@@ -33,7 +33,7 @@ from hoov_edge.export.bench import file_mb, pinned, time_full, time_step
 from hoov_edge.export.evalset import Window, WindowSet, accuracy, simulated_windows
 from hoov_edge.export.graphs import to_model_state
 from hoov_edge.export.onnx_export import count_macs, export_graph, op_counts
-from hoov_edge.export.profiles import Profile
+from hoov_edge.export.profiles import DataSection, Profile
 from hoov_edge.export.quantize import (
     CalibrationError,
     collect_step_feeds,
@@ -118,6 +118,13 @@ def _clean(o: Any) -> Any:
     return o
 
 
+def _simulated_set(d: DataSection) -> WindowSet:
+    """The out-of-view windows a profile's ``[evaluation]`` / ``[calibration]`` section describes."""
+    return simulated_windows(
+        d.sessions, d.seed, duration=d.duration, fov=d.fov, min_tokens=d.min_tokens, max_tokens=d.max_tokens
+    )
+
+
 # ------------------------------------------------------------------------------------------------ export
 def run_export(
     checkpoint: str | os.PathLike[str],
@@ -172,14 +179,7 @@ def run_export(
         prog("building evaluation windows (simulated sessions -> fusion pipeline)")
         ev = p.evaluation
         if windows is None:
-            windows = simulated_windows(
-                ev.sessions,
-                ev.seed,
-                duration=ev.duration,
-                fov=ev.fov,
-                min_tokens=ev.min_tokens,
-                max_tokens=ev.max_tokens,
-            )
+            windows = _simulated_set(ev)
         if len(windows) == 0:
             raise CalibrationError("empty evaluation set: the simulated sessions gave no out-of-view window")
         prog.note(f"{len(windows)} windows, {windows.tokens} tokens, skipped {windows.skipped}")
@@ -196,14 +196,7 @@ def run_export(
         if p.precision == "qdq" or p.qnn.check:
             cal = p.calibration
             if calib_windows is None:
-                calib_windows = simulated_windows(
-                    cal.sessions,
-                    cal.seed,
-                    duration=cal.duration,
-                    fov=cal.fov,
-                    min_tokens=cal.min_tokens,
-                    max_tokens=cal.max_tokens,
-                )
+                calib_windows = _simulated_set(cal)
             if len(calib_windows) == 0:
                 raise CalibrationError(
                     "empty calibration set: the calibration sessions gave no out-of-view window"
@@ -218,13 +211,9 @@ def run_export(
                 net,
                 g,
                 fp / f"{g}.onnx",
-                opset=p.opset,
-                fused=p.export.fused,
-                cache=p.export.cache,
-                conv_gemm=p.export.conv_gemm,
+                **p.export_kwargs(net.variant),
                 full_window=full_window,
                 checkpoint_sha256=sha,
-                split_segment=p.split_for(net.variant),
                 # the RMT's full graph unrolls its segment loop: static T = the longest parity window
                 example_tokens=max(w.tokens for w in windows.windows) if net.variant == "rmt" else 16,
             )
