@@ -134,6 +134,7 @@ def to_fp16(src: str | os.PathLike[str], dst: str | os.PathLike[str], keep_io_ty
     with _quiet():
         m16 = convert_float_to_float16(model, keep_io_types=keep_io_types)
     onnx.save_model(m16, str(dst))
+    copy_metadata(src, dst, "fp16")
 
 
 def activation_matmuls(model: onnx.ModelProto) -> list[str]:
@@ -195,6 +196,7 @@ def quantize_int8_dynamic(
             weight_type=QuantType.QInt8,
             nodes_to_exclude=exclude,
         )
+    copy_metadata(src, dst, "int8-dynamic")
 
 
 def head_output_tensors(model: onnx.ModelProto, output: str = "pose") -> list[str]:
@@ -319,7 +321,8 @@ def copy_metadata(src: str | os.PathLike[str], dst: str | os.PathLike[str], prec
 
 
 def convert_precision(profile: Any, src: Path, dst: Path, feeds: list[dict[str, np.ndarray]]) -> None:
-    """fp32 graph ``src`` -> ``dst`` in the profile's precision (fp16, INT8 dynamic, QDQ), metadata kept."""
+    """fp32 graph ``src`` -> ``dst`` in the profile's precision (fp16, INT8 dynamic, QDQ); every converter
+    keeps the graph's ``hoov.*`` metadata and sets ``hoov.precision`` (the profile's ``precision_tag``)."""
     q = profile.quantization
     if profile.precision == "fp16":
         to_fp16(src, dst)
@@ -339,4 +342,3 @@ def convert_precision(profile: Any, src: Path, dst: Path, feeds: list[dict[str, 
         )
     else:
         raise ValueError(f"nothing to convert for precision {profile.precision}")
-    copy_metadata(src, dst, profile.precision_tag)

@@ -197,7 +197,6 @@ class HoovRMT(HoovBase):
         """The segment boundary, for a state whose segment is complete (``p == L``): the write memory
         attends to everything in the segment (read memory, the L tokens, itself) and becomes the next
         segment's memory; its read K/V start a fresh cache; ``p = 0``. The other entries pass through."""
-        m = self.cfg.rmt_memory
         rows = state["mem"] + self.write_emb  # (1, M, d)
         for i, layer in enumerate(self.layers):
             q, k, v = layer.qkv(rows)
@@ -208,7 +207,6 @@ class HoovRMT(HoovBase):
         new["mem"] = rows
         new.update(self._fresh_cache(rows))
         new["p"] = torch.zeros_like(state["p"])
-        assert rows.shape[1] == m
         return new
 
     def step(self, x8: Tensor, state: dict[str, Tensor]) -> tuple[Tensor, dict[str, Tensor]]:
