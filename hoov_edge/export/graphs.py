@@ -39,6 +39,9 @@ from hoov_edge.model.layers import X_WRIST_ROT, HoovBase, kinematic_prior_poses,
 from hoov_edge.model.reference import HoovReference
 
 CACHE_MODES = ("fifo", "ring", "scatter")
+# single-query attention over the cache: MatMuls (CPU), or Mul + ReduceSum (QNN HTP: its 16-bit
+# activation x activation MatMul is ~100x less precise than its elementwise Mul, see docs/export.md)
+ATTENTION_MODES = ("matmul", "elementwise")
 
 
 def _c(t: Tensor) -> Tensor:
@@ -149,8 +152,11 @@ class _FusedParts(nn.Module):
     """What the fused steps of both variants share: time-major conv Gemms, fused q/k/v, merged heads with
     the output de-normalisation folded, explicit input normalisation (see the module docstring)."""
 
-    def __init__(self, net: HoovBase, conv_gemm: bool = True) -> None:
+    def __init__(self, net: HoovBase, conv_gemm: bool = True, attention: str = "matmul") -> None:
         super().__init__()
+        if attention not in ATTENTION_MODES:
+            raise ValueError(f"attention must be one of {ATTENTION_MODES}, got {attention!r}")
+        self.attention = attention
         cfg = net.cfg
         self.cfg = cfg
         self._model_spec = net.state_spec()
@@ -228,6 +234,16 @@ class _FusedParts(nn.Module):
         self.register_buffer("x_inv_std", 1.0 / _c(net.x_std))
         self.kinematic_prior = bool(cfg.kinematic_prior)  # pose = residual + prior (state "elbow")
         self.forearm_m = float(cfg.forearm_m)
+
+    def _cache_attention(self, q: Tensor, kc: Tensor, vc: Tensor, bias: Tensor) -> Tensor:
+        """One query row q (1, H, 1, dh) over the cache kc / vc (1, H, S, dh) with the additive row bias
+        (1, 1, 1, S) -> (1, d)."""
+        if self.attention == "matmul":
+            p = torch.softmax(torch.matmul(q, kc.transpose(-1, -2)) + bias, dim=-1)
+            return torch.matmul(p, vc).reshape(1, self.d)
+        n = kc.shape[2]
+        p = torch.softmax((q * kc).sum(-1).reshape(1, self.n_heads, 1, n) + bias, dim=-1)
+        return (p.reshape(1, self.n_heads, n, 1) * vc).sum(2).reshape(1, self.d)
 
     def _qkv_row(self, layer: nn.Module, tok: Tensor) -> tuple[Tensor, Tensor, Tensor]:
         """One token row (1, d) -> q (pre-scaled), k, v as (1, H, 1, dh)."""
@@ -308,12 +324,14 @@ class _FusedParts(nn.Module):
 class FusedReferenceStep(_FusedParts):
     """The reference step as a fused, 2-D, constant-folded graph (see the module docstring)."""
 
-    def __init__(self, net: HoovReference, cache: str = "fifo", conv_gemm: bool = True) -> None:
+    def __init__(
+        self, net: HoovReference, cache: str = "fifo", conv_gemm: bool = True, attention: str = "matmul"
+    ) -> None:
         if not isinstance(net, HoovReference):
             raise TypeError("FusedReferenceStep needs a HoovReference network")
         if cache not in CACHE_MODES:
             raise ValueError(f"cache must be one of {CACHE_MODES}, got {cache!r}")
-        super().__init__(net, conv_gemm)
+        super().__init__(net, conv_gemm, attention)
         self.cache = cache
         self.register_buffer("pe", _c(net.pe))
         if cache == "fifo":
@@ -338,7 +356,7 @@ class FusedReferenceStep(_FusedParts):
             onehot = self.slot_ids == slot.reshape(1, 1, 1, 1)  # (1, 1, W, 1) bool
             slot_idx = slot.to(torch.int64).expand(self.n_heads)
             zero_idx = torch.zeros_like(self.head_ids)
-        hh, dh, d = self.n_heads, self.head_dim, self.d
+        hh, dh = self.n_heads, self.head_dim
         for i, layer in enumerate(self.layers):
             q, k, v = self._qkv_row(layer, tok)
             kc, vc = st[f"k{i}"], st[f"v{i}"]
@@ -352,8 +370,7 @@ class FusedReferenceStep(_FusedParts):
                 kc = torch.index_put(kc, (zero_idx, self.head_ids, slot_idx), k.reshape(hh, dh))
                 vc = torch.index_put(vc, (zero_idx, self.head_ids, slot_idx), v.reshape(hh, dh))
             new[f"k{i}"], new[f"v{i}"] = kc, vc
-            p = torch.softmax(torch.matmul(q, kc.transpose(-1, -2)) + bias, dim=-1)
-            tok = self._finish(layer, tok, torch.matmul(p, vc).reshape(1, d))
+            tok = self._finish(layer, tok, self._cache_attention(q, kc, vc, bias))
         new["t"] = t1
         pose = self._head(tok)
         if self.kinematic_prior:
@@ -367,10 +384,12 @@ class FusedRMTStep(_FusedParts):
     only the ``L + 1`` position rows the RMT ever uses (positions restart in every segment). The segment
     boundary stays :class:`SegmentGraph` (it passes the conv buffers through, whatever their layout)."""
 
-    def __init__(self, net: HoovBase, conv_gemm: bool = True, one_graph: bool = False) -> None:
+    def __init__(
+        self, net: HoovBase, conv_gemm: bool = True, one_graph: bool = False, attention: str = "matmul"
+    ) -> None:
         if net.variant != "rmt":
             raise TypeError("FusedRMTStep needs a HoovRMT network")
-        super().__init__(net, conv_gemm)
+        super().__init__(net, conv_gemm, attention)
         self.m, self.seg = net.cfg.rmt_memory, net.cfg.rmt_segment
         self.one_graph = one_graph
         self.register_buffer("pe", _c(net.pe[: self.seg + 1]))
@@ -430,15 +449,14 @@ class FusedRMTStep(_FusedParts):
         bias = torch.index_select(self.bias_table, 0, torch.clamp(pi, max=self.seg - 1)).reshape(
             1, 1, 1, slots
         )
-        d, m = self.d, self.m
+        m = self.m
         for i, layer in enumerate(self.layers):
             q, k, v = self._qkv_row(layer, tok)
             kc, vc = st[f"k{i}"], st[f"v{i}"]
             kc = torch.cat([kc[:, :, :m], kc[:, :, m + 1 :], k], dim=2)
             vc = torch.cat([vc[:, :, :m], vc[:, :, m + 1 :], v], dim=2)
             new[f"k{i}"], new[f"v{i}"] = kc, vc
-            a = torch.matmul(torch.softmax(torch.matmul(q, kc.transpose(-1, -2)) + bias, dim=-1), vc)
-            tok = self._finish(layer, tok, a.reshape(1, d))
+            tok = self._finish(layer, tok, self._cache_attention(q, kc, vc, bias))
         new["mem"] = st["mem"]
         new["p"] = p + 1
         new["t"] = st["t"] + 1

@@ -177,13 +177,15 @@ def export_graph(
     checkpoint_sha256: str = "",
     example_tokens: int = 16,
     split_segment: bool = False,
+    attention: str = "matmul",
 ) -> onnx.ModelProto:
     """Export one graph of ``net`` to ``path`` (fp32) and return the ONNX model (metadata set).
 
     ``split_segment`` (RMT only): the ``step`` graph is the token half of a step and the ``segment``
     graph the segment boundary, which the host runs whenever the state's ``p`` reaches
     ``hoov.segment_tokens`` (metadata on the step graph); without it the RMT step is one graph that
-    computes the boundary in every step."""
+    computes the boundary in every step. ``attention`` (fused steps): the single-query cache attention
+    as MatMuls or as Mul + ReduceSum (``"elementwise"``, for QNN HTP)."""
     if graph not in GRAPHS:
         raise ValueError(f"graph must be one of {GRAPHS}, got {graph!r}")
     split = bool(split_segment) and net.variant == "rmt"
@@ -200,15 +202,17 @@ def export_graph(
     extra: dict[str, str] = {}
     fused_step: torch.nn.Module | None = None
     if use_fused and net.variant == "reference":
-        fused_step = FusedReferenceStep(net, cache, conv_gemm)
+        fused_step = FusedReferenceStep(net, cache, conv_gemm, attention)
         impl = f"fused-{cache}"
     elif use_fused:
-        fused_step = FusedRMTStep(net, conv_gemm, one_graph=not split)
+        fused_step = FusedRMTStep(net, conv_gemm, one_graph=not split, attention=attention)
         impl = "fused-split" if split else "fused-onegraph"
     else:
         impl = "model-split" if split else "model"
     if use_fused and conv_gemm:
         impl += "-convgemm"
+    if use_fused and attention != "matmul":
+        impl += f"-attn{attention}"
     state_json = fused_step.state_spec_json() if fused_step is not None else net.state_spec_json()
     init_m: torch.nn.Module = FusedReferenceInit(net, conv_gemm) if use_fused else InitGraph(net)
     if graph in ("init", "step"):

@@ -38,6 +38,9 @@ class ExportSection:
     # only every L steps (~8x less compute per step than the one-graph step, which computes the boundary in
     # every step); the reference has no segment graph and ignores it
     rmt_split: bool = False
+    # fused steps' single-query cache attention: "matmul" (CPU) | "elementwise" (Mul + ReduceSum: QNN
+    # HTP's 16-bit activation x activation MatMul loses ~1 % of the logits' range, its Mul does not)
+    attention: str = "matmul"
 
 
 @dataclass(frozen=True)
@@ -46,6 +49,8 @@ class QuantSection:
     activation: str = "u8"
     weight: str = "s8"
     per_channel: bool = True
+    # symmetric weights (u8: zero point 128); None = onnxruntime's default (symmetric for signed types)
+    weight_symmetric: bool | None = None
     output_range: tuple[float, float] | None = None  # fixed range of the pose / head outputs
     calibration_steps: int = 300
     graphs: tuple[str, ...] = ("step",)  # graphs converted to the profile's precision (others stay fp32)
@@ -131,6 +136,7 @@ class Profile:
             "cache": e.cache,
             "conv_gemm": e.conv_gemm,
             "split_segment": self.split_for(variant),
+            "attention": e.attention,
         }
 
     def split_for(self, variant: str) -> bool:
@@ -178,7 +184,7 @@ def _coerce(where: str, key: str, value: Any, default: Any, ftype: Any) -> Any:
         if not isinstance(value, dict):
             raise ProfileError(f"{where}: {key} must be a table")
         return {str(k): str(v) for k, v in value.items()}
-    if t in ("bool",) or isinstance(default, bool):
+    if "bool" in t or isinstance(default, bool):
         if not isinstance(value, bool):
             raise ProfileError(f"{where}: {key} must be true/false, got {value!r}")
         return value
@@ -253,6 +259,8 @@ def validate(p: Profile) -> None:
         )
     if p.export.cache not in ("fifo", "ring", "scatter"):
         bad.append(f"export.cache must be 'fifo', 'scatter' or 'ring', got {p.export.cache!r}")
+    if p.export.attention not in ("matmul", "elementwise"):
+        bad.append(f"export.attention must be 'matmul' or 'elementwise', got {p.export.attention!r}")
     if p.export.full_window not in ("step", "none"):
         bad.append(f"export.full_window must be 'step' or 'none', got {p.export.full_window!r}")
     q = p.quantization

@@ -116,7 +116,7 @@ def check_qnn_step(
     res = QnnCheck(accepted=True, tolerance=float(tolerance), providers=list(sess.get_providers()))
     if context_path is not None and Path(context_path).is_file():
         res.context_binary = str(context_path)
-    cpu = cpu_session(qdq_step)
+    cpu = cpu_session(qdq_step, exact=True)  # the QDQ arithmetic as written (no MatMulNBits rewrite)
     ref = cpu_session(fp32_step) if fp32_step is not None else None
     outs = [o.name for o in cpu.get_outputs()]
     times: list[float] = []

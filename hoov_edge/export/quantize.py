@@ -62,8 +62,16 @@ class FeedReader(CalibrationDataReader):
         return len(self.feeds)
 
 
-def cpu_session(path: str | os.PathLike[str], threads: int = 1) -> ort.InferenceSession:
-    return ort.InferenceSession(str(path), session_options(threads), providers=["CPUExecutionProvider"])
+def cpu_session(path: str | os.PathLike[str], threads: int = 1, exact: bool = False) -> ort.InferenceSession:
+    """A CPU EP session. ``exact``: basic graph optimisations only, so a QDQ model computes what its
+    QuantizeLinear / DequantizeLinear nodes say. (At the extended level onnxruntime rewrites DQ(uint8
+    weight) + MatMul into MatMulNBits with accuracy level 4, which re-quantises the float activation to
+    int8 in blocks of 32: ~0.7 % of the range off on a 16-bit QDQ conv of the shipped reference, where the
+    exact QDQ arithmetic - and QNN HTP - is ~0.05 % off.)"""
+    so = session_options(threads)
+    if exact:
+        so.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_BASIC
+    return ort.InferenceSession(str(path), so, providers=["CPUExecutionProvider"])
 
 
 def step_state_names(sess: ort.InferenceSession) -> list[str]:
@@ -216,6 +224,7 @@ def quantize_qdq(
     activation: str = "u8",
     weight: str = "s8",
     per_channel: bool = True,
+    weight_symmetric: bool | None = None,
     scheme: str = "generic",
     output_range: tuple[float, float] | None = None,
     op_types: list[str] | None = None,
@@ -224,6 +233,7 @@ def quantize_qdq(
 
     ``scheme="qnn"`` uses the QNN execution-provider recipe (``qnn_preprocess_model`` +
     ``get_qnn_qdq_config``); ``"generic"`` uses ``quant_pre_process`` + ``quantize_static``.
+    ``weight_symmetric``: symmetric weights (uint8: zero point 128; ``None``: onnxruntime's default).
     ``output_range`` fixes the range of the pose output and of the head tensors that feed it.
     ``op_types`` (generic scheme) restricts quantisation to those op types, with the attention MatMuls
     (no constant operand) left in float; ``None`` quantises every supported op (what NPUs need).
@@ -266,11 +276,14 @@ def quantize_qdq(
                 activation_type=QUANT_TYPES[activation],
                 weight_type=QUANT_TYPES[weight],
                 per_channel=per_channel,
+                weight_symmetric=weight_symmetric,
                 init_overrides=overrides or None,
             )
             quantize(model_in, str(dst), cfg)
         else:
             extra: dict[str, Any] = {"CalibMovingAverage": False}
+            if weight_symmetric is not None:
+                extra["WeightSymmetric"] = weight_symmetric
             if overrides:
                 extra["TensorQuantOverrides"] = overrides
             if activation in ("u16", "s16") or weight in ("u16", "s16"):
@@ -336,6 +349,7 @@ def convert_precision(profile: Any, src: Path, dst: Path, feeds: list[dict[str, 
             activation=q.activation,
             weight=q.weight,
             per_channel=q.per_channel,
+            weight_symmetric=q.weight_symmetric,
             scheme=q.scheme,
             output_range=q.output_range,
             op_types=list(q.op_types) or None,
