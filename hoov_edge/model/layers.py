@@ -25,6 +25,15 @@ S_WRIST_ROT = slice(3, 9)
 _GS_EPS = 1e-12
 
 
+def _gram_schmidt_12(d6: Tensor) -> tuple[Tensor, Tensor]:
+    """The first two Gram-Schmidt columns b1, b2 of (..., 6) (see :func:`sixd_to_matrix_torch`)."""
+    a1, a2 = d6[..., 0:3], d6[..., 3:6]
+    b1 = a1 / torch.clamp(torch.sqrt(torch.sum(a1 * a1, dim=-1, keepdim=True)), min=_GS_EPS)
+    a2p = a2 - torch.sum(b1 * a2, dim=-1, keepdim=True) * b1
+    b2 = a2p / torch.clamp(torch.sqrt(torch.sum(a2p * a2p, dim=-1, keepdim=True)), min=_GS_EPS)
+    return b1, b2
+
+
 def sixd_to_matrix_torch(d6: Tensor) -> Tensor:
     """Torch twin of ``geometry.sixd_to_matrix``: Gram-Schmidt (..., 6) -> rotation matrices (..., 3, 3).
 
@@ -32,10 +41,7 @@ def sixd_to_matrix_torch(d6: Tensor) -> Tensor:
     (norms clamped at 1e-12 as geometry does) and a written-out cross product: plain Mul/Add/Sqrt/Div ops,
     no data-dependent control flow, exportable.
     """
-    a1, a2 = d6[..., 0:3], d6[..., 3:6]
-    b1 = a1 / torch.clamp(torch.sqrt(torch.sum(a1 * a1, dim=-1, keepdim=True)), min=_GS_EPS)
-    a2p = a2 - torch.sum(b1 * a2, dim=-1, keepdim=True) * b1
-    b2 = a2p / torch.clamp(torch.sqrt(torch.sum(a2p * a2p, dim=-1, keepdim=True)), min=_GS_EPS)
+    b1, b2 = _gram_schmidt_12(d6)
     x1, y1, z1 = b1[..., 0:1], b1[..., 1:2], b1[..., 2:3]
     x2, y2, z2 = b2[..., 0:1], b2[..., 1:2], b2[..., 2:3]
     b3 = torch.cat([y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2], dim=-1)
@@ -43,8 +49,9 @@ def sixd_to_matrix_torch(d6: Tensor) -> Tensor:
 
 
 def forearm_vector(d6: Tensor, forearm_m: float) -> Tensor:
-    """``R(d6) @ (0, L, 0)`` = L x the second Gram-Schmidt column, (..., 6) -> (..., 3)."""
-    return sixd_to_matrix_torch(d6)[..., :, 1] * forearm_m
+    """``R(d6) @ (0, L, 0)`` = L x the second Gram-Schmidt column, (..., 6) -> (..., 3) (computed alone:
+    the exported step graphs carry no cross product they would throw away)."""
+    return _gram_schmidt_12(d6)[1] * forearm_m
 
 
 def kinematic_elbow(s: Tensor, forearm_m: float) -> Tensor:
