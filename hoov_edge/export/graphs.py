@@ -40,7 +40,8 @@ from hoov_edge.model.reference import HoovReference
 
 CACHE_MODES = ("fifo", "ring", "scatter")
 # single-query attention over the cache: MatMuls (CPU), or Mul + ReduceSum (QNN HTP: its 16-bit
-# activation x activation MatMul is ~100x less precise than its elementwise Mul, see docs/export.md)
+# activation x activation MatMul put the layer-0 logits 2.4 % of their range off, Mul + ReduceSum
+# 0.3 % - about what their inputs already carry; docs/export.md)
 ATTENTION_MODES = ("matmul", "elementwise")
 
 

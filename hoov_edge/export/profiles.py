@@ -39,7 +39,7 @@ class ExportSection:
     # every step); the reference has no segment graph and ignores it
     rmt_split: bool = False
     # fused steps' single-query cache attention: "matmul" (CPU) | "elementwise" (Mul + ReduceSum: QNN
-    # HTP's 16-bit activation x activation MatMul loses ~1 % of the logits' range, its Mul does not)
+    # HTP's 16-bit activation x activation MatMul loses ~2 % of the logits' range, Mul + ReduceSum ~0.3 %)
     attention: str = "matmul"
 
 
