@@ -144,3 +144,36 @@ def test_elementwise_step_passes_the_htp_check(tmp_path: Path) -> None:
     res = check_qnn_step(q, feeds[:3], tolerance=0.02, fp32_step=tmp_path / "step.onnx")
     assert res.accepted, res.error
     assert res.passed and res.max_abs_pose_vs_cpu <= 0.02 and res.closed_loop_max_abs_pose_vs_cpu <= 0.02
+
+
+def test_exact_engine_runs_the_qdq_graph_as_written(tmp_path: Path) -> None:
+    from hoov_edge.export.quantize import collect_step_feeds
+    from hoov_edge.export.report import _simulated_set
+    from hoov_edge.runtime.engine import StepEngine
+
+    assert resolve_profile("qnn-htp").scores_exact_qdq
+    assert (
+        not resolve_profile("cpu-qdq").scores_exact_qdq and not resolve_profile("cpu-int8").scores_exact_qdq
+    )
+    net = _ref()
+    p = resolve_profile("qnn-htp")
+    for gname in ("init", "step"):
+        export_graph(net, gname, tmp_path / f"{gname}.onnx", **p.export_kwargs("reference"))
+    ws = _simulated_set(dataclasses.replace(p.calibration, sessions=1, max_tokens=32))
+    feeds, _ = collect_step_feeds(tmp_path / "init.onnx", tmp_path / "step.onnx", ws.windows, 32, 0)
+    q = tmp_path / "step_qdq.onnx"
+    quantize_qdq(
+        tmp_path / "step.onnx", q, feeds, activation="u16", weight="u8", scheme="qnn", per_channel=False
+    )
+    eng = StepEngine(tmp_path / "init.onnx", q, exact=True)
+    sess = cpu_session(q, exact=True)
+    outs = [o.name for o in sess.get_outputs()]
+    w = ws.windows[0]
+    eng.reset(w.s.reshape(5, -1))
+    feed = {k: v for k, v in feeds[0].items() if k.startswith("state_in.")}
+    for k in range(4):  # the engine's closed loop == a hand loop over the exact CPU session, bit for bit
+        x8 = w.x[8 * k : 8 * k + 8].astype(np.float32)
+        got = eng.step(x8)
+        r = sess.run(outs, {"x": x8[None], **feed})
+        assert np.array_equal(got, r[0][0].astype(got.dtype))
+        feed = {"state_in." + n.removeprefix("state_out."): v for n, v in zip(outs[1:], r[1:], strict=True)}

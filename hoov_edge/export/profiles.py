@@ -120,6 +120,12 @@ class Profile:
             return f"qdq-{self.quantization.activation}"
         return self.precision
 
+    @property
+    def scores_exact_qdq(self) -> bool:
+        """16-bit QDQ (NPU) graphs are scored on the CPU provider at the basic optimisation level, i.e. with
+        the QDQ arithmetic as written (``StepEngine(exact=True)``)."""
+        return self.precision == "qdq" and self.quantization.activation in ("u16", "s16")
+
     def converted_graphs(self, variant: str = "reference") -> tuple[str, ...]:
         if self.precision == "fp32":
             return ()

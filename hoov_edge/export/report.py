@@ -71,10 +71,13 @@ class Progress:
 
 
 # ------------------------------------------------------------------------------------------- running graphs
-def ort_step_poses(init_path: Path, step_path: Path, w: Window) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def ort_step_poses(
+    init_path: Path, step_path: Path, w: Window, exact: bool = False
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Closed-loop poses (T/8, 9) of an init+step pair over one window, and the final state, through the
-    runtime's engine (which also runs a split RMT's segment graph, found next to the step graph)."""
-    eng = StepEngine(init_path, step_path)
+    runtime's engine (which also runs a split RMT's segment graph, found next to the step graph);
+    ``exact``: the QDQ arithmetic as written (``StepEngine(exact=True)``)."""
+    eng = StepEngine(init_path, step_path, exact=exact)
     eng.reset(w.s.reshape(1, 5, -1))
     poses = [eng.step(w.x[8 * k : 8 * k + 8]) for k in range(w.tokens)]
     return np.asarray(poses, np.float64).reshape(-1, 9), eng.state()
@@ -406,8 +409,8 @@ def fp32_parity(
     return res
 
 
-def _poses_for(paths: dict[str, Path], windows: Sequence[Window]) -> list[np.ndarray]:
-    return [ort_step_poses(paths["init"], paths["step"], w)[0] for w in windows]
+def _poses_for(paths: dict[str, Path], windows: Sequence[Window], exact: bool = False) -> list[np.ndarray]:
+    return [ort_step_poses(paths["init"], paths["step"], w, exact)[0] for w in windows]
 
 
 def accuracy_report(
@@ -425,7 +428,11 @@ def accuracy_report(
     if "step" in final:
         fp32_preds = _poses_for(paths32, ws)
         out["onnx_fp32"] = accuracy(fp32_preds, ws)
-        tgt_preds = _poses_for(final, ws) if p.converted_graphs(net.variant) else fp32_preds
+        # 16-bit QDQ has no CPU kernels: score it as the QDQ graph says (what the NPU computes), not as
+        # the CPU provider's MatMulNBits rewrite of it
+        exact = p.scores_exact_qdq
+        out["target_exact_qdq"] = exact
+        tgt_preds = _poses_for(final, ws, exact) if p.converted_graphs(net.variant) else fp32_preds
         out["target"] = accuracy(tgt_preds, ws)
         dev = np.concatenate([np.abs(a - b).max(axis=1) for a, b in zip(tgt_preds, torch_preds, strict=True)])
         out["target_vs_torch_max_abs"] = float(dev.max())

@@ -151,12 +151,19 @@ class ModelInfo:
             raise ModelMismatchError(f"{self.path or 'model'}: " + "; ".join(problems))
 
 
-def session_options(threads: int = 1, optimized_path: str | None = None) -> ort.SessionOptions:
+def session_options(
+    threads: int = 1, optimized_path: str | None = None, exact: bool = False
+) -> ort.SessionOptions:
+    """The runtime's CPU session options. ``exact``: basic graph optimisations only, so a QDQ graph runs
+    the arithmetic its Q/DQ nodes say (the extended level rewrites DQ(uint8 weight) + MatMul into
+    MatMulNBits, which re-quantises activations to int8 - see ``hoov_edge.export.quantize.cpu_session``)."""
     so = ort.SessionOptions()
     so.intra_op_num_threads = int(threads)
     so.inter_op_num_threads = 1
     so.execution_mode = ort.ExecutionMode.ORT_SEQUENTIAL
-    so.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
+    so.graph_optimization_level = (
+        ort.GraphOptimizationLevel.ORT_ENABLE_BASIC if exact else ort.GraphOptimizationLevel.ORT_ENABLE_ALL
+    )
     so.add_session_config_entry("session.intra_op.allow_spinning", "0")
     so.add_session_config_entry("session.inter_op.allow_spinning", "0")
     so.log_severity_level = 3
@@ -165,11 +172,13 @@ def session_options(threads: int = 1, optimized_path: str | None = None) -> ort.
     return so
 
 
-def _open(path: Path, threads: int) -> ort.InferenceSession:
+def _open(path: Path, threads: int, exact: bool = False) -> ort.InferenceSession:
     if not path.is_file():
         raise ModelError(f"model file not found: {path}")
     try:
-        return ort.InferenceSession(str(path), session_options(threads), providers=["CPUExecutionProvider"])
+        return ort.InferenceSession(
+            str(path), session_options(threads, exact=exact), providers=["CPUExecutionProvider"]
+        )
     except Exception as exc:  # onnxruntime raises its own types (InvalidProtobuf, Fail, ...)
         raise ModelError(f"{path}: onnxruntime cannot load it: {str(exc).splitlines()[0][:300]}") from exc
 
@@ -200,12 +209,19 @@ class StepEngine:
     """Runs the init graph on S and then the step graph once per 8 IMU samples, looping the state."""
 
     def __init__(
-        self, init_path: str | os.PathLike[str], step_path: str | os.PathLike[str], threads: int = 1
+        self,
+        init_path: str | os.PathLike[str],
+        step_path: str | os.PathLike[str],
+        threads: int = 1,
+        exact: bool = False,
     ) -> None:
+        """``exact``: sessions at the basic optimisation level (QDQ arithmetic as written; the export
+        report scores 16-bit QDQ / NPU graphs this way). The live runtime keeps the default."""
         self.init_path = Path(init_path)
         self.step_path = Path(step_path)
-        self._init = _open(self.init_path, threads)
-        self._step = _open(self.step_path, threads)
+        self._exact = bool(exact)
+        self._init = _open(self.init_path, threads, exact)
+        self._step = _open(self.step_path, threads, exact)
         self.init_info = ModelInfo.from_metadata(
             self._init.get_modelmeta().custom_metadata_map, str(init_path)
         )
@@ -310,7 +326,7 @@ class StepEngine:
             ) from exc
         if self._counter not in self._names or self.segment_tokens < 1:
             raise ModelError(f"{self.step_path}: segment counter {self._counter!r} is not a state / L < 1")
-        self._segment = _open(self.segment_path, threads)
+        self._segment = _open(self.segment_path, threads, self._exact)
         seg_in, seg_out = _io_types(self._segment), _io_types(self._segment, outputs=True)
         for sp in self.info.state:
             for table, name_ in ((seg_in, f"state_in.{sp.name}"), (seg_out, f"state_out.{sp.name}")):
