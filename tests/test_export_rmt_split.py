@@ -106,9 +106,15 @@ def test_zoo_table_lists_every_export(tmp_path: Path) -> None:
     f = tmp_path / "hoov-rmt" / "cpu-qdq.failed"
     f.mkdir()
     (f / "report.json").write_text(json.dumps(bad))
+    h = tmp_path / "hoov-rmt" / "qnn-htp"
+    h.mkdir()
+    (h / "report.json").write_text(
+        json.dumps(dict(rep, qnn={"accepted": True, "max_abs_pose_vs_cpu": 0.0123}))
+    )
     table = zoo_table(tmp_path).splitlines()
-    assert len(table) == 4
+    assert len(table) == 5
     assert "**FAILED**: step graph size (MB)" in table[3]
+    assert "HTP: whole graph accepted, max \\|HTP - CPU QDQ\\| 0.012" in table[4]
     assert "| hoov-rmt | cpu-int8 (int8-dynamic) | step 5.70, segment 7.10 |" in table[2]
     assert "segment 2.30 every L; mean 0.900" in table[2] and "16.50 cm (+0.080)" in table[2]
 

@@ -206,6 +206,8 @@ def zoo_table(root: Path) -> str:
         q = r.get("qnn") or {}
         if q.get("accepted"):
             lat_s += "; HTP: whole graph accepted"
+            if q.get("max_abs_pose_vs_cpu") is not None:
+                lat_s += f", max \\|HTP - CPU QDQ\\| {q['max_abs_pose_vs_cpu']:.3f}"
         a = r.get("accuracy", {})
         tgt = a.get("target", {})
         nan = float("nan")
