@@ -68,10 +68,9 @@ def cpu_session(path: str | os.PathLike[str], threads: int = 1, exact: bool = Fa
     weight) + MatMul into MatMulNBits with accuracy level 4, which re-quantises the float activation to
     int8 in blocks of 32: ~0.7 % of the range off on a 16-bit QDQ conv of the shipped reference, where the
     exact QDQ arithmetic - and QNN HTP - is ~0.05 % off.)"""
-    so = session_options(threads)
-    if exact:
-        so.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_BASIC
-    return ort.InferenceSession(str(path), so, providers=["CPUExecutionProvider"])
+    return ort.InferenceSession(
+        str(path), session_options(threads, exact=exact), providers=["CPUExecutionProvider"]
+    )
 
 
 def step_state_names(sess: ort.InferenceSession) -> list[str]:

@@ -156,7 +156,7 @@ def session_options(
 ) -> ort.SessionOptions:
     """The runtime's CPU session options. ``exact``: basic graph optimisations only, so a QDQ graph runs
     the arithmetic its Q/DQ nodes say (the extended level rewrites DQ(uint8 weight) + MatMul into
-    MatMulNBits, which re-quantises activations to int8 - see ``hoov_edge.export.quantize.cpu_session``)."""
+    MatMulNBits, which re-quantises activations to int8; measured in docs/export.md, "QNN HTP")."""
     so = ort.SessionOptions()
     so.intra_op_num_threads = int(threads)
     so.inter_op_num_threads = 1
