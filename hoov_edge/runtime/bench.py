@@ -3,7 +3,9 @@
 Every figure comes from running the real parts (replay transport -> timeline -> StreamingFusion ->
 tracker -> onnxruntime -> WebSocket server) on a simulated session; the headset side is the example
 client in a **separate process** (``python -m hoov_edge.headset.client``) so the runtime process's CPU
-time and memory are the runtime's alone.
+time and memory are the runtime's alone. When the runtime is pinned to some cores (``taskset``), the
+client runs on the others: a headset is another device, and a client sharing the runtime's core preempts
+it right after each pose send (replay p99 5.2 ms instead of 1.4 ms on this 2-core VM).
 
 * per-step latency: processing of the IMU sample that completes a model step, from the pipeline taking
   it to its ``pose`` message handed to the WebSocket layer (X row, step graph, decode, JSON, broadcast).
@@ -43,6 +45,27 @@ def rss_bytes() -> int:
         return int(peak * (1 if sys.platform == "darwin" else 1024))
 
 
+def client_cpus() -> set[int] | None:
+    """The CPUs this process is not pinned to (for the headset client), or None when it may use them all."""
+    try:
+        mine = os.sched_getaffinity(0)
+    except (AttributeError, OSError):  # not Linux
+        return None
+    others = set(range(os.cpu_count() or 1)) - mine
+    return others or None
+
+
+def pin_process(pid: int, cpus: set[int] | None) -> bool:
+    """Move process ``pid`` to ``cpus`` (no-op for None / empty, or where the CPUs are not ours)."""
+    if not cpus:
+        return False
+    try:
+        os.sched_setaffinity(pid, cpus)
+    except OSError:  # e.g. the other CPUs are outside this cgroup: the client shares the runtime's
+        return False
+    return True
+
+
 def _pcts(a: Any) -> dict[str, float]:
     arr = np.asarray(list(a), dtype=np.float64) * 1e3
     if arr.size == 0:
@@ -77,6 +100,7 @@ async def run_with_subprocess_client(
         "--speed", "0" if speed is None else f"{speed:g}", "--linger", "0.5",
     ]  # fmt: skip
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    pin_process(proc.pid, client_cpus())  # while it imports, before it connects
     samples: list[tuple[float, int, int]] = []
     try:
         deadline = time.monotonic() + 60.0
@@ -137,7 +161,8 @@ def run_bench(
     seed: int = 5,
     progress: Any = print,
 ) -> dict[str, Any]:
-    out: dict[str, Any] = {"engine": None}
+    cc = client_cpus()
+    out: dict[str, Any] = {"engine": None, "client_cpus": sorted(cc) if cc else "any"}
     if engine is not None:
         out["engine"] = {
             "step_path": str(engine.step_path),
@@ -239,7 +264,10 @@ def format_report(r: dict[str, Any]) -> str:
         f"sample p50 {cp['p50_ms']:.3f} ms p99 {cp['p99_ms']:.3f} ms"
     )
     if "load_average_1min" in r:
-        lines.append(f"  (machine load average {r['load_average_1min']:.2f} on {r['cpu_count']} cores)")
+        lines.append(
+            f"  (machine load average {r['load_average_1min']:.2f} on {r['cpu_count']} cores; headset "
+            f"client on CPUs {r.get('client_cpus', 'any')})"
+        )
     if "realtime" in r:
         rt = r["realtime"]
         lines.append(
