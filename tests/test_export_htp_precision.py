@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import onnx
@@ -118,54 +119,54 @@ def test_exact_cpu_session_computes_the_qdq_arithmetic(tmp_path: Path) -> None:
         assert np.abs(exact.run(None, f)[0] - want).max() <= 1.01 * float(init["y_scale"])
 
 
-def test_elementwise_step_passes_the_htp_check(tmp_path: Path) -> None:
-    pytest.importorskip("onnxruntime_qnn")
-    from hoov_edge.export.qnn import check_qnn_step
+@pytest.fixture(scope="module")
+def tiny_qnn(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[dict], Any]:
+    """The tiny reference exported with the qnn-htp profile's settings and quantised as it does:
+    (folder with init.onnx / step.onnx / step_qdq.onnx, calibration feeds, the windows they came from)."""
     from hoov_edge.export.quantize import collect_step_feeds
     from hoov_edge.export.report import _simulated_set
 
-    net = _ref()
+    d = tmp_path_factory.mktemp("tiny_qnn")
     p = resolve_profile("qnn-htp")
+    net = _ref()
     for gname in ("init", "step"):
-        export_graph(net, gname, tmp_path / f"{gname}.onnx", **p.export_kwargs("reference"))
+        export_graph(net, gname, d / f"{gname}.onnx", **p.export_kwargs("reference"))
     ws = _simulated_set(dataclasses.replace(p.calibration, sessions=1, max_tokens=32))
-    feeds, _ = collect_step_feeds(tmp_path / "init.onnx", tmp_path / "step.onnx", ws.windows, 64, 0)
-    q = tmp_path / "step_qdq.onnx"
+    feeds, _ = collect_step_feeds(d / "init.onnx", d / "step.onnx", ws.windows, 64, 0)
+    q = p.quantization
     quantize_qdq(
-        tmp_path / "step.onnx",
-        q,
+        d / "step.onnx",
+        d / "step_qdq.onnx",
         feeds,
-        activation="u16",
-        weight="u8",
-        scheme="qnn",
-        per_channel=False,
-        weight_symmetric=True,
+        activation=q.activation,
+        weight=q.weight,
+        scheme=q.scheme,
+        per_channel=q.per_channel,
+        weight_symmetric=q.weight_symmetric,
     )
-    res = check_qnn_step(q, feeds[:3], tolerance=0.02, fp32_step=tmp_path / "step.onnx")
+    return d, feeds, ws
+
+
+def test_elementwise_step_passes_the_htp_check(tiny_qnn: tuple[Path, list[dict], Any]) -> None:
+    pytest.importorskip("onnxruntime_qnn")
+    from hoov_edge.export.qnn import check_qnn_step
+
+    d, feeds, _ = tiny_qnn
+    res = check_qnn_step(d / "step_qdq.onnx", feeds[:3], tolerance=0.02, fp32_step=d / "step.onnx")
     assert res.accepted, res.error
     assert res.passed and res.max_abs_pose_vs_cpu <= 0.02 and res.closed_loop_max_abs_pose_vs_cpu <= 0.02
 
 
-def test_exact_engine_runs_the_qdq_graph_as_written(tmp_path: Path) -> None:
-    from hoov_edge.export.quantize import collect_step_feeds
-    from hoov_edge.export.report import _simulated_set
+def test_exact_engine_runs_the_qdq_graph_as_written(tiny_qnn: tuple[Path, list[dict], Any]) -> None:
     from hoov_edge.runtime.engine import StepEngine
 
     assert resolve_profile("qnn-htp").scores_exact_qdq
     assert (
         not resolve_profile("cpu-qdq").scores_exact_qdq and not resolve_profile("cpu-int8").scores_exact_qdq
     )
-    net = _ref()
-    p = resolve_profile("qnn-htp")
-    for gname in ("init", "step"):
-        export_graph(net, gname, tmp_path / f"{gname}.onnx", **p.export_kwargs("reference"))
-    ws = _simulated_set(dataclasses.replace(p.calibration, sessions=1, max_tokens=32))
-    feeds, _ = collect_step_feeds(tmp_path / "init.onnx", tmp_path / "step.onnx", ws.windows, 32, 0)
-    q = tmp_path / "step_qdq.onnx"
-    quantize_qdq(
-        tmp_path / "step.onnx", q, feeds, activation="u16", weight="u8", scheme="qnn", per_channel=False
-    )
-    eng = StepEngine(tmp_path / "init.onnx", q, exact=True)
+    d, feeds, ws = tiny_qnn
+    q = d / "step_qdq.onnx"
+    eng = StepEngine(d / "init.onnx", q, exact=True)
     sess = cpu_session(q, exact=True)
     outs = [o.name for o in sess.get_outputs()]
     w = ws.windows[0]
