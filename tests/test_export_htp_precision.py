@@ -18,7 +18,7 @@ from onnx import numpy_helper as nh
 from hoov_edge.export.graphs import ATTENTION_MODES, FusedReferenceInit, FusedReferenceStep, FusedRMTStep
 from hoov_edge.export.onnx_export import export_graph, read_metadata
 from hoov_edge.export.profiles import ProfileError, parse_profile, resolve_profile, validate
-from hoov_edge.export.quantize import cpu_session, quantize_qdq
+from hoov_edge.export.quantize import convert_precision, cpu_session, quantize_qdq
 from hoov_edge.model import HoovConfig, build_network
 
 torch.set_num_threads(1)
@@ -133,17 +133,7 @@ def tiny_qnn(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[dict]
         export_graph(net, gname, d / f"{gname}.onnx", **p.export_kwargs("reference"))
     ws = _simulated_set(dataclasses.replace(p.calibration, sessions=1, max_tokens=32))
     feeds, _ = collect_step_feeds(d / "init.onnx", d / "step.onnx", ws.windows, 64, 0)
-    q = p.quantization
-    quantize_qdq(
-        d / "step.onnx",
-        d / "step_qdq.onnx",
-        feeds,
-        activation=q.activation,
-        weight=q.weight,
-        scheme=q.scheme,
-        per_channel=q.per_channel,
-        weight_symmetric=q.weight_symmetric,
-    )
+    convert_precision(p, d / "step.onnx", d / "step_qdq.onnx", feeds)  # as the export does
     return d, feeds, ws
 
 
