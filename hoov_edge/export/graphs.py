@@ -288,7 +288,9 @@ class _FusedParts(nn.Module):
             n = hc.shape[0]
             new[f"conv{i}"] = hc[n - k1 : n]  # explicit end: HTP mis-reads an open-ended Slice here
             t = n - k1
-            cols = torch.cat([hc[j : j + t] for j in range(k1 + 1)], dim=1)  # (T, k*C)
+            # im2col as one Gather of rows [t, t+1, .., t+k-1] per output row: (T, k, C) -> (T, k*C)
+            idx = torch.arange(t)[:, None] + torch.arange(k1 + 1)[None, :]
+            cols = hc[idx].reshape(t, -1)
             h = F.relu(torch.matmul(cols, self.conv_w[i]) + self.conv_b[i])
             if i % 2 == 1:
                 h = torch.amax(h.reshape(t // 2, 2, h.shape[1]), dim=1)
