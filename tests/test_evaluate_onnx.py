@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from helpers import rewrite_checkpoint
 
 from hoov_edge.data.dataset import session_windows
 from hoov_edge.evaluate.runner import OnnxFullPredictor, OnnxStepPredictor, TorchPredictor, predict_all
@@ -181,18 +182,10 @@ def test_cli_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     assert _run(["evaluate", "--checkpoint", str(bad), "--simulate", "1", "--sim-duration", "5"]) == 2
     assert "bad.safetensors" in capsys.readouterr().err
     # a checkpoint whose config comes from another version (a field this build does not know)
-    from safetensors import safe_open
-    from safetensors.torch import save_file
-
     net = build_network(HoovConfig.tiny())
     ck = tmp_path / "v.safetensors"
     save_checkpoint(ck, net, provenance={}, scores={})
-    with safe_open(str(ck), "pt") as f:
-        md = f.metadata()
-        tensors = {k: f.get_tensor(k) for k in f.keys()}
-    head = json.loads(md["hoov_edge"])
-    head["config"]["future_field"] = 1
-    save_file(tensors, str(ck), metadata={**md, "hoov_edge": json.dumps(head)})
+    rewrite_checkpoint(ck, ck, meta_fn=lambda m: {**m, "config": {**m["config"], "future_field": 1}})
     assert _run(["evaluate", "--checkpoint", str(ck), "--simulate", "1", "--sim-duration", "5"]) == 2
     assert "unknown HoovConfig fields" in capsys.readouterr().err
     assert _run(["evaluate", "--onnx", str(tmp_path / "none"), "--simulate", "1"]) == 2

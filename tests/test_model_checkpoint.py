@@ -2,18 +2,17 @@
 
 from __future__ import annotations
 
-import json
 import struct
 from pathlib import Path
 
 import pytest
 import torch
+from helpers import rewrite_checkpoint
 from safetensors.torch import save_file
 
 from hoov_edge.model import HoovConfig, HoovReference, HoovRMT
 from hoov_edge.model.checkpoint import (
     FORMAT_VERSION,
-    METADATA_KEY,
     CheckpointError,
     load_checkpoint,
     read_checkpoint_meta,
@@ -32,22 +31,6 @@ def _net(variant: str = "reference") -> torch.nn.Module:
     net = cls(HoovConfig.tiny(variant)).eval()
     net.set_normalisation(x_mean=torch.arange(21.0), x_std=torch.full((21,), 2.0), y_mean=torch.ones(9))
     return net
-
-
-def _rewrite(path: Path, out: Path, *, tensors_fn=None, meta_fn=None) -> None:
-    """Re-save a checkpoint with edited tensors and/or header (to build bad files)."""
-    from safetensors import safe_open
-
-    with safe_open(str(path), framework="pt") as f:
-        md = dict(f.metadata())
-        tensors = {k: f.get_tensor(k) for k in f.keys()}
-    meta = json.loads(md[METADATA_KEY])
-    if tensors_fn:
-        tensors = tensors_fn(tensors)
-    if meta_fn:
-        meta = meta_fn(meta)
-    md[METADATA_KEY] = json.dumps(meta)
-    save_file(tensors, str(out), metadata=md)
 
 
 @pytest.mark.parametrize("variant", ["reference", "rmt"])
@@ -145,7 +128,7 @@ def test_corrupt_header_json(tmp_path: Path) -> None:
 def test_other_format_version(tmp_path: Path) -> None:
     p = _saved(tmp_path)
     bad = tmp_path / "v2.safetensors"
-    _rewrite(p, bad, meta_fn=lambda m: {**m, "format_version": 2})
+    rewrite_checkpoint(p, bad, meta_fn=lambda m: {**m, "format_version": 2})
     with pytest.raises(CheckpointError, match="format version 2 is not supported"):
         load_checkpoint(bad)
 
@@ -153,7 +136,7 @@ def test_other_format_version(tmp_path: Path) -> None:
 def test_invalid_config(tmp_path: Path) -> None:
     p = _saved(tmp_path)
     bad = tmp_path / "cfg.safetensors"
-    _rewrite(p, bad, meta_fn=lambda m: {**m, "config": {**m["config"], "n_heads": 5}})
+    rewrite_checkpoint(p, bad, meta_fn=lambda m: {**m, "config": {**m["config"], "n_heads": 5}})
     with pytest.raises(CheckpointError, match="config in the header is invalid"):
         load_checkpoint(bad)
 
@@ -174,7 +157,7 @@ def test_missing_extra_misshaped_tensors(tmp_path: Path) -> None:
     }
     for name, (fn, msg) in cases.items():
         bad = tmp_path / f"{name}.safetensors"
-        _rewrite(p, bad, tensors_fn=fn)
+        rewrite_checkpoint(p, bad, tensors_fn=fn)
         with pytest.raises(CheckpointError, match=msg):
             load_checkpoint(bad)
 
@@ -182,7 +165,7 @@ def test_missing_extra_misshaped_tensors(tmp_path: Path) -> None:
 def test_altered_weights_with_stale_hash(tmp_path: Path) -> None:
     p = _saved(tmp_path)
     bad = tmp_path / "alt.safetensors"
-    _rewrite(p, bad, tensors_fn=lambda t: {**t, "embed.bias": t["embed.bias"] + 1.0})
+    rewrite_checkpoint(p, bad, tensors_fn=lambda t: {**t, "embed.bias": t["embed.bias"] + 1.0})
     with pytest.raises(CheckpointError, match="sha256 mismatch"):
         load_checkpoint(bad)
 
@@ -195,7 +178,7 @@ def test_header_normalisation_must_match(tmp_path: Path) -> None:
         m["normalisation"]["x_std"][0] = 99.0
         return m
 
-    _rewrite(p, bad, meta_fn=edit)
+    rewrite_checkpoint(p, bad, meta_fn=edit)
     with pytest.raises(CheckpointError, match="normalisation 'x_std'"):
         load_checkpoint(bad)
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from helpers import rewrite_checkpoint
 
 from hoov_edge import geometry as g
 from hoov_edge.evaluate.baselines import Kinematic
@@ -172,22 +173,17 @@ def test_rmt_step_equals_full_with_prior() -> None:
 def test_old_checkpoint_loads_unchanged(tmp_path: Path, variant: str) -> None:
     """A checkpoint whose config has no kinematic_prior field (as the ones written before it) loads into a
     network without the prior and gives the same outputs and state as the network that wrote it."""
-    import json
-
-    from safetensors import safe_open
-    from safetensors.torch import save_file
-
     torch.manual_seed(13)
     net = _stats(build_network(HoovConfig.tiny(variant)), 14)
     path = tmp_path / "new.safetensors"
     save_checkpoint(path, net, provenance={}, scores={})
-    with safe_open(str(path), "pt") as f:
-        md = f.metadata()
-        tensors = {k: f.get_tensor(k) for k in f.keys()}
-    meta = json.loads(md["hoov_edge"])
-    del meta["config"]["kinematic_prior"], meta["config"]["forearm_m"]
     old = tmp_path / "old.safetensors"
-    save_file(tensors, str(old), metadata={**md, "hoov_edge": json.dumps(meta)})
+    drop = ("kinematic_prior", "forearm_m")
+    rewrite_checkpoint(
+        path,
+        old,
+        meta_fn=lambda m: {**m, "config": {k: v for k, v in m["config"].items() if k not in drop}},
+    )
     loaded, _ = load_checkpoint(old)
     assert loaded.cfg.kinematic_prior is False
     assert set(loaded.state_spec()) == set(net.state_spec())

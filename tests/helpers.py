@@ -1,0 +1,92 @@
+"""Helpers shared by several test modules (imported as ``helpers``: pytest puts ``tests/`` on sys.path)."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from hoov_edge.model.checkpoint import METADATA_KEY
+
+# A minimal fp32 export profile over one short simulated session (export tests of tiny networks).
+FP32_PROFILE = """
+name = "test-fp32"
+precision = "fp32"
+graphs = ["init", "step", "full"]
+[export]
+cache = "fifo"
+[evaluation]
+sessions = 1
+seed = 3
+duration = 14.0
+max_tokens = 40
+[latency]
+steps = 40
+warmup = 5
+passes = 1
+[thresholds]
+parity_max_abs = 1e-4
+step_vs_full_max_abs = 1e-4
+mean_pos_delta_cm = 0.01
+"""
+
+
+def rewrite_checkpoint(
+    path: Path,
+    out: Path,
+    *,
+    tensors_fn: Callable[[dict[str, Any]], dict[str, Any]] | None = None,
+    meta_fn: Callable[[dict[str, Any]], dict[str, Any]] | None = None,
+) -> None:
+    """Re-save a checkpoint with edited tensors and/or header (to build old, foreign or bad files)."""
+    from safetensors import safe_open
+    from safetensors.torch import save_file
+
+    with safe_open(str(path), framework="pt") as f:
+        md = dict(f.metadata())
+        tensors = {k: f.get_tensor(k) for k in f.keys()}
+    meta = json.loads(md[METADATA_KEY])
+    if tensors_fn:
+        tensors = tensors_fn(tensors)
+    if meta_fn:
+        meta = meta_fn(meta)
+    md[METADATA_KEY] = json.dumps(meta)
+    save_file(tensors, str(out), metadata=md)
+
+
+def split_windows(seeds: Sequence[int], duration: float = 12.0) -> tuple[Any, Any]:
+    """Out-of-view windows of simulated sessions ``seeds``: (all but the last two, the last two)."""
+    from hoov_edge.data.dataset import concat, session_windows
+    from hoov_edge.sim import SimConfig, simulate_session
+
+    ws = concat(
+        [session_windows(simulate_session(s, SimConfig(duration=duration)), source=f"s{s}") for s in seeds]
+    )
+    assert len(ws) >= 4
+    n = len(ws)
+    return ws.subset(range(n - 2)), ws.subset(range(n - 2, n))
+
+
+@torch.no_grad()
+def fused_closed_loop(
+    net: torch.nn.Module, fs: torch.nn.Module, fi: torch.nn.Module, steps: int, g: torch.Generator
+) -> dict[str, Any]:
+    """Run ``net.step`` and the fused step ``fs`` (init ``fi``) closed loop on the same random inputs.
+
+    Returns ``worst`` (max |pose difference|), ``s``, the last ``x``, the model state ``st``, its
+    ``names`` and the fused state ``fst``."""
+    s = torch.randn(1, 5, 18, generator=g)
+    st = net.init_state(s)
+    fst = fi(s)
+    worst = 0.0
+    x = torch.zeros(1, 8, 21)
+    for _ in range(steps):
+        x = 3.0 * torch.randn(1, 8, 21, generator=g)
+        p, st = net.step(x, st)
+        out = fs(x, *fst)
+        fst = out[1:]
+        worst = max(worst, float((p - out[0]).abs().max()))
+    return {"worst": worst, "s": s, "x": x, "st": st, "names": list(st), "fst": fst}
