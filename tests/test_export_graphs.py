@@ -8,6 +8,7 @@ import math
 
 import pytest
 import torch
+from helpers import fused_closed_loop
 
 from hoov_edge.export.graphs import (
     CACHE_MODES,
@@ -44,21 +45,12 @@ def test_fused_step_equals_model_step(cache: str, head_layers: int) -> None:
     net = _net(head_layers=head_layers)
     fs, fi = FusedReferenceStep(net, cache), FusedReferenceInit(net)
     g = torch.Generator().manual_seed(1)
-    s = torch.randn(1, 5, 18, generator=g)
-    w = net.cfg.window_tokens
+    # well past the window: FIFO/ring wrap-around
+    r = fused_closed_loop(net, fs, fi, 3 * net.cfg.window_tokens + 1, g)
+    st, names, fst = r["st"], r["names"], r["fst"]
     with torch.no_grad():
-        st = net.init_state(s)
-        names = list(st)
-        fst = fi(s)
-        worst = 0.0
-        for _ in range(3 * w + 1):  # well past the window: FIFO/ring wrap-around
-            x = 3.0 * torch.randn(1, 8, 21, generator=g)
-            p, st = net.step(x, st)
-            out = fs(x, *fst)
-            fst = out[1:]
-            worst = max(worst, float((p - out[0]).abs().max()))
         mapped = to_model_state(net, dict(zip(names, fst, strict=True)), True, cache)
-    assert worst < 1e-5
+    assert r["worst"] < 1e-5
     for n in names:
         assert torch.allclose(mapped[n].float(), st[n].float(), atol=1e-5), n
     assert fst[names.index("t")].dtype == torch.int32

@@ -14,6 +14,7 @@ import numpy as np
 import onnx
 import pytest
 import torch
+from helpers import FP32_PROFILE
 
 from hoov_edge.cli import main
 from hoov_edge.export.evalset import WindowSet, accuracy, simulated_windows
@@ -71,28 +72,6 @@ def _profile_text(tmp: Path, name: str, body: str) -> Path:
     p = tmp / f"{name}.toml"
     p.write_text(body)
     return p
-
-
-FP32_PROFILE = """
-name = "test-fp32"
-precision = "fp32"
-graphs = ["init", "step", "full"]
-[export]
-cache = "fifo"
-[evaluation]
-sessions = 1
-seed = 3
-duration = 14.0
-max_tokens = 40
-[latency]
-steps = 40
-warmup = 5
-passes = 1
-[thresholds]
-parity_max_abs = 1e-4
-step_vs_full_max_abs = 1e-4
-mean_pos_delta_cm = 0.01
-"""
 
 
 @pytest.fixture(scope="module")

@@ -12,6 +12,7 @@ import onnx
 import pytest
 import tomllib
 import torch
+from helpers import FP32_PROFILE, fused_closed_loop
 
 from hoov_edge.export.evalset import WindowSet, simulated_windows
 from hoov_edge.export.graphs import FusedReferenceInit, FusedReferenceStep, to_model_state
@@ -21,23 +22,6 @@ from hoov_edge.model import HoovConfig, build_network
 from hoov_edge.model.checkpoint import save_checkpoint
 
 torch.set_num_threads(1)
-
-PROFILE = """
-name = "test-prior-fp32"
-precision = "fp32"
-graphs = ["init", "step", "full"]
-[export]
-cache = "fifo"
-[evaluation]
-sessions = 1
-seed = 3
-duration = 14.0
-max_tokens = 40
-[thresholds]
-parity_max_abs = 1e-4
-step_vs_full_max_abs = 1e-4
-mean_pos_delta_cm = 0.01
-"""
 
 
 def _net(variant: str = "reference", **changes: object) -> torch.nn.Module:
@@ -62,18 +46,9 @@ def test_fused_step_with_prior_equals_model_step(cache: str, head_layers: int) -
     fs, fi = FusedReferenceStep(net, cache), FusedReferenceInit(net)
     assert "elbow" in fs.names and fs.state_spec()["elbow"] == ((1, 3), torch.float32)
     g = torch.Generator().manual_seed(1)
-    s = torch.randn(1, 5, 18, generator=g)
+    r = fused_closed_loop(net, fs, fi, 2 * net.cfg.window_tokens + 1, g)
+    s, x, st, names, fst, worst = r["s"], r["x"], r["st"], r["names"], r["fst"], r["worst"]
     with torch.no_grad():
-        st = net.init_state(s)
-        names = list(st)
-        fst = fi(s)
-        worst = 0.0
-        for _ in range(2 * net.cfg.window_tokens + 1):
-            x = 3.0 * torch.randn(1, 8, 21, generator=g)
-            p, st = net.step(x, st)
-            out = fs(x, *fst)
-            fst = out[1:]
-            worst = max(worst, float((p - out[0]).abs().max()))
         mapped = to_model_state(net, dict(zip(names, fst, strict=True)), True, cache)
         # the prior really is in the fused output: the same weights without it give other poses
         bare = build_network(net.cfg.replace(kinematic_prior=False)).eval()
@@ -104,7 +79,7 @@ def test_prior_networks_export_with_parity_and_run_in_the_engine(
     net = _net(variant)
     ckpt = tmp_path / f"{variant}.safetensors"
     save_checkpoint(ckpt, net, provenance={"trained": False, "note": "UNTRAINED test network"}, scores={})
-    text = PROFILE if variant == "reference" else PROFILE.replace(', "full"]', "]")
+    text = FP32_PROFILE if variant == "reference" else FP32_PROFILE.replace(', "full"]', "]")
     prof = parse_profile(tomllib.loads(text), "prior.toml")
     out = tmp_path / "out"
     run_export(ckpt, prof, out, quiet=True, windows=windows, latency=False)
@@ -135,7 +110,7 @@ def test_prior_step_graph_runs_on_qnn_htp(windows: WindowSet, tmp_path: Path) ->
 
     ckpt = tmp_path / "ref.safetensors"
     save_checkpoint(ckpt, _net(), provenance={"trained": False}, scores={})
-    prof = parse_profile(tomllib.loads(PROFILE.replace(', "full"]', "]")), "prior.toml")
+    prof = parse_profile(tomllib.loads(FP32_PROFILE.replace(', "full"]', "]")), "prior.toml")
     out = tmp_path / "out"
     run_export(ckpt, prof, out, quiet=True, windows=windows, latency=False)
     cal = simulated_windows(1, 11, duration=20.0, max_tokens=40)

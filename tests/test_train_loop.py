@@ -10,8 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from helpers import split_windows
 
-from hoov_edge.data.dataset import WindowSet, concat, session_windows
+from hoov_edge.data.dataset import WindowSet
 from hoov_edge.model.checkpoint import CheckpointError, load_checkpoint, read_checkpoint_meta
 from hoov_edge.model.train import (
     TrainConfig,
@@ -21,21 +22,13 @@ from hoov_edge.model.train import (
     train,
     trainstate_path,
 )
-from hoov_edge.sim import SimConfig, simulate_session
 
 torch.set_num_threads(1)
 
 
 @pytest.fixture(scope="module")
 def data() -> tuple[WindowSet, WindowSet]:
-    sets = [
-        session_windows(simulate_session(seed, SimConfig(duration=12.0)), source=f"s{seed}")
-        for seed in (21, 22)
-    ]
-    ws = concat(sets)
-    assert len(ws) >= 4
-    n = len(ws)
-    return ws.subset(range(n - 2)), ws.subset(range(n - 2, n))
+    return split_windows((21, 22))
 
 
 def _cfg(**kw) -> TrainConfig:  # type: ignore[no-untyped-def]

@@ -8,26 +8,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from helpers import split_windows
 
 from hoov_edge import geometry as g
-from hoov_edge.data.dataset import STEP, WindowSet, concat, session_windows
+from hoov_edge.data.dataset import STEP, WindowSet
 from hoov_edge.model.checkpoint import load_checkpoint, read_checkpoint_meta
 from hoov_edge.model.train import TrainConfig, enable_kinematic_prior, make_batch, residual_stats, train
-from hoov_edge.sim import SimConfig, simulate_session
 
 torch.set_num_threads(1)
 
 
 @pytest.fixture(scope="module")
 def data() -> tuple[WindowSet, WindowSet]:
-    sets = [
-        session_windows(simulate_session(seed, SimConfig(duration=12.0)), source=f"s{seed}")
-        for seed in (31, 32)
-    ]
-    ws = concat(sets)
-    assert len(ws) >= 4
-    n = len(ws)
-    return ws.subset(range(n - 2)), ws.subset(range(n - 2, n))
+    return split_windows((31, 32))
 
 
 def _numpy_prior(ws: WindowSet, w: int, forearm: float) -> np.ndarray:
