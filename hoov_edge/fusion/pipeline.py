@@ -118,6 +118,17 @@ def _t4(q: Any) -> tuple:
     return tuple(float(v) for v in q)
 
 
+def _flat(v: Any) -> tuple:
+    """``tuple(float(x) for x in np.ravel(v))`` without numpy for the common flat tuple / list (the headset
+    path calls this twice per frame); the same floats either way."""
+    if type(v) is tuple or type(v) is list:
+        try:
+            return tuple([float(x) for x in v])
+        except TypeError:  # nested: let numpy flatten it
+            pass
+    return tuple(float(x) for x in np.ravel(v))
+
+
 class StreamingFusion:
     """Live form of the pipeline (see the module docstring for the event ordering rule)."""
 
@@ -165,11 +176,11 @@ class StreamingFusion:
 
     def push_head(self, t: float, pos: ArrayLike, quat: ArrayLike) -> None:
         """Head pose (world, y up) stamped ``t`` on the host clock."""
-        self._queue(float(t), 0, (_t4(np.ravel(pos)), _t4(np.ravel(quat))))
+        self._queue(float(t), 0, (_flat(pos), _flat(quat)))
 
     def push_hand(self, t: float, pos: ArrayLike, quat: ArrayLike, tracked: bool) -> None:
         """Headset hand (wrist) pose stamped ``t``; ``tracked`` False when the hand is not tracked."""
-        self._queue(float(t), 1, (_t4(np.ravel(pos)), _t4(np.ravel(quat)), bool(tracked)))
+        self._queue(float(t), 1, (_flat(pos), _flat(quat), bool(tracked)))
 
     def _apply_due(self, t_imu: float) -> None:
         lat = self.config.resample.latency
