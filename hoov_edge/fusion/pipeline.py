@@ -119,14 +119,14 @@ def _t4(q: Any) -> tuple:
 
 
 def _flat(v: Any) -> tuple:
-    """``tuple(float(x) for x in np.ravel(v))`` without numpy for the common flat tuple / list (the headset
-    path calls this twice per frame); the same floats either way."""
+    """``_t4(np.ravel(v))`` without numpy for the common flat tuple / list (the headset path calls this
+    twice per frame); the same floats either way."""
     if type(v) is tuple or type(v) is list:
         try:
             return tuple([float(x) for x in v])
         except TypeError:  # nested: let numpy flatten it
             pass
-    return tuple(float(x) for x in np.ravel(v))
+    return _t4(np.ravel(v))
 
 
 class StreamingFusion:
