@@ -170,3 +170,39 @@ def _rmt(tmp_path: Path, tr: WindowSet, va: WindowSet, ref: Path) -> Path:
     # the reference's training state is damaged above; init from its weights only
     train(_cfg(steps=1, variant="rmt"), tr, va, p, init_from=str(ref))
     return p
+
+
+def test_ema_ships_the_weight_average_and_resumes(data, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    tr, va = data
+    z = tmp_path / "z.safetensors"
+    train(_cfg(steps=1, lr=1e-9), tr, va, z)
+    w0 = _weights(z)
+    one, two, avg = (tmp_path / f"{n}.safetensors" for n in ("one", "two", "avg"))
+    train(_cfg(steps=2), tr, va, one, init_from=str(z), pause_after=1)  # raw weights after step 1 of 2
+    train(_cfg(steps=2), tr, va, two, init_from=str(z))
+    r = train(_cfg(steps=2, ema=0.5), tr, va, avg, init_from=str(z))
+    w1, w2, wa = _weights(one), _weights(two), _weights(avg)
+    d1, d2 = 2 / 11, min(0.5, 3 / 12)  # the ramped decay at steps 1 and 2
+    for k in w0:
+        if not w0[k].is_floating_point() or torch.equal(w0[k], w2[k]):
+            continue  # buffers (normalisation) are copied, not averaged
+        want = d2 * (d1 * w0[k] + (1 - d1) * w1[k]) + (1 - d2) * w2[k]
+        torch.testing.assert_close(wa[k], want, rtol=1e-5, atol=1e-7)
+    assert not all(torch.equal(wa[k], w2[k]) for k in w2)
+    # the average is what train() returns and validates; the raw weights follow the same trajectory
+    assert all(torch.equal(r.net.state_dict()[k].cpu(), wa[k]) for k in wa)
+    raw = torch.load(trainstate_path(avg), weights_only=True)["raw_weights"]
+    assert all(torch.equal(raw[k], w2[k]) for k in w2)
+    # pause after step 1, resume: the same average as the straight run
+    p = tmp_path / "p.safetensors"
+    train(_cfg(steps=2, ema=0.5), tr, va, p, init_from=str(z), pause_after=1)
+    train(_cfg(steps=2, ema=0.5), tr, va, p, resume=True)
+    wp = _weights(p)
+    for k in wa:
+        torch.testing.assert_close(wp[k], wa[k], rtol=0, atol=0)
+    with pytest.raises(CheckpointError, match="trained with ema"):
+        train(_cfg(steps=3), tr, va, p, resume=True)
+    with pytest.raises(CheckpointError, match="not trained with ema"):
+        train(_cfg(steps=3, ema=0.5), tr, va, two, resume=True)
+    with pytest.raises(ValueError, match="ema must be"):
+        train(_cfg(ema=1.0), tr, va, tmp_path / "e.safetensors")

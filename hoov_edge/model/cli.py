@@ -156,6 +156,13 @@ def _register_train(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--val-every", type=float, default=180.0, help="seconds between validations/checkpoints")
     p.add_argument("--val-every-steps", type=int, default=None)
     p.add_argument(
+        "--ema",
+        type=float,
+        default=None,
+        metavar="DECAY",
+        help="validate and ship an exponential moving average of the weights (e.g. 0.998 per step)",
+    )
+    p.add_argument(
         "--kinematic-prior",
         action="store_true",
         help="learn a residual on the kinematic prior (an --init-from network without it is converted: "
@@ -231,6 +238,7 @@ def _train(args: argparse.Namespace) -> int:
             kinematic_prior=args.kinematic_prior,
             forearm_m=args.forearm,
             keep_best=args.keep_best,
+            ema=args.ema,
         )
         prov = {
             **extra,

@@ -14,6 +14,10 @@
 * Checkpoints (``out``): the weights in the safetensors format of :mod:`hoov_edge.model.checkpoint`;
   the optimiser / step / schedule state next to it (``<out>.trainstate.pt``, ``torch.save`` of tensors and
   plain containers only, read back with ``torch.load(weights_only=True)``) for ``resume``.
+* Weight averaging (``ema``): an exponential moving average of the weights (decay ramped up as
+  ``min(ema, (1 + k) / (10 + k))`` at optimiser step k) is what gets validated and written to
+  ``out``; the raw weights travel in the training state for ``resume``. It smooths the last steps' noise
+  out of the shipped weights.
 * Deterministic for a seed (the batch order is a pure function of (seed, epoch); torch seeded; 1 thread in
   tests). CPU by default, CUDA when asked; multi-GPU through ``torchrun`` (DistributedDataParallel, the
   process group from the environment when WORLD_SIZE > 1; each rank takes every world-th batch).
@@ -21,6 +25,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
 import math
@@ -90,6 +95,7 @@ class TrainConfig:
     kinematic_prior: bool = False  # residual on the kinematic prior (converts an init network without it)
     forearm_m: float = 0.26  # the prior's forearm length (m), for a network converted here
     keep_best: bool = False  # also keep <out>.best.safetensors: the best validation so far (init included)
+    ema: float | None = None  # weight-average decay per step (e.g. 0.998); None: ship the raw weights
     device: str = "cpu"
     threads: int | None = None
     progress: bool = True
@@ -106,6 +112,8 @@ class TrainConfig:
             raise ValueError(f"variant must be reference or rmt, got {self.variant!r}")
         if not (self.lr > 0 and self.batch_tokens >= 1 and self.max_tokens >= 1 and self.max_batch >= 1):
             raise ValueError("lr, batch_tokens, max_tokens and max_batch must be positive")
+        if self.ema is not None and not 0.0 < self.ema < 1.0:
+            raise ValueError(f"ema must be in (0, 1), got {self.ema!r}")
 
 
 # ------------------------------------------------------------------------------------------ batching
@@ -396,6 +404,20 @@ def train(
         init_info["distill_from"] = str(distill)
         init_info["distill_sha256"] = tmeta["weights_sha256"]
     net = net.to(device).train()
+    # the weights that are validated, saved and returned: the average with ``ema``, else the raw ones
+    shipped: Any = net
+    if cfg.ema is not None:
+        shipped = copy.deepcopy(net).eval()
+        for p in shipped.parameters():
+            p.requires_grad_(False)
+        if resume:
+            assert saved is not None
+            if "raw_weights" not in saved:
+                raise CheckpointError(f"{state_p}: this run was not trained with ema; resume it without")
+            net.load_state_dict(saved["raw_weights"])  # `net` came from the checkpoint: the average
+    elif resume and saved is not None and "raw_weights" in saved:
+        raise CheckpointError(f"{state_p}: this run was trained with ema; resume it with the same ema")
+    ema_pairs = (list(shipped.parameters()), list(net.parameters())) if cfg.ema is not None else None
     model: Any = net
     if dctx.enabled:
         from torch.nn.parallel import DistributedDataParallel as DDP
@@ -469,11 +491,13 @@ def train(
         out_p.parent.mkdir(parents=True, exist_ok=True)
         was = net.training
         net.eval()
-        header = save_checkpoint(out_p, net, provenance=_jsonable(prov), scores={})
+        header = save_checkpoint(out_p, shipped, provenance=_jsonable(prov), scores={})
         net.train(was)
         tmp = state_p.with_name(state_p.name + ".tmp")  # type: ignore[union-attr]
+        extra = {"raw_weights": net.state_dict()} if shipped is not net else {}
         torch.save(
             {
+                **extra,
                 "version": TRAINSTATE_VERSION,
                 "step": step,
                 "elapsed": elapsed(),
@@ -507,7 +531,7 @@ def train(
             say(f"  best so far (val {float(v):.3f} cm) -> {best_p}")
 
     if cfg.keep_best and step == 0 and val_ws is not None and len(val_ws) and dctx.main:
-        rec = {"step": 0, "t": 0.0, **validate(net, val_ws, device, cfg.val_max_windows)}
+        rec = {"step": 0, "t": 0.0, **validate(shipped, val_ws, device, cfg.val_max_windows)}
         history.append(rec)
         say(
             "  init "
@@ -548,6 +572,12 @@ def train(
             torch.nn.utils.clip_grad_norm_(net.parameters(), cfg.grad_clip)
         opt.step()
         step += 1
+        if ema_pairs is not None:
+            with torch.no_grad():
+                d = min(float(cfg.ema), (1.0 + step) / (10.0 + step))  # type: ignore[arg-type]
+                torch._foreach_lerp_(ema_pairs[0], ema_pairs[1], 1.0 - d)
+                for b_avg, b_raw in zip(shipped.buffers(), net.buffers(), strict=True):
+                    b_avg.copy_(b_raw)
         if not torch.isfinite(loss):
             raise FloatingPointError(f"loss is not finite at step {step}")
         run_l, run_p, run_r = (
@@ -576,7 +606,7 @@ def train(
                     loss=run_l / run_n, train_pos_l1_cm=100 * run_p / run_n, train_rot_l1=run_r / run_n
                 )
             if val_ws is not None and len(val_ws) and dctx.main:
-                rec.update(validate(net, val_ws, device, cfg.val_max_windows))
+                rec.update(validate(shipped, val_ws, device, cfg.val_max_windows))
             history.append(rec)
             say(
                 "  "
@@ -593,14 +623,14 @@ def train(
     if run_n:
         rec.update(loss=run_l / run_n, train_pos_l1_cm=100 * run_p / run_n, train_rot_l1=run_r / run_n)
     if val_ws is not None and len(val_ws) and dctx.main:
-        rec.update(validate(net, val_ws, device, cfg.val_max_windows))
+        rec.update(validate(shipped, val_ws, device, cfg.val_max_windows))
     history.append(rec)
     say("  final " + " ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in rec.items()))
     header = save(final=True) or header
     keep_if_best(rec)
     dctx.close()
-    net.eval()
-    return TrainResult(net=net, steps=step, seconds=elapsed(), history=history, header=header)
+    shipped.eval()
+    return TrainResult(net=shipped, steps=step, seconds=elapsed(), history=history, header=header)
 
 
 def _jsonable(o: Any) -> Any:
