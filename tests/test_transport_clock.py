@@ -96,3 +96,33 @@ def test_stream_start_and_large_gap_restart_the_timeline() -> None:
     # a 100 s jump in the index is not "loss", it is a new stream
     out = tl.add_batch(4 + int(100 * RATE), 4, 5_000_000 + 100_000_000, PERIOD_NS, 120.0)
     assert out is not None and tl.health.restarts == 2 and tl.health.lost_samples == 0
+
+
+@pytest.mark.parametrize("identity", [False, True])
+def test_timeline_host_times_equal_the_array_formula(identity: bool) -> None:
+    """The per-batch float path gives bit for bit what the array form of the same rule gives:
+    host = max(min(clock(t0 + k period), receive time), previous + 1 us (k + 1))."""
+    from hoov_edge.transport.clock import IdentityClock
+
+    clock = IdentityClock(3.25) if identity else ClockModel()
+    twin = IdentityClock(3.25) if identity else ClockModel()
+    tl = DeviceTimeline(tick_ns=1000, clock=clock)
+    last = -np.inf
+    rng = np.random.default_rng(4)
+    for b, (idx, t0, recv, _) in enumerate(_stream(20.0, 90e-6, 50.0, jitter_ms=3.0, seed=2)):
+        if b % 97 == 5:
+            recv -= 0.004  # early: the cap at the receive time bites
+        if b % 131 == 7:
+            recv += rng.uniform(0.05, 0.2)  # a stall
+        out = tl.add_batch(idx, 4, t0, PERIOD_NS, recv)
+        assert out is not None
+        k = np.arange(4, dtype=np.float64)
+        dev = t0 * tl.tick_s + k * (PERIOD_NS * 1e-9)  # the old array form, verbatim
+        twin.observe(float(dev[-1]), recv)
+        want = np.asarray(twin.to_host(dev), dtype=np.float64)
+        if not identity:
+            want = np.minimum(want, recv)
+        want = np.maximum(want, last + 1e-6 * (k + 1))
+        last = float(want[-1])
+        assert np.array_equal(out.device_t, dev) and np.array_equal(out.host_t, want), b
+        assert np.array_equal(out.index, np.arange(idx, idx + 4)) and out.n == 4

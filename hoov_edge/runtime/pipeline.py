@@ -281,23 +281,24 @@ class Pipeline:
         )  # fmt: skip
         if tb is None:
             return
+        host = tb.host_s
         if tb.gap:
-            self._imu.append((float(tb.host_t[0]), None, "gap", tb.gap))  # type: ignore[arg-type]
+            self._imu.append((host[0], None, "gap", tb.gap))  # type: ignore[arg-type]
         if self._si_hello is not self.device_hello:  # raw -> SI factors (ProtocolError on a bad HELLO)
             self._si_row = si_scale_row(self.device_hello)
             self._si_hello = self.device_hello
-        skip = b.n - tb.host_t.shape[0]  # overlap trimmed by the timeline
+        skip = b.n - len(host)  # overlap trimmed by the timeline
         si = b.samples[skip:].astype(np.float64) * self._si_row  # (n, 6): acc m/s^2 | gyro rad/s
         if self.recorder is not None:
             self.recorder.imu(tb.host_t, si[:, :3], si[:, 3:], b.samples[skip:], recv_wall)
         now = time.monotonic()
-        self._rate_window.append((now, tb.host_t.shape[0]))
-        self._imu_watermark = float(tb.host_t[-1])
-        last = tb.host_t.shape[0] - 1
+        self._rate_window.append((now, len(host)))
+        self._imu_watermark = host[-1]
+        last = len(host) - 1
         rs = self.resampler
         rows = si.tolist()
         imu = self._imu
-        for k, t in enumerate(tb.host_t.tolist()):
+        for k, t in enumerate(host):
             r = rows[k]
             if rs is None:
                 imu.append((t, r[0], r[1], r[2], r[3], r[4], r[5], recv_wall, k == last))

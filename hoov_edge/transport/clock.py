@@ -101,6 +101,15 @@ class ClockModel:
         out = d + self._ref + self.offset + self.drift * d
         return float(out) if out.ndim == 0 else out
 
+    def to_host_list(self, device_t: list[float]) -> list[float]:
+        """:meth:`to_host` of a few device times as Python floats (the same operations, no numpy: a
+        wristband batch has <= 8 samples, where numpy's per-call cost is most of the work)."""
+        ref = self._ref
+        if ref is None:
+            raise RuntimeError("ClockModel has no observations yet")
+        off, dr = self.offset, self.drift
+        return [(t - ref) + ref + off + dr * (t - ref) for t in device_t]
+
 
 class IdentityClock(ClockModel):
     """``host = device + offset`` exactly (replays: the device clock *is* the stream timeline)."""
@@ -119,6 +128,10 @@ class IdentityClock(ClockModel):
     def to_host(self, device_t: float | NDArray[np.float64]) -> float | NDArray[np.float64]:
         out = np.asarray(device_t, dtype=np.float64) + self._fixed
         return float(out) if out.ndim == 0 else out
+
+    def to_host_list(self, device_t: list[float]) -> list[float]:
+        f = self._fixed
+        return [t + f for t in device_t]
 
 
 @dataclass
@@ -141,12 +154,29 @@ class StreamHealth:
 
 @dataclass
 class TimedBatch:
-    """An IMU batch placed on the host timeline."""
+    """An IMU batch placed on the host timeline. The times are Python lists (the pipeline walks them
+    sample by sample); ``index`` / ``device_t`` / ``host_t`` are the same as arrays."""
 
-    index: NDArray[np.int64]  # unwrapped sample indices (n,)
-    device_t: NDArray[np.float64]  # unwrapped device seconds (n,)
-    host_t: NDArray[np.float64]  # host seconds (n,), increasing
+    first_index: int  # unwrapped index of the first sample
+    device_s: list[float]  # unwrapped device seconds (n)
+    host_s: list[float]  # host seconds (n), increasing
     gap: int  # samples lost just before this batch
+
+    @property
+    def n(self) -> int:
+        return len(self.host_s)
+
+    @property
+    def index(self) -> NDArray[np.int64]:
+        return np.arange(self.first_index, self.first_index + len(self.host_s), dtype=np.int64)
+
+    @property
+    def device_t(self) -> NDArray[np.float64]:
+        return np.array(self.device_s, dtype=np.float64)
+
+    @property
+    def host_t(self) -> NDArray[np.float64]:
+        return np.array(self.host_s, dtype=np.float64)
 
 
 class DeviceTimeline:
@@ -247,19 +277,23 @@ class DeviceTimeline:
         self._last_index = idx0 + n - 1
         self._last_ticks = ticks
         self._period_est = period_s if self._period_est is None else 0.99 * self._period_est + 0.01 * period_s
-        k = np.arange(n, dtype=np.float64)
-        dev = ticks * self.tick_s + k * period_s
+        # plain floats, the same operations as the array form (device = t0 + k period; host = clock,
+        # capped at the receive time, strictly increasing): numpy costs more than the math for n <= 8
+        t0 = ticks * self.tick_s
+        dev = [t0 + float(k) * period_s for k in range(n)]
         # the last sample of the batch was complete when the batch was sent: host_recv >= its host time
-        self.clock.observe(float(dev[-1]), host_recv)
-        host = np.asarray(self.clock.to_host(dev), dtype=np.float64)
+        self.clock.observe(dev[-1], host_recv)
+        host = self.clock.to_host_list(dev)
+        last = self._last_host_out
         # never in the future of the receive time, never backwards
         if not isinstance(self.clock, IdentityClock):
-            host = np.minimum(host, host_recv)
-        host = np.maximum(host, self._last_host_out + 1e-6 * (k + 1))
-        self._last_host_out = float(host[-1])
+            host = [h if h < host_recv or h != h else host_recv for h in host]
+        for k, h in enumerate(host):
+            lo = last + 1e-6 * (k + 1.0)
+            if not (h >= lo or h != h):  # np.maximum(h, lo), NaN-propagating like it
+                host[k] = lo
+        self._last_host_out = host[-1]
         self.health.frames += 1
         self.health.samples += n
         self.health.lost_samples += gap
-        return TimedBatch(
-            index=np.arange(idx0, idx0 + n, dtype=np.int64), device_t=dev, host_t=host, gap=int(gap)
-        )
+        return TimedBatch(first_index=idx0, device_s=dev, host_s=host, gap=int(gap))
