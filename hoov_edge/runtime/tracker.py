@@ -35,7 +35,7 @@ from hoov_edge.fusion import features as F
 from hoov_edge.fusion.pipeline import FusedStream, FusionConfig, StreamingFusion, segment_features
 from hoov_edge.fusion.resample import FLAG_NONE
 from hoov_edge.headset.protocol import SOURCE_HEADSET, SOURCE_HOOV
-from hoov_edge.runtime.engine import STEP_SAMPLES, ModelMismatchError
+from hoov_edge.runtime.engine import STEP_SAMPLES, X_DIM, ModelMismatchError
 
 NO_HEADSET, IN_VIEW, OUT_OF_VIEW, LOST = "NO_HEADSET", "IN_VIEW", "OUT_OF_VIEW", "LOST"
 
@@ -95,7 +95,8 @@ class Tracker:
         self.sample_rate = 427.0
         self._tracked = False  # fusion's tracked flag at the previous IMU sample
         self._t_handoff = 0.0
-        self._xbuf: list[NDArray[np.float32]] = []
+        self._x8 = np.zeros((STEP_SAMPLES, X_DIM), np.float32)  # the X rows of the next step
+        self._nx = 0  # rows in _x8
         self._n_since_pose = 0
         self._segment = -1
         self._last_pos: tuple | None = None  # last emitted wrist pose (world)
@@ -185,20 +186,22 @@ class Tracker:
             x0 = self.fusion.current_x()
             if not finite:
                 return self._nan_reset(hit)
-            self._xbuf.append(x0)
+            self._x8[0] = x0
+            self._nx = 1
             return self._emit_between(t, r.wrist_quat), hit
         if self.state != OUT_OF_VIEW:
             return None, hit
         if not finite:
             return self._nan_reset(hit)
         assert r.x is not None and self.engine is not None and self._frame is not None
-        self._xbuf.append(r.x)
-        if len(self._xbuf) < STEP_SAMPLES:
+        self._x8[self._nx] = r.x
+        self._nx += 1
+        if self._nx < STEP_SAMPLES:
             return self._emit_between(t, r.wrist_quat), hit
-        x8 = np.stack(self._xbuf)
-        self._xbuf = []
-        pose9 = self.engine.step(x8)
-        if not np.all(np.isfinite(pose9)):
+        self._nx = 0
+        pose9 = self.engine.step(self._x8)  # the engine copies the rows into its bound input
+        isf = math.isfinite
+        if not all(isf(v) for v in pose9.tolist()):
             self.stats.bad_outputs += 1
             self._lose()
             return None, hit
@@ -229,7 +232,7 @@ class Tracker:
         self.stats.handoffs += 1
         self._segment += 1
         self._t_handoff = t
-        self._xbuf = []
+        self._nx = 0
         self._n_since_pose = 0
         self._blend_from = None
         self._model_pos = tuple(float(v) for v in self.fusion.history[-1][1])
@@ -248,7 +251,7 @@ class Tracker:
             self.engine.clear()
         self.fusion.end_out_of_view()
         self._frame = None
-        self._xbuf = []
+        self._nx = 0
         self.state = IN_VIEW
 
     def _nan_reset(self, hit: PinchHit | None) -> tuple[None, PinchHit | None]:
@@ -261,7 +264,7 @@ class Tracker:
             self.engine.clear()
         self.fusion.end_out_of_view()
         self._frame = None
-        self._xbuf = []
+        self._nx = 0
         self.state = LOST
 
     def _pinch(self, t: float, score: float) -> PinchHit:
