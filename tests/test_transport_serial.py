@@ -107,13 +107,20 @@ async def _connected(tr: SerialTransport) -> None:
     assert any(isinstance(r.msg, LinkEvent) and r.msg.connected for r in got), "transport never connected"
 
 
-def test_clean_stream_and_commands(tmp_path: Path) -> None:
+@pytest.fixture(params=["loop", "thread"])
+def reader(request: pytest.FixtureRequest) -> str:
+    """Both ways of reading the port (event-loop descriptor watch, reader thread) behave the same."""
+    return str(request.param)
+
+
+def test_clean_stream_and_commands(tmp_path: Path, reader: str) -> None:
     dev = PtyDevice(tmp_path / "ttyHOOV")
 
     async def body() -> None:
-        tr = SerialTransport(str(dev.link))
+        tr = SerialTransport(str(dev.link), reader=reader)
         await tr.start()
         await _connected(tr)
+        assert tr.reader == reader and (tr._thread is None) == (reader == "loop")
         # the transport asks for a HELLO on connect
         dec = SerialFrameDecoder()
         cmds = dec.feed(dev.read_available())
@@ -137,7 +144,7 @@ def test_clean_stream_and_commands(tmp_path: Path) -> None:
         dev.close()
 
 
-def test_corruption_costs_only_the_damaged_frames(tmp_path: Path) -> None:
+def test_corruption_costs_only_the_damaged_frames(tmp_path: Path, reader: str) -> None:
     dev = PtyDevice(tmp_path / "ttyHOOV")
     rng = np.random.default_rng(1)
     n_frames = 300
@@ -163,12 +170,17 @@ def test_corruption_costs_only_the_damaged_frames(tmp_path: Path) -> None:
     expected = [_batch(i) for i in range(n_frames) if i not in damaged]
 
     async def body() -> None:
-        tr = SerialTransport(str(dev.link))
+        tr = SerialTransport(str(dev.link), reader=reader)
         await tr.start()
         await _connected(tr)
-        for k in range(0, len(stream), 997):  # arbitrary chunking across frame boundaries
-            dev.write(bytes(stream[k : k + 997]))
+
+        def device() -> None:  # the wristband is another process: it writes while the loop reads
+            for k in range(0, len(stream), 997):  # arbitrary chunking across frame boundaries
+                dev.write(bytes(stream[k : k + 997]))
+
+        writer = asyncio.create_task(asyncio.to_thread(device))
         got = await _collect(tr, lambda g: len(_batches(g)) >= len(expected), timeout=5.0)
+        await writer
         bs = _batches(got)
         # Every intact frame arrives, in order; a damaged one may survive only if the flip kept it valid
         # (impossible here: the CRC catches any single-byte change), so exactly the intact ones.
@@ -183,11 +195,11 @@ def test_corruption_costs_only_the_damaged_frames(tmp_path: Path) -> None:
         dev.close()
 
 
-def test_port_vanishes_and_returns(tmp_path: Path) -> None:
+def test_port_vanishes_and_returns(tmp_path: Path, reader: str) -> None:
     dev = PtyDevice(tmp_path / "ttyHOOV")
 
     async def body() -> None:
-        tr = SerialTransport(str(dev.link), reconnect_s=0.05)
+        tr = SerialTransport(str(dev.link), reconnect_s=0.05, reader=reader)
         await tr.start()
         await _connected(tr)
         dev.write(b"".join(frame_serial(_batch(i)) for i in range(10)))

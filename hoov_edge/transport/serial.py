@@ -1,15 +1,26 @@
 """USB CDC-ACM / UART wristband link via pyserial: COBS+CRC frames (firmware/PROTOCOL.md section 4).
 
-One reader thread owns the port: it opens it (retrying while it is absent), reads whatever arrived,
-stamps ``time.monotonic()``, feeds ``SerialFrameDecoder`` and hands complete messages to the event
-loop. When the port vanishes (cable pulled, device reset - pyserial raises ``SerialException``/
-``OSError``) it reports ``LinkEvent(False)``, closes it and keeps trying to reopen the same path every
-``reconnect_s``; on success it reports ``LinkEvent(True)`` and asks the device for a HELLO.
+pyserial opens and configures the port. Reading has two forms with the same behaviour:
+
+* ``reader="loop"`` (default on Linux and macOS): the port's non-blocking file descriptor is watched by
+  the event loop (``loop.add_reader``); each readiness reads what arrived, stamps ``time.monotonic()``,
+  feeds ``SerialFrameDecoder`` and queues the messages - no thread, no cross-thread wake-up per frame
+  (measured in docs/runtime.md: the reader thread was most of the live stream's CPU).
+* ``reader="thread"`` (elsewhere, e.g. Windows, or where the loop cannot watch the descriptor): one
+  reader thread blocks in ``read`` and hands complete messages to the loop.
+
+When the port vanishes (cable pulled, device reset - pyserial raises ``SerialException``/``OSError``, a
+read returns an error or nothing) it reports ``LinkEvent(False)``, closes it and keeps trying to reopen
+the same path every ``reconnect_s``; on success it reports ``LinkEvent(True)`` and asks the device for a
+HELLO.
 """
 
 from __future__ import annotations
 
 import asyncio
+import contextlib
+import os
+import sys
 import threading
 import time
 
@@ -35,8 +46,14 @@ class SerialTransport(Transport):
         reconnect_s: float = 0.2,
         read_timeout_s: float = 0.02,
         max_queue: int = 4096,
+        reader: str = "auto",
     ) -> None:
         super().__init__(max_queue=max_queue)
+        if reader not in ("auto", "loop", "thread"):
+            raise ValueError(f"reader must be auto, loop or thread, got {reader!r}")
+        if reader == "auto":
+            reader = "loop" if sys.platform.startswith(("linux", "darwin")) else "thread"
+        self.reader = reader
         self.port = port
         self.baudrate = baudrate
         self.reconnect_s = reconnect_s
@@ -48,17 +65,33 @@ class SerialTransport(Transport):
         self._thread: threading.Thread | None = None
         self._ping_id = 0
         self._last_errors: dict[str, int] = {}
+        self._last_error_total = 0
+        self._task: asyncio.Task[None] | None = None
+        self._fd: int | None = None  # watched by the loop (reader="loop")
+        self._lost: asyncio.Event | None = None
 
     def describe(self) -> str:
         return f"serial {self.port}"
 
     async def start(self) -> None:
         self._bind_loop()
+        if self.reader == "loop":
+            self._task = asyncio.get_running_loop().create_task(self._run_loop())
+            return
+        self._start_thread()
+
+    def _start_thread(self) -> None:
+        self.reader = "thread"
         self._thread = threading.Thread(target=self._run, name=f"serial-{self.port}", daemon=True)
         self._thread.start()
 
     async def close(self) -> None:
         self._stop.set()
+        if self._task is not None and not self._task.done():
+            self._task.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await self._task
+        self._unwatch()
         if self._thread is not None:
             await asyncio.to_thread(self._thread.join, 2.0)
         self._close_port()
@@ -83,6 +116,66 @@ class SerialTransport(Transport):
         self.stats.commands_sent += 1
         return True
 
+    # ------------------------------------------------------------------------- loop reader
+    async def _run_loop(self) -> None:
+        loop = asyncio.get_running_loop()
+        while not self._stop.is_set():
+            if self._ser is None and not self._open():
+                await asyncio.sleep(self.reconnect_s)
+                continue
+            ser = self._ser
+            assert ser is not None
+            self._lost = asyncio.Event()
+            try:
+                fd = ser.fileno()
+                loop.add_reader(fd, self._on_readable)
+            except (NotImplementedError, OSError, ValueError, serial.SerialException):
+                # this loop cannot watch the descriptor (e.g. a Windows proactor): use the thread
+                self._close_port()
+                self.stats.connected = False
+                self.stats.connects -= 1  # the thread reopens it and counts that
+                self._start_thread()
+                return
+            self._fd = fd
+            await self._lost.wait()
+            await asyncio.sleep(self.reconnect_s)
+
+    def _on_readable(self) -> None:
+        fd = self._fd
+        if fd is None:
+            return
+        try:
+            data = os.read(fd, 65536)
+        except (BlockingIOError, InterruptedError):
+            return
+        except OSError as exc:  # EIO: the other end is gone (pty closed, device reset)
+            self._port_lost(f"{self.port}: {exc}")
+            return
+        if not data:  # readable but nothing to read: pyserial's sign of a vanished device
+            self._port_lost(f"{self.port}: device reports readiness to read but returned no data")
+            return
+        now = time.monotonic()
+        self.stats.bytes_in += len(data)
+        msgs = self.decoder.feed(data)
+        self._sync_error_stats()
+        for m in msgs:
+            self._deliver(m, now)
+
+    def _unwatch(self) -> None:
+        fd, self._fd = self._fd, None
+        if fd is not None and self._loop is not None and not self._loop.is_closed():
+            with contextlib.suppress(Exception):
+                self._loop.remove_reader(fd)
+
+    def _port_lost(self, why: str) -> None:
+        self._unwatch()
+        self._close_port()
+        self.stats.connected = False
+        self.stats.disconnects += 1
+        self._deliver(LinkEvent(False, why))
+        if self._lost is not None:
+            self._lost.set()
+
     # ----------------------------------------------------------------------- reader thread
     def _open(self) -> bool:
         try:
@@ -96,7 +189,11 @@ class SerialTransport(Transport):
         self.decoder.reset()
         self.stats.connected = True
         self.stats.connects += 1
-        self._deliver_threadsafe([Received(LinkEvent(True, f"opened {self.port}"), time.monotonic())])
+        up = LinkEvent(True, f"opened {self.port}")
+        if self.reader == "loop":
+            self._deliver(up)
+        else:
+            self._deliver_threadsafe([Received(up, time.monotonic())])
         self._ping_id = (self._ping_id + 1) & 0xFFFF
         self.send_now(Ping(id=self._ping_id, flags=PING_FLAG_HELLO))
         return True
@@ -111,6 +208,10 @@ class SerialTransport(Transport):
                 pass
 
     def _sync_error_stats(self) -> None:
+        total = self.decoder.stats.errors
+        if total == self._last_error_total:  # the common case: nothing new (as_dict costs ~5 us)
+            return
+        self._last_error_total = total
         for reason, count in self.decoder.stats.as_dict().items():
             if reason in ("frames_ok", "bytes_in"):
                 continue
