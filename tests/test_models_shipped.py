@@ -4,8 +4,8 @@ error thresholds relative to the hold-last baseline that a broken model does not
 reference's heads re-initialised).
 
 Thresholds (mean position error on this set relative to the hold-last and the kinematic baselines'; measured
-when shipped, with the kinematic prior: reference 0.643 x hold-last / 0.825 x kinematic, RMT 0.739 / 0.949
-(the fourth session's retrained checkpoints; the ones before them scored 0.728 / 0.935 and 0.752 / 0.965):
+when shipped, with the kinematic prior: reference 0.622 x hold-last / 0.798 x kinematic, RMT 0.710 / 0.911
+(the fifth session's checkpoints; the fourth's scored 0.643 / 0.825 and 0.739 / 0.949):
 reference < 0.70 / 0.90, RMT < 0.82 / 1.00. A reference with re-initialised heads (random residual on its
 prior) must fail both bounds (asserted; it scored 0.877 / 1.125). The networks' own prior alone (residual
 zeroed) scored 0.734 / 0.943 here, so the reference's bounds now also fail a network that adds nothing to
