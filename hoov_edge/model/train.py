@@ -417,7 +417,9 @@ def train(
             net.load_state_dict(saved["raw_weights"])  # `net` came from the checkpoint: the average
     elif resume and saved is not None and "raw_weights" in saved:
         raise CheckpointError(f"{state_p}: this run was trained with ema; resume it with the same ema")
+    # (averaged, raw) parameter lists, and the buffers (normalisation), which are copied, not averaged
     ema_pairs = (list(shipped.parameters()), list(net.parameters())) if cfg.ema is not None else None
+    ema_buffers = list(zip(shipped.buffers(), net.buffers(), strict=True)) if cfg.ema is not None else []
     model: Any = net
     if dctx.enabled:
         from torch.nn.parallel import DistributedDataParallel as DDP
@@ -489,10 +491,10 @@ def train(
             **init_info,
         )
         out_p.parent.mkdir(parents=True, exist_ok=True)
-        was = net.training
-        net.eval()
+        was = shipped.training
+        shipped.eval()
         header = save_checkpoint(out_p, shipped, provenance=_jsonable(prov), scores={})
-        net.train(was)
+        shipped.train(was)
         tmp = state_p.with_name(state_p.name + ".tmp")  # type: ignore[union-attr]
         extra = {"raw_weights": net.state_dict()} if shipped is not net else {}
         torch.save(
@@ -576,7 +578,7 @@ def train(
             with torch.no_grad():
                 d = min(float(cfg.ema), (1.0 + step) / (10.0 + step))  # type: ignore[arg-type]
                 torch._foreach_lerp_(ema_pairs[0], ema_pairs[1], 1.0 - d)
-                for b_avg, b_raw in zip(shipped.buffers(), net.buffers(), strict=True):
+                for b_avg, b_raw in ema_buffers:
                     b_avg.copy_(b_raw)
         if not torch.isfinite(loss):
             raise FloatingPointError(f"loss is not finite at step {step}")

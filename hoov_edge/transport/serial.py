@@ -155,10 +155,7 @@ class SerialTransport(Transport):
             self._port_lost(f"{self.port}: device reports readiness to read but returned no data")
             return
         now = time.monotonic()
-        self.stats.bytes_in += len(data)
-        msgs = self.decoder.feed(data)
-        self._sync_error_stats()
-        for m in msgs:
+        for m in self._decode(data):
             self._deliver(m, now)
 
     def _unwatch(self) -> None:
@@ -169,12 +166,24 @@ class SerialTransport(Transport):
 
     def _port_lost(self, why: str) -> None:
         self._unwatch()
+        self._deliver(self._link_down(why))
+        if self._lost is not None:
+            self._lost.set()
+
+    # ------------------------------------------------------------------- both readers
+    def _decode(self, data: bytes) -> list[Message]:
+        """Bytes read from the port -> the messages they complete (stats and decode errors counted)."""
+        self.stats.bytes_in += len(data)
+        msgs = self.decoder.feed(data)
+        self._sync_error_stats()
+        return msgs
+
+    def _link_down(self, why: str) -> LinkEvent:
+        """The port went away: close it, count it; returns the event to deliver."""
         self._close_port()
         self.stats.connected = False
         self.stats.disconnects += 1
-        self._deliver(LinkEvent(False, why))
-        if self._lost is not None:
-            self._lost.set()
+        return LinkEvent(False, why)
 
     # ----------------------------------------------------------------------- reader thread
     def _open(self) -> bool:
@@ -232,19 +241,13 @@ class SerialTransport(Transport):
                 data = ser.read(max(1, waiting))
             except (serial.SerialException, OSError, TypeError) as exc:
                 # TypeError: pyserial on a port closed under it; all mean "the port went away"
-                self._close_port()
-                self.stats.connected = False
-                self.stats.disconnects += 1
-                self._deliver_threadsafe(
-                    [Received(LinkEvent(False, f"{self.port}: {exc}"), time.monotonic())]
-                )
+                down = self._link_down(f"{self.port}: {exc}")
+                self._deliver_threadsafe([Received(down, time.monotonic())])
                 self._stop.wait(self.reconnect_s)
                 continue
             if not data:
                 continue
             now = time.monotonic()
-            self.stats.bytes_in += len(data)
-            msgs = self.decoder.feed(data)
-            self._sync_error_stats()
+            msgs = self._decode(data)
             if msgs:
                 self._deliver_threadsafe([Received(m, now) for m in msgs])
