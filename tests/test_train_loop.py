@@ -135,6 +135,18 @@ def test_rmt_from_reference_with_distillation(data, tmp_path: Path) -> None:  # 
     assert meta["provenance"]["init_from_sha256"] == read_checkpoint_meta(ref)["weights_sha256"]
     assert meta["normalisation"] == read_checkpoint_meta(ref)["normalisation"]
     assert r.steps == 4
+    # the RMT's sizes can be set when it is made from a reference (tiny preset: segment 4, memory 2) ...
+    big = tmp_path / "rmt_big.safetensors"
+    train(_cfg(steps=2, variant="rmt", rmt_segment=6, rmt_memory=3), tr, va, big, init_from=str(ref))
+    cfg = read_checkpoint_meta(big)["config"]
+    assert (cfg["rmt_segment"], cfg["rmt_memory"]) == (6, 3)
+    assert read_checkpoint_meta(rmt)["config"]["rmt_segment"] == 4
+    # ... but an RMT checkpoint keeps its own (its memory weights have that shape)
+    with pytest.raises(CheckpointError, match="keeps its sizes"):
+        x = tmp_path / "x.safetensors"
+        train(_cfg(steps=1, variant="rmt", rmt_segment=8), tr, va, x, init_from=str(big))
+    with pytest.raises(ValueError, match="rmt_segment needs variant rmt"):
+        train(_cfg(steps=1, rmt_segment=8), tr, va, tmp_path / "y.safetensors")
 
 
 def test_bad_input(data, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]

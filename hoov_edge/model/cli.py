@@ -152,6 +152,10 @@ def _register_train(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--warmup", type=int, default=50, help="warm-up steps")
     p.add_argument("--detach-every", type=int, default=None, help="RMT: truncated BPTT every k segments")
+    p.add_argument(
+        "--rmt-segment", type=int, default=None, help="RMT: segment length in tokens (default: config, 16)"
+    )
+    p.add_argument("--rmt-memory", type=int, default=None, help="RMT: memory tokens (default: config, 8)")
     p.add_argument("--fov-aug", type=int, default=1, help="random FOVs (40-120 deg) per training session")
     p.add_argument("--val-every", type=float, default=180.0, help="seconds between validations/checkpoints")
     p.add_argument("--val-every-steps", type=int, default=None)
@@ -239,6 +243,8 @@ def _train(args: argparse.Namespace) -> int:
             forearm_m=args.forearm,
             keep_best=args.keep_best,
             ema=args.ema,
+            rmt_segment=args.rmt_segment,
+            rmt_memory=args.rmt_memory,
         )
         prov = {
             **extra,

@@ -96,6 +96,8 @@ class TrainConfig:
     forearm_m: float = 0.26  # the prior's forearm length (m), for a network converted here
     keep_best: bool = False  # also keep <out>.best.safetensors: the best validation so far (init included)
     ema: float | None = None  # weight-average decay per step (e.g. 0.998); None: ship the raw weights
+    rmt_segment: int | None = None  # RMT segment tokens for a fresh or reference-initialised RMT (config)
+    rmt_memory: int | None = None  # RMT memory tokens, likewise (None: the preset's)
     device: str = "cpu"
     threads: int | None = None
     progress: bool = True
@@ -114,6 +116,15 @@ class TrainConfig:
             raise ValueError("lr, batch_tokens, max_tokens and max_batch must be positive")
         if self.ema is not None and not 0.0 < self.ema < 1.0:
             raise ValueError(f"ema must be in (0, 1), got {self.ema!r}")
+        for name in ("rmt_segment", "rmt_memory"):
+            v = getattr(self, name)
+            if v is not None and (self.variant != "rmt" or v < 1):
+                raise ValueError(f"{name} needs variant rmt and a value >= 1, got {v!r}")
+
+    def rmt_changes(self) -> dict[str, int]:
+        """The RMT sizes this run sets (empty: the preset's or the init checkpoint's)."""
+        out = {"rmt_segment": self.rmt_segment, "rmt_memory": self.rmt_memory}
+        return {k: int(v) for k, v in out.items() if v is not None}
 
 
 # ------------------------------------------------------------------------------------------ batching
@@ -234,7 +245,7 @@ def _hardware() -> dict[str, Any]:
 
 def build_net(cfg: TrainConfig, train: WindowSet) -> tuple[Any, dict[str, Any]]:
     """Fresh network with normalisation from the training windows, or initialised from ``init_from``."""
-    base = model_config(cfg.model, cfg.variant)
+    base = model_config(cfg.model, cfg.variant).replace(**cfg.rmt_changes())
     if cfg.dropout is not None:
         base = base.replace(dropout=cfg.dropout)
     torch.manual_seed(cfg.seed)
@@ -287,7 +298,11 @@ def enable_kinematic_prior(net: Any, ws: WindowSet, forearm_m: float) -> tuple[A
     return new, info
 
 
-def net_from_init(path: str, variant: str, dropout: float | None) -> tuple[Any, dict[str, Any]]:
+def net_from_init(
+    path: str, variant: str, dropout: float | None, rmt: dict[str, int] | None = None
+) -> tuple[Any, dict[str, Any]]:
+    """The network to start from: the checkpoint's own, or (variant rmt from a reference checkpoint) an
+    RMT with its shared weights, sized by ``rmt`` (``rmt_segment`` / ``rmt_memory``) where given."""
     src, meta = load_checkpoint(path)
     info = {
         "init_from": str(path),
@@ -295,7 +310,12 @@ def net_from_init(path: str, variant: str, dropout: float | None) -> tuple[Any, 
         "init_variant": src.cfg.variant,
     }
     if variant == "rmt" and src.cfg.variant == "reference":
-        net = rmt_from_reference(src)
+        net = rmt_from_reference(src, src.cfg.replace(variant="rmt", **(rmt or {})))
+    elif rmt and any(getattr(src.cfg, k) != v for k, v in rmt.items()):
+        raise CheckpointError(
+            f"{path}: an RMT checkpoint keeps its sizes (segment {src.cfg.rmt_segment}, memory "
+            f"{src.cfg.rmt_memory}); --rmt-segment / --rmt-memory resize only an RMT made from a reference"
+        )
     elif variant == src.cfg.variant:
         net = src
     else:
@@ -387,7 +407,7 @@ def train(
         history = json.loads(saved["history"])
         init_info = json.loads(saved["init_info"])
     elif init_from:
-        net, init_info = net_from_init(init_from, cfg.variant, cfg.dropout)
+        net, init_info = net_from_init(init_from, cfg.variant, cfg.dropout, cfg.rmt_changes())
     else:
         net, init_info = build_net(cfg, train_ws)
     if net.cfg.variant != cfg.variant:
