@@ -64,6 +64,42 @@ def test_split_step_is_the_token_half(rmt: tuple[HoovRMT, Path, Path, Path]) -> 
     assert token + seg / 4 < whole
 
 
+def test_scatter_cache_token_step_runs_in_place(
+    rmt: tuple[HoovRMT, Path, Path, Path], tmp_path: Path
+) -> None:
+    """cache='scatter': token p of a segment goes to slot M + p by ScatterND; the engine binds the KV
+    caches in place (the segment graph via a scratch copy) and the poses and states equal the FIFO step's
+    over several segments, the state mapped back to the model's layout by ``to_model_state``."""
+    from hoov_edge.export.graphs import FusedRMTStep, to_model_state
+
+    net, split, _, _ = rmt
+    sc = tmp_path / "scatter"
+    sc.mkdir()
+    for g in ("init", "step", "segment"):
+        export_graph(net, g, sc / f"{g}.onnx", split_segment=True, cache="scatter")
+    assert read_metadata(sc / "step.onnx")["hoov.step_impl"] == "fused-split-scatter-convgemm"
+    kv = {f"{kv}{i}" for i in range(net.cfg.n_layers) for kv in "kv"}
+    n_tok = 3 * 4 + 2
+    x, s = torch.randn(1, 8 * n_tok, 21), torch.randn(1, 5, 18)
+    engines = {d: StepEngine.from_dir(d) for d in (split, sc)}
+    assert engines[sc].inplace == kv and not engines[split].inplace
+    for e in engines.values():
+        e.reset(s.numpy()[0])
+    for i in range(n_tok):
+        poses = [e.step(x[0, 8 * i : 8 * i + 8].numpy()) for e in engines.values()]
+        assert np.abs(poses[0] - poses[1]).max() < 1e-5, i
+        if i in (1, 3, 4, 9):  # mid-segment, at a boundary (pending), just after one
+            fifo, scat = (
+                to_model_state(net, {k: torch.from_numpy(v) for k, v in e.state().items()}, True, c)
+                for e, c in ((engines[split], "fifo"), (engines[sc], "scatter"))
+            )
+            for k in fifo:
+                assert torch.allclose(fifo[k].float(), scat[k].float(), atol=1e-5), (i, k)
+    assert engines[sc].segments == engines[split].segments == 3
+    with pytest.raises(ValueError, match="split RMT step"):
+        FusedRMTStep(net, one_graph=True, cache="scatter")
+
+
 def test_split_engine_needs_its_segment_graph(rmt: tuple[HoovRMT, Path, Path, Path], tmp_path: Path) -> None:
     _, split, _, _ = rmt
     for g in ("init", "step"):

@@ -381,22 +381,51 @@ class FusedReferenceStep(_FusedParts):
         return (pose, *[new[n] for n in self.names])
 
 
+def scatter_segment_bias(fifo_rows: Tensor, m: int) -> Tensor:
+    """The RMT's FIFO bias rows (``[M memory | L slots]``, real tokens the newest = last slots) for a cache
+    written in order (token ``i`` of the segment in slot ``M + i``, real tokens first): the same row with
+    its segment columns reversed (the sink copies move from the front of the segment part to its back)."""
+    return torch.cat([fifo_rows[:, :m], fifo_rows[:, m:].flip(1)], dim=1).contiguous()
+
+
 class FusedRMTStep(_FusedParts):
     """The RMT's token step (:meth:`HoovRMT.step_token`) as a fused graph: the shared fused parts, the
-    segment's ``[M memory | L FIFO]`` cache updated by Slice/Concat, the bias row gathered by ``p``, and
-    only the ``L + 1`` position rows the RMT ever uses (positions restart in every segment). The segment
-    boundary stays :class:`SegmentGraph` (it passes the conv buffers through, whatever their layout)."""
+    segment's ``[M memory | L slots]`` cache, the bias row gathered by ``p``, and only the ``L + 1`` position
+    rows the RMT ever uses (positions restart in every segment). The segment boundary stays
+    :class:`SegmentGraph` (it passes the conv buffers through, whatever their layout).
+
+    ``cache="fifo"``: the model's layout, Slice + Concat (two copies of each cache per step; what NPUs
+    take). ``cache="scatter"`` (split step only): token ``p`` of the segment is written into slot ``M + p``
+    by ScatterND (in place when the host binds one buffer; the runtime does), the bias row is the FIFO's
+    with the segment part reversed. The boundary's attention does not depend on the slot order (every
+    slot is a real token when it runs) and the fresh cache is the same in both layouts, so the segment
+    graph serves both."""
 
     def __init__(
-        self, net: HoovBase, conv_gemm: bool = True, one_graph: bool = False, attention: str = "matmul"
+        self,
+        net: HoovBase,
+        conv_gemm: bool = True,
+        one_graph: bool = False,
+        attention: str = "matmul",
+        cache: str = "fifo",
     ) -> None:
         if net.variant != "rmt":
             raise TypeError("FusedRMTStep needs a HoovRMT network")
+        if cache not in ("fifo", "scatter"):
+            raise ValueError(f"the RMT step's cache is 'fifo' or 'scatter', got {cache!r}")
+        if cache == "scatter" and one_graph:
+            raise ValueError("cache='scatter' needs the split RMT step (the one-graph step keeps the FIFO)")
         super().__init__(net, conv_gemm, attention)
         self.m, self.seg = net.cfg.rmt_memory, net.cfg.rmt_segment
         self.one_graph = one_graph
+        self.cache = cache
         self.register_buffer("pe", _c(net.pe[: self.seg + 1]))
-        self.register_buffer("bias_table", _c(net.seg_bias))
+        table = _c(net.seg_bias)
+        if cache == "scatter":
+            table = scatter_segment_bias(table, self.m)
+        self.register_buffer("bias_table", table)
+        if cache == "scatter":
+            self.register_buffer("head_ids", torch.arange(self.n_heads, dtype=torch.int64))
         if one_graph:
             # the boundary in the same graph (HoovRMT.step): memory embeddings, and tables gathered by the
             # new counter p + 1 (0..L) instead of comparisons: keep the boundary (1.0 at L) and the next p
@@ -453,11 +482,20 @@ class FusedRMTStep(_FusedParts):
             1, 1, 1, slots
         )
         m = self.m
+        if self.cache == "scatter":
+            # slot M + p; p <= L - 1 whenever a token step runs (the host runs the boundary at p == L)
+            slot_idx = (torch.clamp(pi, max=self.seg - 1) + m).expand(self.n_heads)
+            zero_idx = torch.zeros_like(self.head_ids)
+        hh, dh = self.n_heads, self.head_dim
         for i, layer in enumerate(self.layers):
             q, k, v = self._qkv_row(layer, tok)
             kc, vc = st[f"k{i}"], st[f"v{i}"]
-            kc = torch.cat([kc[:, :, :m], kc[:, :, m + 1 :], k], dim=2)
-            vc = torch.cat([vc[:, :, :m], vc[:, :, m + 1 :], v], dim=2)
+            if self.cache == "scatter":
+                kc = torch.index_put(kc, (zero_idx, self.head_ids, slot_idx), k.reshape(hh, dh))
+                vc = torch.index_put(vc, (zero_idx, self.head_ids, slot_idx), v.reshape(hh, dh))
+            else:
+                kc = torch.cat([kc[:, :, :m], kc[:, :, m + 1 :], k], dim=2)
+                vc = torch.cat([vc[:, :, :m], vc[:, :, m + 1 :], v], dim=2)
             new[f"k{i}"], new[f"v{i}"] = kc, vc
             tok = self._finish(layer, tok, self._cache_attention(q, kc, vc, bias))
         new["mem"] = st["mem"]
@@ -512,6 +550,16 @@ def to_model_state(
     for n in list(out):
         if n.startswith("conv") and out[n].dim() == 2:  # time-major (k-1, C) -> model's (1, C, k-1)
             out[n] = out[n].t().unsqueeze(0)
+    if net.variant == "rmt":
+        if cache == "scatter":  # segment slot M + i holds token i; FIFO slot M + j the (j - (L - c))-th
+            m, seg = net.cfg.rmt_memory, net.cfg.rmt_segment
+            c = int(state["p"].reshape(-1)[0])
+            order = list(range(m)) + [m + j - (seg - c) if j >= seg - c else 0 for j in range(seg)]
+            idx = torch.tensor(order, dtype=torch.int64)
+            for i in range(net.cfg.n_layers):
+                out[f"k{i}"] = state[f"k{i}"].index_select(2, idx)
+                out[f"v{i}"] = state[f"v{i}"].index_select(2, idx)
+        return out
     if cache in ("ring", "scatter"):
         w = net.cfg.window_tokens
         t = int(state["t"].reshape(-1)[0])

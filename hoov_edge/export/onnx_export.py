@@ -205,8 +205,11 @@ def export_graph(
         fused_step = FusedReferenceStep(net, cache, conv_gemm, attention)
         impl = f"fused-{cache}"
     elif use_fused:
-        fused_step = FusedRMTStep(net, conv_gemm, one_graph=not split, attention=attention)
-        impl = "fused-split" if split else "fused-onegraph"
+        # the split token step takes the profile's scatter cache; ring (reference only) and the one-graph
+        # step keep the FIFO
+        rmt_cache = "scatter" if split and cache == "scatter" else "fifo"
+        fused_step = FusedRMTStep(net, conv_gemm, one_graph=not split, attention=attention, cache=rmt_cache)
+        impl = "fused-onegraph" if not split else f"fused-split{'-scatter' if rmt_cache == 'scatter' else ''}"
     else:
         impl = "model-split" if split else "model"
     if use_fused and conv_gemm:

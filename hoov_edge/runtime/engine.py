@@ -267,21 +267,20 @@ class StepEngine:
         self.segment_path: Path | None = None
         self.segment_tokens = 0
         self._counter = ""
+        self._seg_copy: tuple[tuple[NDArray[Any], NDArray[Any]], ...] = ()
         self._open_segment(step_meta, threads)
-        if self._inplace_declared and self._segment is None and self._inplace_ok(self._inplace_declared):
-            self.inplace = self._inplace_declared
-            self._bindings = self._bind(self._step, self.inplace)
+        if self._inplace_declared and self._inplace_ok(self._inplace_declared):
+            self._use(self._inplace_declared)
 
-    def _bind(self, sess: ort.InferenceSession, inplace: frozenset[str], step_io: bool = True) -> list[Any]:
-        """Two bindings of ``sess`` (state in set k -> out set 1-k; ``inplace`` states always live in set
-        0); ``step_io`` also binds the step's ``x`` and ``pose``."""
+    def _bind(self, sess: ort.InferenceSession, inplace: frozenset[str]) -> list[Any]:
+        """Two bindings of the step ``sess`` (its ``x`` and ``pose``; state in set k -> out set 1-k;
+        ``inplace`` states always live in set 0)."""
         x_val, pose_val, vals = self._values
         out = []
         for k in range(2):
             b = sess.io_binding()
-            if step_io:
-                b.bind_ortvalue_input("x", x_val)
-                b.bind_ortvalue_output("pose", pose_val)
+            b.bind_ortvalue_input("x", x_val)
+            b.bind_ortvalue_output("pose", pose_val)
             for n in self._names:
                 src, dst = (vals[0][n], vals[0][n]) if n in inplace else (vals[k][n], vals[1 - k][n])
                 b.bind_ortvalue_input(f"state_in.{n}", src)
@@ -289,19 +288,50 @@ class StepEngine:
             out.append(b)
         return out
 
+    def _bind_segment(self, inplace: frozenset[str]) -> list[Any]:
+        """The segment graph's two bindings. An ``inplace`` state (the token step updates it in buffer set
+        0) is read from set 0 and written to a scratch buffer that :meth:`flush` copies back: the
+        boundary rewrites the whole cache every L steps, and one copy then is cheaper than reasoning about
+        onnxruntime writing a graph output over an input it is still reading."""
+        assert self._segment is not None
+        _, _, vals = self._values
+        scratch = {n: np.zeros_like(self._bufs[0][n]) for n in inplace}
+        scratch_vals = {n: ort.OrtValue.ortvalue_from_numpy(a) for n, a in scratch.items()}
+        self._seg_scratch = (scratch, scratch_vals)  # alive with the bindings
+        out = []
+        for k in range(2):
+            b = self._segment.io_binding()
+            for n in self._names:
+                src, dst = (vals[0][n], scratch_vals[n]) if n in inplace else (vals[k][n], vals[1 - k][n])
+                b.bind_ortvalue_input(f"state_in.{n}", src)
+                b.bind_ortvalue_output(f"state_out.{n}", dst)
+            out.append(b)
+        return out
+
+    def _use(self, inplace: frozenset[str]) -> None:
+        """Bind the step (and the segment graph) with ``inplace`` states in one buffer (empty: ping-pong)."""
+        self.inplace = inplace
+        self._bindings = self._bind(self._step, inplace) if inplace else self._pingpong
+        if self._segment is not None:
+            self._seg_bindings = self._bind_segment(inplace)
+            scratch = self._seg_scratch[0]
+            self._seg_copy = tuple((self._bufs[0][n], scratch[n]) for n in sorted(inplace))
+
     def _inplace_ok(self, names: frozenset[str], steps: int = 12) -> bool:
-        """Run ``steps`` steps with copied and with in-place state from a random start: identical poses and
-        states, bit for bit, or the engine keeps copying."""
+        """Run ``steps`` steps (past a segment boundary when there is one) with copied and with in-place
+        state from a random start: identical poses and states, bit for bit, or the engine keeps copying."""
+        if self._segment is not None:
+            steps = max(steps, self.segment_tokens + 4)
         rng = np.random.default_rng(0)
         xs = rng.normal(0.0, 1.0, (steps, *self._x.shape)).astype(self._x.dtype)
         s = rng.normal(0.0, 1.0, (1, *S_SHAPE)).astype(self._s_dtype)
         runs = []
-        for bindings in (self._pingpong, self._bind(self._step, names)):
-            self._bindings = bindings
+        for mode in (frozenset(), names):
+            self._use(mode)
             self.reset(s)
             poses = [self.step(x) for x in xs]
             runs.append((np.stack(poses), self._gather(names)))
-        self._bindings = self._pingpong
+        self._use(frozenset())
         self.clear()
         (p0, s0), (p1, s1) = runs
         return bool(np.array_equal(p0, p1) and all(np.array_equal(s0[k], s1[k]) for k in s0))
@@ -332,7 +362,7 @@ class StepEngine:
             for table, name_ in ((seg_in, f"state_in.{sp.name}"), (seg_out, f"state_out.{sp.name}")):
                 if name_ not in table or tuple(table[name_][0]) != sp.shape:
                     raise ModelError(f"{self.segment_path}: {name_} missing or not {sp.shape}")
-        self._seg_bindings = self._bind(self._segment, frozenset(), step_io=False)
+        self._seg_bindings = self._bind_segment(frozenset())
 
     @classmethod
     def from_dir(cls, model: str | os.PathLike[str], threads: int = 1) -> StepEngine:
@@ -398,7 +428,8 @@ class StepEngine:
             np.copyto(self._bufs[0][name], arr)
         self._ready = True
         self._pending = False
-        self.steps = 0
+        self.steps = 0  # steps and segment boundaries since this reset
+        self.segments = 0
 
     def clear(self) -> None:
         self._ready = False
@@ -435,6 +466,8 @@ class StepEngine:
         so the boundary's compute (every L steps) is not in the pose's latency."""
         if self._pending and self._segment is not None:
             self._segment.run_with_iobinding(self._seg_bindings[self._cur])
+            for dst, src in self._seg_copy:  # in-place caches: the boundary wrote them to scratch
+                np.copyto(dst, src)
             self._cur ^= 1
             self.segments += 1
         self._pending = False
