@@ -19,6 +19,7 @@ from hoov_edge.headset.protocol import (
     ProtocolError,
     Status,
     encode,
+    encode_pose,
     from_unity,
     make_pose,
     parse_message,
@@ -90,6 +91,36 @@ def test_server_messages_encode_as_json() -> None:
     assert json.loads(encode(Status(t=0, state="IN_VIEW", rate_hz=427, loss=0, latency_ms=0.3)))["state"] == (
         "IN_VIEW"
     )
+
+
+def test_pose_text_is_the_json_of_its_rounded_fields() -> None:
+    """encode_pose writes the pose message directly: the text equals json.dumps of the message's dict
+    (floats rounded to 1e-6, t exact) for awkward values, and NaN/inf/wrong lengths raise ValueError."""
+    rng = np.random.default_rng(4)
+    special = [0.0, -0.0, 1e-7, -5e-7, 0.0078125, 123456.7891234, 1e300, -2.5e-300]
+    for i in range(3000):
+        v = rng.normal(0.0, 10.0 ** rng.integers(-8, 7), 10).tolist()
+        if i % 3 == 0:
+            v[int(rng.integers(10))] = special[i % len(special)]
+        t, since = float(rng.uniform(0, 1e5)), (None if i % 4 == 0 else abs(v[0]))
+        src = "hoov" if i % 2 else "headset"
+        want = {
+            "v": 1, "type": "pose", "t": t, "source": src,
+            "wrist": {"p": [round(x, 6) for x in v[:3]], "q": [round(x, 6) for x in v[3:7]]},
+            "pinch_point": [round(x, 6) for x in v[7:10]],
+            "since_handoff": None if since is None else round(since, 6),
+        }  # fmt: skip
+        got = encode_pose(t, src, tuple(v[:3]), tuple(v[3:7]), tuple(v[7:10]), since)
+        assert got == json.dumps(want, separators=(",", ":")), got
+    ok = ((0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    for bad in (float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="finite"):
+            encode_pose(1.0, "hoov", (bad, 0.0, 0.0), *ok[1:], None)
+        with pytest.raises(ValueError, match="finite"):
+            encode_pose(1.0, "hoov", *ok, bad)
+    with pytest.raises(ValueError, match="finite"):
+        encode_pose(1.0, "hoov", (0.0, 0.0), *ok[1:], None)
+    assert json.loads(encode_pose(1.0, 'we"ird', *ok, None))["source"] == 'we"ird'
 
 
 def test_unity_conversion_is_the_z_mirror() -> None:

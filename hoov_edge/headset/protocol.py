@@ -216,6 +216,38 @@ def parse_message(data: str | bytes) -> Inbound:
     raise ProtocolError(f"unknown message type {kind!r}")
 
 
+_JSON_STR = {SOURCE_HOOV: '"hoov"', SOURCE_HEADSET: '"headset"'}
+
+
+def encode_pose(
+    t: float,
+    source: str,
+    p: tuple[float, ...],
+    q: tuple[float, ...],
+    pinch_point: tuple[float, ...],
+    since_handoff: float | None,
+) -> str:
+    """The ``pose`` message's JSON text, written directly (the runtime sends ~100 a second; the generic
+    dict + ``json.dumps`` path cost 3-4x more): the same text as ``encode(PoseEstimate(...))`` byte for
+    byte (floats by ``float.__repr__`` as ``json`` writes them), and a ``ValueError`` for NaN/inf as
+    ``json.dumps(allow_nan=False)`` gives."""
+    nums = [float(t)]
+    nums += [round(float(v), 6) for v in (*p, *q, *pinch_point)]
+    if since_handoff is not None:
+        nums.append(round(float(since_handoff), 6))
+    isf = math.isfinite
+    if len(nums) != 11 + (since_handoff is not None) or not all(isf(v) for v in nums):
+        raise ValueError(f"pose message needs finite numbers (p 3, q 4, pinch_point 3), got {nums}")
+    src = _JSON_STR.get(source) or json.dumps(source)
+    f = [v.__repr__() for v in nums]
+    since = f[11] if since_handoff is not None else "null"
+    return (
+        f'{{"v":{PROTOCOL_VERSION},"type":"pose","t":{f[0]},"source":{src},"wrist":{{"p":[{f[1]},{f[2]},'
+        f'{f[3]}],"q":[{f[4]},{f[5]},{f[6]},{f[7]}]}},"pinch_point":[{f[8]},{f[9]},{f[10]}],'
+        f'"since_handoff":{since}}}'
+    )
+
+
 def encode(msg: Inbound | Outbound) -> str:
     """Serialise any protocol message to its JSON text."""
     out: dict[str, Any] = {"v": PROTOCOL_VERSION, "type": msg.type}
@@ -233,11 +265,8 @@ def encode(msg: Inbound | Outbound) -> str:
     elif isinstance(msg, End):
         pass
     elif isinstance(msg, PoseEstimate):
-        out["t"] = float(msg.t)
-        out["source"] = msg.source
-        out["wrist"] = msg.wrist.to_json()
-        out["pinch_point"] = [_r(v) for v in msg.pinch_point]
-        out["since_handoff"] = None if msg.since_handoff is None else _r(msg.since_handoff)
+        w = msg.wrist
+        return encode_pose(msg.t, msg.source, w.p, w.q, msg.pinch_point, msg.since_handoff)
     elif isinstance(msg, PinchEvent):
         out["t"] = float(msg.t)
         out["point"] = [_r(v) for v in msg.point]
