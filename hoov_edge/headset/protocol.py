@@ -228,9 +228,9 @@ def encode_pose(
     since_handoff: float | None,
 ) -> str:
     """The ``pose`` message's JSON text, written directly (the runtime sends ~100 a second; the generic
-    dict + ``json.dumps`` path cost 3-4x more): the same text as ``encode(PoseEstimate(...))`` byte for
-    byte (floats by ``float.__repr__`` as ``json`` writes them), and a ``ValueError`` for NaN/inf as
-    ``json.dumps(allow_nan=False)`` gives."""
+    dataclass + dict + ``json.dumps`` path took ~59 us here, this ~45 us): the same text as
+    ``encode(PoseEstimate(...))`` byte for byte (floats by ``float.__repr__`` as ``json`` writes them),
+    and a ``ValueError`` for NaN/inf as ``json.dumps(allow_nan=False)`` gives."""
     nums = [float(t)]
     nums += [round(float(v), 6) for v in (*p, *q, *pinch_point)]
     if since_handoff is not None:
