@@ -98,6 +98,14 @@ def test_scatter_cache_token_step_runs_in_place(
     assert engines[sc].segments == engines[split].segments == 3
     with pytest.raises(ValueError, match="split RMT step"):
         FusedRMTStep(net, one_graph=True, cache="scatter")
+    # L = 6: the load check (12 steps, one boundary run) ends on the other ping-pong buffer set
+    torch.manual_seed(5)
+    net6 = HoovRMT(HoovConfig.tiny("rmt", rmt_segment=6, rmt_memory=2)).eval()
+    d6 = tmp_path / "scatter6"
+    d6.mkdir()
+    for g in ("init", "step", "segment"):
+        export_graph(net6, g, d6 / f"{g}.onnx", split_segment=True, cache="scatter")
+    assert StepEngine.from_dir(d6).inplace == kv
 
 
 def test_split_engine_needs_its_segment_graph(rmt: tuple[HoovRMT, Path, Path, Path], tmp_path: Path) -> None:

@@ -330,7 +330,7 @@ class StepEngine:
             self._use(mode)
             self.reset(s)
             poses = [self.step(x) for x in xs]
-            runs.append((np.stack(poses), self._gather(names)))
+            runs.append((np.stack(poses), self._gather(mode)))  # each mode's own buffers
         self._use(frozenset())
         self.clear()
         (p0, s0), (p1, s1) = runs
