@@ -4,12 +4,11 @@ error thresholds relative to the hold-last baseline that a broken model does not
 reference's heads re-initialised).
 
 Thresholds (mean position error on this set relative to the hold-last and the kinematic baselines'; measured
-when shipped, with the kinematic prior: reference 0.622 x hold-last / 0.798 x kinematic, RMT 0.710 / 0.911
-(the fifth session's checkpoints; the fourth's scored 0.643 / 0.825 and 0.739 / 0.949):
-reference < 0.70 / 0.90, RMT < 0.82 / 1.00. A reference with re-initialised heads (random residual on its
+when shipped, with the kinematic prior: reference 0.622 x hold-last / 0.798 x kinematic (fifth session), RMT
+0.593 / 0.761 (sixth session, 256-token segments; the fifth's scored 0.710 / 0.911, the fourth's 0.643 /
+0.825 and 0.739 / 0.949): both < 0.70 / 0.90. A reference with re-initialised heads (random residual on its
 prior) must fail both bounds (asserted; it scored 0.877 / 1.125). The networks' own prior alone (residual
-zeroed) scored 0.734 / 0.943 here, so the reference's bounds now also fail a network that adds nothing to
-its prior; the RMT's do not."""
+zeroed) scored 0.734 / 0.943 here, so the bounds also fail a network that adds nothing to its prior."""
 
 from __future__ import annotations
 
@@ -31,8 +30,8 @@ torch.set_num_threads(1)
 MODELS = Path(__file__).resolve().parent.parent / "models"
 SHIPPED = {"reference": MODELS / "hoov-reference.safetensors", "rmt": MODELS / "hoov-rmt.safetensors"}
 MAX_BYTES = 20 * 1024 * 1024
-RATIO = {"reference": 0.70, "rmt": 0.82}  # mean position error / the hold-last baseline's, upper bounds
-KIN_RATIO = {"reference": 0.90, "rmt": 1.00}  # ... / the kinematic baseline's, upper bounds
+RATIO = {"reference": 0.70, "rmt": 0.70}  # mean position error / the hold-last baseline's, upper bounds
+KIN_RATIO = {"reference": 0.90, "rmt": 0.90}  # ... / the kinematic baseline's, upper bounds
 
 
 @pytest.fixture(scope="module")
