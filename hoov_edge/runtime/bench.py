@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from hoov_edge.headset.server import HeadsetServer
+from hoov_edge.runtime.hugepages import anon_huge_pages_mb
 from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
 from hoov_edge.transport.replay import ReplayTransport
 
@@ -195,6 +196,9 @@ def run_bench(
         out["latency_sample"] = _pcts(pipe.stats.sample_latency_s)
         out["cpu_step"] = _pcts(pipe.stats.step_cpu_s)
         out["cpu_sample"] = _pcts(pipe.stats.sample_cpu_s)
+        # transparent huge pages in use (the console script asks glibc for them: runtime/hugepages.py)
+        out["anon_huge_pages_mb"] = anon_huge_pages_mb()
+        out["glibc_tunables"] = os.environ.get("GLIBC_TUNABLES", "")
         try:
             out["load_average_1min"] = os.getloadavg()[0]
             out["cpu_count"] = os.cpu_count()
@@ -267,6 +271,11 @@ def format_report(r: dict[str, Any]) -> str:
         lines.append(
             f"  (machine load average {r['load_average_1min']:.2f} on {r['cpu_count']} cores; headset "
             f"client on CPUs {r.get('client_cpus', 'any')})"
+        )
+    if r.get("anon_huge_pages_mb") is not None:
+        lines.append(
+            f"  (transparent huge pages: {r['anon_huge_pages_mb']:.0f} MB of anonymous memory; "
+            f"GLIBC_TUNABLES {r.get('glibc_tunables') or 'unset'})"
         )
     if "realtime" in r:
         rt = r["realtime"]
