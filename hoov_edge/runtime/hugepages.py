@@ -8,11 +8,11 @@ glibc's ``glibc.malloc.hugetlb=1`` tunable makes malloc ask for transparent huge
 from; measured here on the reference's cpu-int8 export at 1x: step p50 1.06-1.08 -> 0.96-0.97 ms and the
 process 11.6-12.1 -> 11.0-11.2 % of one core (three interleaved runs each).
 
-Tunables are read when a process starts, so the ``hoov-edge`` console script restarts itself once
-(``os.execve``, same PID) with the tunable added for the commands that stream (``run``, ``bench``,
-``demo``). Nothing happens elsewhere (not Linux, not glibc, glibc < 2.35, the tunable already set, or
-``HOOV_EDGE_NO_HUGEPAGES=1``); with THP set to ``never`` the tunable is inert. ``main()`` called from
-Python (tests, embedding) never restarts anything.
+Tunables are read when a process starts, so the ``hoov-edge`` console script and ``python -m hoov_edge``
+restart themselves once (``os.execve``, same PID) with the tunable added for the commands that stream
+(``run``, ``bench``, ``demo``). Nothing happens elsewhere (not Linux, not glibc, glibc < 2.35, the
+tunable already set, or ``HOOV_EDGE_NO_HUGEPAGES=1``); with THP set to ``never`` the tunable is inert.
+``main()`` called from Python (tests, embedding) never restarts anything.
 """
 
 from __future__ import annotations
