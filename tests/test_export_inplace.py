@@ -76,8 +76,8 @@ def test_an_unsafe_alias_is_caught_at_load(exports: dict[str, Path]) -> None:
     import onnxruntime as ort
 
     class DropsUpdate(StepEngine):
-        def _bind(self, sess: object, inplace: frozenset[str]) -> list:
-            bindings = super()._bind(sess, inplace)  # type: ignore[arg-type]
+        def _bind(self, sess: object, inplace: frozenset[str], *args: object, **kw: object) -> list:
+            bindings = super()._bind(sess, inplace, *args, **kw)  # type: ignore[arg-type]
             if inplace:
                 self._scratch = {n: np.zeros_like(self._bufs[0][n]) for n in inplace}
                 for b in bindings:

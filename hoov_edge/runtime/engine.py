@@ -272,49 +272,44 @@ class StepEngine:
         if self._inplace_declared and self._inplace_ok(self._inplace_declared):
             self._use(self._inplace_declared)
 
-    def _bind(self, sess: ort.InferenceSession, inplace: frozenset[str]) -> list[Any]:
-        """Two bindings of the step ``sess`` (its ``x`` and ``pose``; state in set k -> out set 1-k;
-        ``inplace`` states always live in set 0)."""
+    def _bind(
+        self,
+        sess: ort.InferenceSession,
+        inplace: frozenset[str],
+        inplace_out: dict[str, Any] | None = None,
+        step_io: bool = True,
+    ) -> list[Any]:
+        """Two bindings of ``sess``: state in set k -> out set 1-k; an ``inplace`` state is read from set 0
+        and written to ``inplace_out[name]`` (default: set 0 itself, i.e. in place); ``step_io`` also binds
+        the step's ``x`` and ``pose``."""
         x_val, pose_val, vals = self._values
+        out_inplace = vals[0] if inplace_out is None else inplace_out
         out = []
         for k in range(2):
             b = sess.io_binding()
-            b.bind_ortvalue_input("x", x_val)
-            b.bind_ortvalue_output("pose", pose_val)
+            if step_io:
+                b.bind_ortvalue_input("x", x_val)
+                b.bind_ortvalue_output("pose", pose_val)
             for n in self._names:
-                src, dst = (vals[0][n], vals[0][n]) if n in inplace else (vals[k][n], vals[1 - k][n])
-                b.bind_ortvalue_input(f"state_in.{n}", src)
-                b.bind_ortvalue_output(f"state_out.{n}", dst)
-            out.append(b)
-        return out
-
-    def _bind_segment(self, inplace: frozenset[str]) -> list[Any]:
-        """The segment graph's two bindings. An ``inplace`` state (the token step updates it in buffer set
-        0) is read from set 0 and written to a scratch buffer that :meth:`flush` copies back: the
-        boundary rewrites the whole cache every L steps, and one copy then is cheaper than reasoning about
-        onnxruntime writing a graph output over an input it is still reading."""
-        assert self._segment is not None
-        _, _, vals = self._values
-        scratch = {n: np.zeros_like(self._bufs[0][n]) for n in inplace}
-        scratch_vals = {n: ort.OrtValue.ortvalue_from_numpy(a) for n, a in scratch.items()}
-        self._seg_scratch = (scratch, scratch_vals)  # alive with the bindings
-        out = []
-        for k in range(2):
-            b = self._segment.io_binding()
-            for n in self._names:
-                src, dst = (vals[0][n], scratch_vals[n]) if n in inplace else (vals[k][n], vals[1 - k][n])
+                src, dst = (vals[0][n], out_inplace[n]) if n in inplace else (vals[k][n], vals[1 - k][n])
                 b.bind_ortvalue_input(f"state_in.{n}", src)
                 b.bind_ortvalue_output(f"state_out.{n}", dst)
             out.append(b)
         return out
 
     def _use(self, inplace: frozenset[str]) -> None:
-        """Bind the step (and the segment graph) with ``inplace`` states in one buffer (empty: ping-pong)."""
+        """Bind the step (and the segment graph) with ``inplace`` states in one buffer (empty: ping-pong).
+
+        The segment graph reads an in-place state from set 0 and writes it to a scratch buffer that
+        :meth:`flush` copies back: the boundary rewrites the whole cache every L steps, and one copy then
+        is cheaper than reasoning about onnxruntime writing a graph output over an input it still reads."""
         self.inplace = inplace
         self._bindings = self._bind(self._step, inplace) if inplace else self._pingpong
         if self._segment is not None:
-            self._seg_bindings = self._bind_segment(inplace)
-            scratch = self._seg_scratch[0]
+            scratch = {n: np.zeros_like(self._bufs[0][n]) for n in inplace}
+            scratch_vals = {n: ort.OrtValue.ortvalue_from_numpy(a) for n, a in scratch.items()}
+            self._seg_bindings = self._bind(self._segment, inplace, scratch_vals, step_io=False)
+            self._seg_scratch = scratch_vals  # alive with the bindings
             self._seg_copy = tuple((self._bufs[0][n], scratch[n]) for n in sorted(inplace))
 
     def _inplace_ok(self, names: frozenset[str], steps: int = 12) -> bool:
@@ -362,7 +357,7 @@ class StepEngine:
             for table, name_ in ((seg_in, f"state_in.{sp.name}"), (seg_out, f"state_out.{sp.name}")):
                 if name_ not in table or tuple(table[name_][0]) != sp.shape:
                     raise ModelError(f"{self.segment_path}: {name_} missing or not {sp.shape}")
-        self._seg_bindings = self._bind_segment(frozenset())
+        self._seg_bindings = self._bind(self._segment, frozenset(), step_io=False)
 
     @classmethod
     def from_dir(cls, model: str | os.PathLike[str], threads: int = 1) -> StepEngine:
