@@ -246,6 +246,16 @@ class _FusedParts(nn.Module):
         p = torch.softmax((q * kc).sum(-1).reshape(1, self.n_heads, 1, n) + bias, dim=-1)
         return (p.reshape(1, self.n_heads, n, 1) * vc).sum(2).reshape(1, self.d)
 
+    def _slot_index(self, slot: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        """ScatterND indices of cache slot ``slot`` ((1,) int) for every head of a (1, H, S, dh) cache; built
+        once per step (needs the ``head_ids`` buffer)."""
+        return (torch.zeros_like(self.head_ids), self.head_ids, slot.to(torch.int64).expand(self.n_heads))
+
+    def _write_slot(self, cache: Tensor, row: Tensor, idx: tuple[Tensor, Tensor, Tensor]) -> Tensor:
+        """ScatterND: ``row`` (1, H, 1, dh) into the slot of ``idx``: one copy of the cache plus an H x dh
+        write, no copy when the host binds state_in and state_out as one buffer."""
+        return torch.index_put(cache, idx, row.reshape(self.n_heads, self.head_dim))
+
     def _qkv_row(self, layer: nn.Module, tok: Tensor) -> tuple[Tensor, Tensor, Tensor]:
         """One token row (1, d) -> q (pre-scaled), k, v as (1, H, 1, dh)."""
         qkv = layer.qkv(tok)
@@ -357,9 +367,7 @@ class FusedReferenceStep(_FusedParts):
         if self.cache in ("ring", "scatter"):
             slot = torch.remainder(t, self.w - 1) + 1  # (1,) int32
             onehot = self.slot_ids == slot.reshape(1, 1, 1, 1)  # (1, 1, W, 1) bool
-            slot_idx = slot.to(torch.int64).expand(self.n_heads)
-            zero_idx = torch.zeros_like(self.head_ids)
-        hh, dh = self.n_heads, self.head_dim
+            idx = self._slot_index(slot)
         for i, layer in enumerate(self.layers):
             q, k, v = self._qkv_row(layer, tok)
             kc, vc = st[f"k{i}"], st[f"v{i}"]
@@ -369,9 +377,8 @@ class FusedReferenceStep(_FusedParts):
             elif self.cache == "ring":
                 kc = torch.where(onehot, k, kc)
                 vc = torch.where(onehot, v, vc)
-            else:  # ScatterND: one copy of the cache plus an 8 x dh write
-                kc = torch.index_put(kc, (zero_idx, self.head_ids, slot_idx), k.reshape(hh, dh))
-                vc = torch.index_put(vc, (zero_idx, self.head_ids, slot_idx), v.reshape(hh, dh))
+            else:
+                kc, vc = self._write_slot(kc, k, idx), self._write_slot(vc, v, idx)
             new[f"k{i}"], new[f"v{i}"] = kc, vc
             tok = self._finish(layer, tok, self._cache_attention(q, kc, vc, bias))
         new["t"] = t1
@@ -484,15 +491,12 @@ class FusedRMTStep(_FusedParts):
         m = self.m
         if self.cache == "scatter":
             # slot M + p; p <= L - 1 whenever a token step runs (the host runs the boundary at p == L)
-            slot_idx = (torch.clamp(pi, max=self.seg - 1) + m).expand(self.n_heads)
-            zero_idx = torch.zeros_like(self.head_ids)
-        hh, dh = self.n_heads, self.head_dim
+            idx = self._slot_index(torch.clamp(pi, max=self.seg - 1) + m)
         for i, layer in enumerate(self.layers):
             q, k, v = self._qkv_row(layer, tok)
             kc, vc = st[f"k{i}"], st[f"v{i}"]
             if self.cache == "scatter":
-                kc = torch.index_put(kc, (zero_idx, self.head_ids, slot_idx), k.reshape(hh, dh))
-                vc = torch.index_put(vc, (zero_idx, self.head_ids, slot_idx), v.reshape(hh, dh))
+                kc, vc = self._write_slot(kc, k, idx), self._write_slot(vc, v, idx)
             else:
                 kc = torch.cat([kc[:, :, :m], kc[:, :, m + 1 :], k], dim=2)
                 vc = torch.cat([vc[:, :, :m], vc[:, :, m + 1 :], v], dim=2)
