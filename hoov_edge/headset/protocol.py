@@ -36,11 +36,9 @@ class Pose:
     p: tuple[float, float, float]
     q: tuple[float, float, float, float]
 
-    def to_json(self, exact: bool = False) -> dict[str, Any]:
-        """Outbound poses are rounded to 1 um / 1e-6; headset frames go out exact (``exact=True``)."""
-        if exact:
-            return {"p": [float(v) for v in self.p], "q": [float(v) for v in self.q]}
-        return {"p": [_r(v) for v in self.p], "q": [_r(v) for v in self.q]}
+    def to_json(self) -> dict[str, Any]:
+        """Exact, as headset frames go out (the server's pose messages, rounded, are ``encode_pose``'s)."""
+        return {"p": [float(v) for v in self.p], "q": [float(v) for v in self.q]}
 
 
 @dataclass(frozen=True)
@@ -232,9 +230,9 @@ def encode_pose(
     ``encode(PoseEstimate(...))`` byte for byte (floats by ``float.__repr__`` as ``json`` writes them),
     and a ``ValueError`` for NaN/inf as ``json.dumps(allow_nan=False)`` gives."""
     nums = [float(t)]
-    nums += [round(float(v), 6) for v in (*p, *q, *pinch_point)]
+    nums += [_r(v) for v in (*p, *q, *pinch_point)]
     if since_handoff is not None:
-        nums.append(round(float(since_handoff), 6))
+        nums.append(_r(since_handoff))
     isf = math.isfinite
     if len(nums) != 11 + (since_handoff is not None) or not all(isf(v) for v in nums):
         raise ValueError(f"pose message needs finite numbers (p 3, q 4, pinch_point 3), got {nums}")
@@ -254,10 +252,10 @@ def encode(msg: Inbound | Outbound) -> str:
     if isinstance(msg, Frame):
         out["t"] = float(msg.t)
         if msg.head is not None:
-            out["head"] = msg.head.to_json(exact=True)
+            out["head"] = msg.head.to_json()
         hand: dict[str, Any] = {"tracked": bool(msg.hand_tracked)}
         if msg.hand_tracked and msg.hand is not None:
-            hand.update(msg.hand.to_json(exact=True))
+            hand.update(msg.hand.to_json())
         out["hand"] = hand
     elif isinstance(msg, Hello):
         out["client"] = msg.client
