@@ -71,9 +71,8 @@ def anon_huge_pages_mb() -> float | None:
 
 
 def entry() -> None:
-    """The ``hoov-edge`` console script: restart once with huge pages where that applies, then the CLI."""
-    from hoov_edge.cli import main
-
+    """The ``hoov-edge`` console script: restart once with huge pages where that applies, then the CLI
+    (imported after the decision: a process about to be replaced need not load it)."""
     plan = reexec_plan(sys.argv[1:], os.environ)
     if plan is not None:
         args, env = plan
@@ -83,4 +82,6 @@ def entry() -> None:
             os.execve(args[0], args, env)
         except OSError:
             pass  # run as it is
+    from hoov_edge.cli import main
+
     sys.exit(main())
