@@ -47,6 +47,9 @@ def test_roundtrip_frame_and_hello() -> None:
     assert isinstance(untracked, Frame) and not untracked.hand_tracked and untracked.hand is None
 
 
+_BIG = "1" + "0" * 400  # an integer json reads that no float can hold
+
+
 @pytest.mark.parametrize(
     "text, reason",
     [
@@ -61,6 +64,11 @@ def test_roundtrip_frame_and_hello() -> None:
         ('{"v":1,"type":"frame","t":1,"head":{"p":[0,NaN,0],"q":[1,0,0,0]}}', "finite"),
         ('{"v":1,"type":"frame","t":1,"head":{"p":[0,0,0],"q":[1,0,0,0]},"hand":{"p":[0,0,0]}}', "tracked"),
         ('{"v":1,"type":"hello","clock":"moon"}', "clock"),
+        # numbers json reads but a float cannot hold: a 400-digit integer, squares that overflow
+        ('{"v":1,"type":"frame","t":' + _BIG + ',"head":{"p":[0,0,0],"q":[1,0,0,0]}}', "'t' is not finite"),
+        ('{"v":1,"type":"frame","t":1,"head":{"p":[0,' + _BIG + ',0],"q":[1,0,0,0]}}', "finite"),
+        ('{"v":1,"type":"frame","t":1,"head":{"p":[0,0,0],"q":[1e200,1e200,0,0]}}', "too large"),
+        ('{"v":1,"type":"frame","t":1,"head":{"p":[0,true,0],"q":[1,0,0,0]}}', "finite"),
     ],
 )
 def test_malformed_messages_are_rejected_with_reason(text: str, reason: str) -> None:
@@ -177,7 +185,9 @@ def test_junk_gets_error_reply_and_connection_stays() -> None:
             await c.send_raw("{{{ junk")
             await c.send_raw(b"\x00\xff\xfe")
             await c.send_raw('{"v":1,"type":"frame","t":1}')
-            assert await c.wait_for(lambda r: len(r.errors) == 3)
+            # an integer too large for a float once raised OverflowError and closed the connection
+            await c.send_raw('{"v":1,"type":"frame","t":' + _BIG + ',"head":{"p":[0,0,0],"q":[1,0,0,0]}}')
+            assert await c.wait_for(lambda r: len(r.errors) == 4)
             assert "not JSON" in c.received.errors[0]["error"]
             # still connected: a good frame goes through and a broadcast arrives
             await c.send(_frame(3.0))
@@ -186,7 +196,8 @@ def test_junk_gets_error_reply_and_connection_stays() -> None:
                     break
                 await asyncio.sleep(0.01)
             assert any(isinstance(m, Frame) and m.t == 3.0 for _, m, _ in got)
-            assert server.stats.rejected == 3
+            assert server.stats.rejected == 4
+            assert "not finite" in c.received.errors[3]["error"]
 
     asyncio.run(_with_server(body))
 

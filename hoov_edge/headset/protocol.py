@@ -128,14 +128,29 @@ def _r(v: float) -> float:
     return round(float(v), 6)
 
 
+_JSON_NUMBER = (int, float)  # what ``json.loads`` gives for a number (``bool`` is not one of them)
+
+
+def _finite(x: Any) -> float | None:
+    """``float(x)`` for a finite JSON number, else ``None`` (a bool, a string, NaN/inf, an int too
+    large for a float: ``json`` reads ``1e999`` as inf and a 400-digit integer as an ``int``)."""
+    if type(x) not in _JSON_NUMBER:
+        return None
+    try:
+        f = float(x)
+    except OverflowError:
+        return None
+    return f if f - f == 0.0 else None  # NaN and +-inf give NaN
+
+
 def _num(obj: dict[str, Any], key: str, where: str) -> float:
     if key not in obj:
         raise ProtocolError(f"{where}: missing '{key}'")
     v = obj[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
+    if type(v) not in _JSON_NUMBER:
         raise ProtocolError(f"{where}: '{key}' must be a number, got {type(v).__name__}")
-    fv = float(v)
-    if not math.isfinite(fv):
+    fv = _finite(v)
+    if fv is None:
         raise ProtocolError(f"{where}: '{key}' is not finite")
     return fv
 
@@ -144,24 +159,24 @@ def _vec(obj: dict[str, Any], key: str, n: int, where: str) -> tuple[float, ...]
     if key not in obj:
         raise ProtocolError(f"{where}: missing '{key}'")
     v = obj[key]
-    if not isinstance(v, list) or len(v) != n:
+    if type(v) is not list or len(v) != n:
         raise ProtocolError(f"{where}: '{key}' must be a list of {n} numbers")
-    out = []
-    for x in v:
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)):
-            raise ProtocolError(f"{where}: '{key}' must hold {n} finite numbers")
-        out.append(float(x))
-    return tuple(out)
+    out = tuple(map(_finite, v))
+    if None in out:
+        raise ProtocolError(f"{where}: '{key}' must hold {n} finite numbers")
+    return out  # type: ignore[return-value]
 
 
 def _pose(obj: Any, where: str) -> Pose:
-    if not isinstance(obj, dict):
+    if type(obj) is not dict:
         raise ProtocolError(f"{where}: must be an object with 'p' and 'q'")
     p = _vec(obj, "p", 3, where)
     q = _vec(obj, "q", 4, where)
-    n = math.sqrt(sum(c * c for c in q))
-    if n < 1e-6:
+    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    if not n >= 1e-6:
         raise ProtocolError(f"{where}: quaternion 'q' has zero norm")
+    if n - n != 0.0:  # finite components whose squares overflow
+        raise ProtocolError(f"{where}: quaternion 'q' is too large to normalise")
     return Pose(p=(p[0], p[1], p[2]), q=(q[0] / n, q[1] / n, q[2] / n, q[3] / n))
 
 
