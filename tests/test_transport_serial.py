@@ -225,3 +225,38 @@ def test_port_vanishes_and_returns(tmp_path: Path, reader: str) -> None:
         asyncio.run(body())
     finally:
         dev.close()
+
+
+class _LoopWithoutReaders(asyncio.SelectorEventLoop):
+    """An event loop that cannot watch descriptors (as a Windows proactor loop cannot)."""
+
+    def add_reader(self, fd, callback, *args):  # type: ignore[no-untyped-def, override]
+        raise NotImplementedError("this loop does not watch descriptors")
+
+
+def test_loop_reader_falls_back_to_the_thread_once(tmp_path: Path) -> None:
+    """A loop that cannot watch the port: the thread reads it, and the opening is counted and announced
+    once (the loop reader's own opening, closed again before it was used, is neither)."""
+    dev = PtyDevice(tmp_path / "ttyHOOV")
+
+    async def body() -> None:
+        tr = SerialTransport(str(dev.link), reader="loop")
+        await tr.start()
+        await _connected(tr)
+        dev.write(b"\x00" + frame_serial(HELLO) + b"".join(frame_serial(_batch(i)) for i in range(20)))
+        got = await _collect(tr, lambda g: len(_batches(g)) >= 20)
+        assert tr.reader == "thread" and tr._thread is not None
+        assert _batches(got) == [_batch(i) for i in range(20)]
+        assert tr.stats.connects == 1 and tr.stats.disconnects == 0 and tr.stats.connected
+        ups = [r for r in got if isinstance(r.msg, LinkEvent) and r.msg.connected]
+        assert ups == []  # the one link-up event was taken by _connected
+        # one HELLO request reached the device (the thread's opening), none from the abandoned one
+        pings = [c for c in SerialFrameDecoder().feed(dev.read_available()) if isinstance(c, Ping)]
+        assert len(pings) == 1
+        await tr.close()
+
+    try:
+        with asyncio.Runner(loop_factory=_LoopWithoutReaders) as runner:
+            runner.run(body())
+    finally:
+        dev.close()

@@ -120,7 +120,7 @@ class SerialTransport(Transport):
     async def _run_loop(self) -> None:
         loop = asyncio.get_running_loop()
         while not self._stop.is_set():
-            if self._ser is None and not self._open():
+            if self._ser is None and not self._open(announce=False):
                 await asyncio.sleep(self.reconnect_s)
                 continue
             ser = self._ser
@@ -130,13 +130,13 @@ class SerialTransport(Transport):
                 fd = ser.fileno()
                 loop.add_reader(fd, self._on_readable)
             except (NotImplementedError, OSError, ValueError, serial.SerialException):
-                # this loop cannot watch the descriptor (e.g. a Windows proactor): use the thread
+                # this loop cannot watch the descriptor (e.g. a Windows proactor): use the thread, which
+                # reopens the port; nothing was counted or announced for this opening
                 self._close_port()
-                self.stats.connected = False
-                self.stats.connects -= 1  # the thread reopens it and counts that
                 self._start_thread()
                 return
             self._fd = fd
+            self._announce()
             await self._lost.wait()
             await asyncio.sleep(self.reconnect_s)
 
@@ -186,7 +186,9 @@ class SerialTransport(Transport):
         return LinkEvent(False, why)
 
     # ----------------------------------------------------------------------- reader thread
-    def _open(self) -> bool:
+    def _open(self, announce: bool = True) -> bool:
+        """Open the port; ``announce``: count the connection, deliver the link-up event, ask for a HELLO
+        (the loop reader announces once it is watching the port)."""
         try:
             ser = serial.Serial(
                 self.port, self.baudrate, timeout=self.read_timeout_s, write_timeout=0.2, exclusive=True
@@ -196,6 +198,11 @@ class SerialTransport(Transport):
         with self._write_lock:
             self._ser = ser
         self.decoder.reset()
+        if announce:
+            self._announce()
+        return True
+
+    def _announce(self) -> None:
         self.stats.connected = True
         self.stats.connects += 1
         up = LinkEvent(True, f"opened {self.port}")
@@ -205,7 +212,6 @@ class SerialTransport(Transport):
             self._deliver_threadsafe([Received(up, time.monotonic())])
         self._ping_id = (self._ping_id + 1) & 0xFFFF
         self.send_now(Ping(id=self._ping_id, flags=PING_FLAG_HELLO))
-        return True
 
     def _close_port(self) -> None:
         with self._write_lock:
