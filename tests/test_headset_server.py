@@ -243,3 +243,98 @@ def test_a_client_going_away_costs_nothing_else() -> None:
         await stay.close()
 
     asyncio.run(_with_server(body))
+
+
+# ------------------------------------------- the WebSocket duties the server does itself (Sans-I/O)
+_HANDSHAKE = (
+    b"GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+    b"Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n"
+)
+
+
+async def _raw_open(server: HeadsetServer) -> tuple[asyncio.StreamReader, asyncio.StreamWriter]:
+    """A TCP client that completes the opening handshake by hand and then does nothing at all."""
+    r, w = await asyncio.open_connection(server.host, server.port)
+    w.write(_HANDSHAKE)
+    await w.drain()
+    head = await r.readuntil(b"\r\n\r\n")
+    assert head.startswith(b"HTTP/1.1 101")
+    return r, w
+
+
+def test_a_client_that_stops_answering_pings_is_dropped() -> None:
+    async def body(server: HeadsetServer, got: list) -> None:
+        _r, w = await _raw_open(server)  # never reads, never answers a ping
+        async with HeadsetClient(server.url) as live:  # answers pings (its library does)
+            for _ in range(100):
+                if server.stats.disconnects == 1:
+                    break
+                await asyncio.sleep(0.02)
+            assert server.stats.disconnects == 1 and server.stats.connections == 2
+            assert [c.id for c in server.clients] == [2]
+            server.publish(PinchEvent(t=1.0, point=(0, 0, 0), source="hoov", score=5.0))
+            assert await live.wait_for(lambda r: len(r.pinches) == 1)
+        w.close()
+
+    asyncio.run(_with_server(body, ping_interval=0.05, ping_timeout=0.2))
+
+
+def test_a_client_that_does_not_read_is_dropped_when_its_backlog_passes_the_cap() -> None:
+    async def body(server: HeadsetServer, got: list) -> None:
+        _r, w = await _raw_open(server)
+        async with HeadsetClient(server.url) as live:
+            pose = PinchEvent(t=1.0, point=(0.123456, 1.234567, 0.345678), source="hoov", score=5.0)
+            for i in range(40_000):  # ~5 MB to a client that reads nothing
+                server.publish(pose)
+                if i % 1000 == 0:
+                    await asyncio.sleep(0)
+                if server.stats.disconnects:
+                    break
+            for _ in range(100):
+                if server.stats.disconnects == 1:
+                    break
+                await asyncio.sleep(0.01)
+            assert server.stats.disconnects == 1 and [c.id for c in server.clients] == [2]
+            assert await live.wait_for(lambda r: len(r.pinches) >= 100)
+        w.close()
+
+    asyncio.run(_with_server(body, max_buffer=64 * 1024))
+
+
+def test_fragmented_message_ping_and_plain_http() -> None:
+    async def body(server: HeadsetServer, got: list) -> None:
+        # a plain HTTP request (no upgrade) gets an HTTP error and the server carries on
+        r, w = await asyncio.open_connection(server.host, server.port)
+        w.write(b"GET / HTTP/1.1\r\nHost: x\r\n\r\n")
+        await w.drain()
+        reply = await asyncio.wait_for(r.read(), 2.0)  # the server closes after its response
+        assert reply.startswith(b"HTTP/1.1 426")
+        w.close()
+        async with HeadsetClient(server.url) as c:
+            assert c._ws is not None
+            text = encode(_frame(2.0))
+            await c._ws.send([text[:10], text[10:40], text[40:]])  # one message in three frames
+            await asyncio.wait_for(await c._ws.ping(b"hi"), 2.0)  # answered by the protocol
+            for _ in range(100):
+                if got:
+                    break
+                await asyncio.sleep(0.01)
+            assert [m.t for _, m, _ in got if isinstance(m, Frame)] == [2.0]
+        assert server.stats.connections == 1 and server.stats.rejected == 0
+
+    asyncio.run(_with_server(body))
+
+
+def test_stop_closes_clients_with_going_away() -> None:
+    async def body() -> None:
+        server = HeadsetServer(port=0)
+        await server.start()
+        c = HeadsetClient(server.url)
+        await c.connect()
+        assert c._ws is not None
+        await server.stop()
+        await asyncio.wait_for(c._ws.wait_closed(), 2.0)
+        assert c._ws.close_code == 1001
+        assert server.stats.disconnects == 1 and not server.has_clients
+
+    asyncio.run(body())

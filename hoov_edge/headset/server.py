@@ -1,22 +1,33 @@
-"""The runtime's WebSocket server for headset apps (``websockets`` asyncio API).
+"""The runtime's WebSocket server for headset apps (``websockets``' Sans-I/O protocol on asyncio).
 
 * Any number of clients. Inbound messages are parsed with :mod:`hoov_edge.headset.protocol` and handed
-  to ``on_message(client, msg, recv_time)``; a malformed message gets an ``error`` reply and the
-  connection stays open.
-* ``publish(msg)`` broadcasts a server message to every open connection without awaiting any of them
-  (``websockets.asyncio.server.broadcast``), so a slow or vanished client costs nothing else.
+  to ``on_message(client, msg, recv_time)`` from the socket's read callback; a malformed message gets
+  an ``error`` reply and the connection stays open.
+* ``publish(msg)`` writes a server message to every open connection without awaiting any of them, so a
+  slow or vanished client costs nothing else (keepalive pings close dead ones; a connection whose
+  unsent data passes ``max_buffer`` bytes is dropped).
+
+Why Sans-I/O: ``websockets``' own asyncio connection hands every message to a per-connection task
+through a queue, one more event-loop pass per headset frame; here the WebSocket protocol (handshake,
+framing, masking, ping/pong, closing handshake, size limits) is still ``websockets.server.
+ServerProtocol``, fed straight from ``asyncio.Protocol.data_received``: ~150 -> ~110 us of CPU per
+received frame on the development VM (the runtime takes ~72 a second).
 """
 
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import logging
+import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from websockets.asyncio.server import Server, ServerConnection, broadcast, serve
-from websockets.exceptions import ConnectionClosed
+from websockets.frames import CloseCode, Opcode
+from websockets.http11 import Request
+from websockets.protocol import State
+from websockets.server import ServerProtocol
 
 from hoov_edge.headset.protocol import (
     MAX_MESSAGE_BYTES,
@@ -68,40 +79,54 @@ class HeadsetServer:
         on_message: MessageHandler | None = None,
         on_connection: ConnectionHandler | None = None,
         clock: Callable[[], float] = time.monotonic,
+        ping_interval: float = 5.0,
+        ping_timeout: float = 10.0,
+        max_buffer: int = 4 * 2**20,
     ) -> None:
         self.host = host
         self.port = port
         self.on_message = on_message
         self.on_connection = on_connection
         self.clock = clock
+        self.ping_interval = ping_interval
+        self.ping_timeout = ping_timeout
+        self.max_buffer = max_buffer
         self.stats = ServerStats()
-        self._server: Server | None = None
-        self._conns: dict[ServerConnection, ClientInfo] = {}
+        self._server: asyncio.Server | None = None
+        self._conns: dict[_Connection, ClientInfo] = {}
+        self._all: set[_Connection] = set()  # also those still in the opening handshake
         self._next_id = 1
+        self._keepalive: asyncio.Task[None] | None = None
 
     # ------------------------------------------------------------------------------ lifecycle
     async def start(self) -> int:
         """Start listening; returns the bound port (``port=0`` picks a free one)."""
-        self._server = await serve(
-            self._handle,
-            self.host,
-            self.port,
-            compression=None,  # many tiny messages: deflate only costs CPU and latency
-            max_size=4 * MAX_MESSAGE_BYTES,
-            ping_interval=5,
-            ping_timeout=10,
-            write_limit=2**16,
-        )
+        loop = asyncio.get_running_loop()
+        self._server = await loop.create_server(lambda: _Connection(self), self.host, self.port)
         sock = next(iter(self._server.sockets))
         self.port = int(sock.getsockname()[1])
+        self._keepalive = loop.create_task(self._keepalive_loop())
         log.info("headset server listening on ws://%s:%d", self.host, self.port)
         return self.port
 
     async def stop(self) -> None:
-        if self._server is not None:
-            self._server.close()
-            await self._server.wait_closed()
-            self._server = None
+        """Stop listening and close every connection (close code 1001, going away)."""
+        if self._server is None:
+            return
+        self._server.close()
+        if self._keepalive is not None:
+            self._keepalive.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await self._keepalive
+        for c in list(self._all):
+            c.close(CloseCode.GOING_AWAY, "server shutting down")
+        deadline = time.monotonic() + 1.0
+        while self._all and time.monotonic() < deadline:
+            await asyncio.sleep(0.01)
+        for c in list(self._all):
+            c.abort()
+        await self._server.wait_closed()
+        self._server = None
 
     @property
     def url(self) -> str:
@@ -120,53 +145,60 @@ class HeadsetServer:
         """Send to every connected client; never blocks, never raises for a broken client."""
         if not self._conns:
             return
-        text = msg if isinstance(msg, str) else encode(msg)
-        broadcast(list(self._conns), text)
+        data = (msg if isinstance(msg, str) else encode(msg)).encode()
+        for c in list(self._conns):
+            c.send_text(data)
         self.stats.published += 1
 
     # ------------------------------------------------------------------------------- inbound
-    async def _handle(self, ws: ServerConnection) -> None:
-        remote = ws.remote_address
-        info = ClientInfo(id=self._next_id, remote=f"{remote[0]}:{remote[1]}" if remote else "?")
+    def _opened(self, c: _Connection) -> None:
+        peer = c.peer
+        info = ClientInfo(id=self._next_id, remote=f"{peer[0]}:{peer[1]}" if peer else "?")
         self._next_id += 1
-        self._conns[ws] = info
+        self._conns[c] = info
         self.stats.connections += 1
         self._notify_connection(info, True)
-        try:
-            async for raw in ws:
-                now = self.clock()
-                try:
-                    msg = parse_message(raw)
-                except ProtocolError as exc:
-                    info.rejected += 1
-                    self.stats.rejected += 1
-                    await self._reply_error(ws, str(exc))
-                    continue
-                info.received += 1
-                self.stats.received += 1
-                if isinstance(msg, Hello):
-                    info.name = msg.client
-                    info.clock = msg.clock
-                if self.on_message is not None:
-                    try:
-                        self.on_message(info, msg, now)
-                    except Exception as exc:  # the runtime rejected it (e.g. a time going backwards)
-                        info.rejected += 1
-                        self.stats.rejected += 1
-                        log.debug("message from client %d rejected: %s", info.id, exc)
-                        await self._reply_error(ws, f"rejected: {exc}")
-        except ConnectionClosed:
-            pass
-        finally:
-            self._conns.pop(ws, None)
+
+    def _closed(self, c: _Connection) -> None:
+        self._all.discard(c)
+        info = self._conns.pop(c, None)
+        if info is not None:
             self.stats.disconnects += 1
             self._notify_connection(info, False)
 
-    async def _reply_error(self, ws: ServerConnection, text: str) -> None:
+    def _message(self, c: _Connection, raw: str | bytes, now: float) -> None:
+        info = self._conns.get(c)
+        if info is None:
+            return
         try:
-            await asyncio.wait_for(ws.send(encode(ErrorReply(error=text[:300]))), timeout=1.0)
-        except (ConnectionClosed, TimeoutError):
-            pass
+            msg = parse_message(raw)
+        except ProtocolError as exc:
+            info.rejected += 1
+            self.stats.rejected += 1
+            c.send_text(encode(ErrorReply(error=str(exc)[:300])).encode())
+            return
+        info.received += 1
+        self.stats.received += 1
+        if isinstance(msg, Hello):
+            info.name = msg.client
+            info.clock = msg.clock
+        if self.on_message is not None:
+            try:
+                self.on_message(info, msg, now)
+            except Exception as exc:  # the runtime rejected it (e.g. a time going backwards)
+                info.rejected += 1
+                self.stats.rejected += 1
+                log.debug("message from client %d rejected: %s", info.id, exc)
+                c.send_text(encode(ErrorReply(error=f"rejected: {exc}"[:300])).encode())
+
+    async def _keepalive_loop(self) -> None:
+        """Ping every open connection each ``ping_interval``; drop those that leave a ping unanswered
+        for ``ping_timeout`` (a vanished client: its unsent data would otherwise grow)."""
+        while True:
+            await asyncio.sleep(self.ping_interval)
+            now = time.monotonic()
+            for c in list(self._conns):
+                c.keepalive(now, self.ping_timeout)
 
     def _notify_connection(self, info: ClientInfo, connected: bool) -> None:
         if self.on_connection is not None:
@@ -174,3 +206,114 @@ class HeadsetServer:
                 self.on_connection(info, connected)
             except Exception:  # pragma: no cover - a callback bug must not kill the server
                 log.exception("on_connection callback failed")
+
+
+class _Connection(asyncio.Protocol):
+    """One TCP connection: bytes -> ``ServerProtocol`` -> events; ``ServerProtocol`` output -> socket."""
+
+    def __init__(self, server: HeadsetServer) -> None:
+        self.server = server
+        self.ws = ServerProtocol(max_size=4 * MAX_MESSAGE_BYTES)  # no extensions: no compression
+        self.transport: asyncio.Transport | None = None
+        self.peer: tuple | None = None
+        self._parts: list[bytes] = []  # a fragmented message so far
+        self._text = True
+        self._ping: tuple[bytes, float] | None = None  # outstanding keepalive ping (data, sent at)
+        self._close_timer: asyncio.TimerHandle | None = None
+
+    # asyncio.Protocol ---------------------------------------------------------------------
+    def connection_made(self, transport: asyncio.BaseTransport) -> None:
+        self.transport = transport  # type: ignore[assignment]
+        self.peer = transport.get_extra_info("peername")
+        self.server._all.add(self)
+
+    def data_received(self, data: bytes) -> None:
+        now = self.server.clock()
+        ws = self.ws
+        ws.receive_data(data)
+        for ev in ws.events_received():
+            if isinstance(ev, Request):
+                ws.send_response(ws.accept(ev))
+                if ws.state is State.OPEN:
+                    self.server._opened(self)
+                continue
+            op = ev.opcode
+            if op is Opcode.TEXT or op is Opcode.BINARY:
+                if ev.fin:
+                    self.server._message(self, ev.data.decode() if op is Opcode.TEXT else ev.data, now)
+                else:
+                    self._parts, self._text = [ev.data], op is Opcode.TEXT
+            elif op is Opcode.CONT:
+                self._parts.append(ev.data)
+                if ev.fin:
+                    raw = b"".join(self._parts)
+                    self._parts = []
+                    self.server._message(self, raw.decode() if self._text else raw, now)
+            elif op is Opcode.PONG and self._ping is not None and ev.data == self._ping[0]:
+                self._ping = None
+        self._flush()
+
+    def eof_received(self) -> bool | None:
+        self.ws.receive_eof()
+        self._flush()
+        return None
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        if self._close_timer is not None:
+            self._close_timer.cancel()
+        self.ws.receive_eof()  # idempotent; the protocol's state goes to CLOSED
+        self.server._closed(self)
+
+    # server side --------------------------------------------------------------------------
+    def send_text(self, data: bytes) -> None:
+        if self.ws.state is not State.OPEN:
+            return
+        tr = self.transport
+        if tr is not None and tr.get_write_buffer_size() > self.server.max_buffer:
+            log.warning("headset client %s is not reading: dropping it", self.peer)
+            self.abort()
+            return
+        self.ws.send_text(data)
+        self._flush()
+
+    def keepalive(self, now: float, timeout: float) -> None:
+        if self.ws.state is not State.OPEN:
+            return
+        if self._ping is not None:
+            if now - self._ping[1] > timeout:  # presumed gone: no closing handshake to wait for
+                self.ws.fail(CloseCode.INTERNAL_ERROR, "keepalive ping timeout")
+                self._flush()
+                if self.transport is not None:
+                    self.transport.close()
+            return
+        data = os.urandom(4)
+        self._ping = (data, now)
+        self.ws.send_ping(data)
+        self._flush()
+
+    def close(self, code: int, reason: str) -> None:
+        if self.ws.state is State.OPEN:
+            self.ws.send_close(code, reason)
+            self._flush()
+        elif self.transport is not None and self.ws.state is State.CONNECTING:
+            self.transport.close()
+
+    def abort(self) -> None:
+        if self.transport is not None:
+            self.transport.abort()
+
+    def _flush(self) -> None:
+        tr = self.transport
+        if tr is None or tr.is_closing():
+            self.ws.data_to_send()
+            return
+        for d in self.ws.data_to_send():
+            if d:
+                tr.write(d)
+            elif tr.can_write_eof():
+                tr.write_eof()
+            else:
+                tr.close()
+        if self.ws.close_expected() and self._close_timer is None:
+            # the peer closes the TCP connection after the closing handshake; if it does not, we do
+            self._close_timer = asyncio.get_running_loop().call_later(2.0, tr.close)
