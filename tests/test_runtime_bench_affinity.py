@@ -1,4 +1,5 @@
-"""``hoov-edge bench`` keeps the headset client off the runtime's pinned cores (Linux affinity)."""
+"""``hoov-edge bench``: the headset client kept off the runtime's pinned cores (Linux affinity); the
+1x CPU split by tracker state."""
 
 from __future__ import annotations
 
@@ -37,3 +38,27 @@ def test_pin_process_moves_a_child() -> None:
     out, _ = proc.communicate("go\n", timeout=30)
     assert out.strip() == str(sorted(target))
     assert not pin_process(proc.pid, None) and not pin_process(proc.pid, set())
+
+
+def test_cpu_split_by_tracker_state(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """The bench's 1x run splits the process CPU by tracker state (the share in view vs out of view)."""
+    import asyncio
+
+    from hoov_edge.data.session import write_session
+    from hoov_edge.runtime.bench import run_with_subprocess_client
+    from hoov_edge.runtime.engine import StepEngine
+    from hoov_edge.runtime.testmodel import build_test_model
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    engine = StepEngine.from_dir(build_test_model(tmp_path / "model"))
+    session = simulate_session(11, SimConfig(duration=6.0))
+    path = tmp_path / "s.mcap"
+    write_session(path, session)
+    r = asyncio.run(run_with_subprocess_client(str(path), session, engine, 2.0, state_cpu_every_s=0.05))
+    by = r["cpu_by_state"]
+    assert set(by) <= {"NO_HEADSET", "IN_VIEW", "OUT_OF_VIEW", "LOST"} and "OUT_OF_VIEW" in by
+    assert r["pipeline"].tracker.stats.steps > 0
+    walls = sum(v["wall_s"] for v in by.values())
+    assert 0.5 * r["wall_s"] < walls <= r["wall_s"] + 0.1  # intervals with a state change are left out
+    assert all(0.0 <= v["cpu_s"] <= v["wall_s"] + 0.05 for v in by.values())
+    assert sum(v["cpu_s"] for v in by.values()) <= r["cpu_s"] + 0.05

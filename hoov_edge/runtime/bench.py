@@ -18,6 +18,7 @@ it right after each pose send (replay p99 5.2 ms instead of 1.4 ms on this 2-cor
 from __future__ import annotations
 
 import asyncio
+import itertools
 import os
 import subprocess
 import sys
@@ -87,8 +88,12 @@ async def run_with_subprocess_client(
     keep_outputs: bool = False,
     sample_every_s: float | None = None,
     measure_cpu: bool = False,
+    state_cpu_every_s: float | None = None,
 ) -> dict[str, Any]:
-    """Replay ``session`` through the runtime with the headset client in another process."""
+    """Replay ``session`` through the runtime with the headset client in another process.
+
+    ``state_cpu_every_s``: also split the process CPU by tracker state (``cpu_by_state``: CPU and wall
+    seconds per state, from samples this far apart; intervals with a state change are left out)."""
     transport = ReplayTransport(session, speed=speed)
     server = HeadsetServer(port=0)
     await server.start()
@@ -103,6 +108,7 @@ async def run_with_subprocess_client(
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     pin_process(proc.pid, client_cpus())  # while it imports, before it connects
     samples: list[tuple[float, int, int]] = []
+    states: list[tuple[float, float, str]] = []  # (wall, process CPU, tracker state)
     try:
         deadline = time.monotonic() + 60.0
         while pipe._primary is None:
@@ -120,12 +126,21 @@ async def run_with_subprocess_client(
                 )
                 await asyncio.sleep(sample_every_s)
 
+        async def state_sampler() -> None:
+            if state_cpu_every_s is None:
+                return
+            while not stop_sampling.is_set():
+                states.append((time.monotonic(), time.process_time(), pipe.tracker.state_name()))
+                await asyncio.sleep(state_cpu_every_s)
+
         st = asyncio.create_task(sampler())
+        st2 = asyncio.create_task(state_sampler())
         wall0, cpu0 = time.monotonic(), time.process_time()
         await pipe.run()
         wall, cpu = time.monotonic() - wall0, time.process_time() - cpu0
         stop_sampling.set()
         await st
+        await st2
         samples.append(
             (pipe._last_processed_t - transport.stream_offset, rss_bytes(), sys.getallocatedblocks())
         )
@@ -136,8 +151,15 @@ async def run_with_subprocess_client(
             proc.kill()
             out, _ = proc.communicate()
         await server.stop()
+    by_state: dict[str, dict[str, float]] = {}
+    for (w0, c0, s0), (w1, c1, s1) in itertools.pairwise(states):
+        if s0 == s1:
+            d = by_state.setdefault(s0, {"cpu_s": 0.0, "wall_s": 0.0})
+            d["cpu_s"] += c1 - c0
+            d["wall_s"] += w1 - w0
     return {
         "pipeline": pipe,
+        "cpu_by_state": by_state,
         "wall_s": wall,
         "cpu_s": cpu,
         "rss": samples,
@@ -209,7 +231,7 @@ def run_bench(
             p2 = Path(td) / "rt.mcap"
             s2 = _simulate(realtime_s, seed + 1, p2)
             progress(f"[bench] streaming {realtime_s:g} s at 1x for the CPU share ...")
-            r2 = asyncio.run(run_with_subprocess_client(str(p2), s2, engine, 1.0))
+            r2 = asyncio.run(run_with_subprocess_client(str(p2), s2, engine, 1.0, state_cpu_every_s=0.25))
             pipe2: Pipeline = r2["pipeline"]
             rate = pipe2.stats.imu_samples / s2.duration
             out["realtime"] = {
@@ -220,6 +242,12 @@ def run_bench(
                 "imu_rate_hz": rate,
                 "latency_step": _pcts(pipe2.stats.step_latency_s),
                 "latency_e2e_step": _pcts(pipe2.stats.e2e_latency_s),
+                # the share while the hand is in the headset's view (no model steps) and out of it
+                "cpu_share_by_state": {
+                    k: {"share": v["cpu_s"] / v["wall_s"], "wall_s": v["wall_s"]}
+                    for k, v in sorted(r2["cpu_by_state"].items())
+                    if v["wall_s"] > 0
+                },
             }
         # 3) long run: memory growth
         if memory_minutes > 0:
@@ -285,6 +313,10 @@ def format_report(r: dict[str, Any]) -> str:
             f"{rt['latency_step']['p50_ms']:.3f} ms p99 {rt['latency_step']['p99_ms']:.3f} ms; "
             f"arrival->pose p50 {rt['latency_e2e_step']['p50_ms']:.3f} ms"
         )
+        by = rt.get("cpu_share_by_state", {})
+        parts = [f"{k} {100 * v['share']:.1f} % ({v['wall_s']:.1f} s)" for k, v in by.items()]
+        if parts:
+            lines.append("  by tracker state: " + ", ".join(parts))
     if "memory" in r:
         m = r["memory"]
         lines.append(
