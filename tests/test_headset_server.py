@@ -338,3 +338,19 @@ def test_stop_closes_clients_with_going_away() -> None:
         assert server.stats.disconnects == 1 and not server.has_clients
 
     asyncio.run(body())
+
+
+def test_text_frame_that_is_not_utf8_gets_an_error_reply() -> None:
+    from websockets.frames import Frame as WsFrame
+    from websockets.frames import Opcode
+
+    async def body(server: HeadsetServer, got: list) -> None:
+        r, w = await _raw_open(server)
+        w.write(WsFrame(Opcode.TEXT, b'{"v":1,\xff\xfe}').serialize(mask=True))
+        await w.drain()
+        reply = await asyncio.wait_for(r.read(200), 2.0)  # a server frame: unmasked, 2-byte header
+        assert reply[0] == 0x81 and b"UTF-8" in reply
+        assert server.stats.rejected == 1 and server.has_clients  # still connected
+        w.close()
+
+    asyncio.run(_with_server(body))

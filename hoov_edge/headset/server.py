@@ -166,7 +166,7 @@ class HeadsetServer:
             self.stats.disconnects += 1
             self._notify_connection(info, False)
 
-    def _message(self, c: _Connection, raw: str | bytes, now: float) -> None:
+    def _message(self, c: _Connection, raw: bytes, now: float) -> None:
         info = self._conns.get(c)
         if info is None:
             return
@@ -217,7 +217,6 @@ class _Connection(asyncio.Protocol):
         self.transport: asyncio.Transport | None = None
         self.peer: tuple | None = None
         self._parts: list[bytes] = []  # a fragmented message so far
-        self._text = True
         self._ping: tuple[bytes, float] | None = None  # outstanding keepalive ping (data, sent at)
         self._close_timer: asyncio.TimerHandle | None = None
 
@@ -238,17 +237,19 @@ class _Connection(asyncio.Protocol):
                     self.server._opened(self)
                 continue
             op = ev.opcode
+            # text and binary payloads both go to parse_message as bytes: text that is not UTF-8 gets
+            # an error reply like any other malformed message (RFC 6455 would fail the connection)
             if op is Opcode.TEXT or op is Opcode.BINARY:
                 if ev.fin:
-                    self.server._message(self, ev.data.decode() if op is Opcode.TEXT else ev.data, now)
+                    self.server._message(self, ev.data, now)
                 else:
-                    self._parts, self._text = [ev.data], op is Opcode.TEXT
+                    self._parts = [ev.data]
             elif op is Opcode.CONT:
                 self._parts.append(ev.data)
                 if ev.fin:
                     raw = b"".join(self._parts)
                     self._parts = []
-                    self.server._message(self, raw.decode() if self._text else raw, now)
+                    self.server._message(self, raw, now)
             elif op is Opcode.PONG and self._ping is not None and ev.data == self._ping[0]:
                 self._ping = None
         self._flush()
