@@ -80,6 +80,28 @@ def test_runtime_equals_offline_evaluation(engine: StepEngine, session, replayed
     assert all(np.all(np.isfinite(o.pos)) and np.all(np.isfinite(o.quat)) for o in p.poses)
 
 
+@pytest.mark.parametrize("direct", [True, False])
+def test_paced_replay_equals_offline_evaluation(engine: StepEngine, direct: bool) -> None:
+    """A paced replay (as a live link: messages straight into the merge, or through the queue) gives
+    the offline evaluation's model outputs too."""
+    short = simulate_session(13, SimConfig(duration=8.0))
+    cfg = PipelineConfig(keep_outputs=True, direct=direct)
+    res = asyncio.run(replay_through_runtime(short, engine, speed=8.0, config=cfg))
+    p = res.pipeline
+    assert p.stats.imu_samples == len(short.imu) and p.tracker.fusion.stats["late_frames"] == 0
+    off = offline_poses(engine, offline_fused(short))
+    got: dict[int, list[np.ndarray]] = {}
+    for o in p.poses:
+        if o.model_pose is not None:
+            got.setdefault(o.segment, []).append(o.model_pose)
+    assert sum(len(x) for x in off) > 0
+    assert sorted(got) == [k for k, x in enumerate(off) if len(x)]
+    for k, ref in enumerate(off):
+        if len(ref):
+            np.testing.assert_array_equal(np.stack(got[k]), ref)
+    assert (res.transport._sink is None) and len(res.client.poses) == p.stats.poses_out
+
+
 def test_out_of_view_pose_rate_and_blend(replayed) -> None:  # type: ignore[no-untyped-def]
     poses = replayed.pipeline.poses
     hoov_t = np.array([o.t for o in poses if o.source == "hoov"])

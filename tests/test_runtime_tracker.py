@@ -127,6 +127,13 @@ def test_mismatched_model_metadata_is_a_clear_error_at_start(
     pipe = Pipeline(ReplayTransport(session, speed=None), engine=eng, config=PipelineConfig(lockstep=False))
     with pytest.raises(ModelMismatchError, match="sample rate 200 Hz"):
         asyncio.run(pipe.run())
+    # a paced replay hands its messages straight to the pipeline (Transport.set_sink): the error raised
+    # in the transport's task still comes out of run(), and nothing after the HELLO was merged
+    paced = ReplayTransport(session, speed=50.0)
+    pipe = Pipeline(paced, engine=eng, config=PipelineConfig(lockstep=False))
+    with pytest.raises(ModelMismatchError, match="sample rate 200 Hz"):
+        asyncio.run(asyncio.wait_for(pipe.run(), 10.0))
+    assert pipe.stats.imu_samples == 0 and paced._sink is None
     # metadata that contradicts the graph itself is caught when the engine loads it
     with pytest.raises(ModelError, match=r"input x must be \(1, 16, 21\)"):
         StepEngine.from_dir(_retag(model_dir, tmp_path / "step", **{"hoov.step_samples": "16"}))

@@ -66,6 +66,7 @@ class PipelineConfig:
     haptic_decay_pct: int = 10
     keep_outputs: bool = False  # keep every pose/pinch output in memory (tests, demo, bench)
     measure_cpu: bool = False  # also time each sample on the thread CPU clock (bench; 2 syscalls/sample)
+    direct: bool = True  # transport messages straight into the merge (Transport.set_sink), not its queue
     # Resample the IMU onto the model's rate beyond this mismatch. Training sessions already span a
     # +-2.5 % device-rate spread (hoov_edge.sim.imu), so only streams outside what training saw are resampled.
     resample_tolerance: float = 0.025
@@ -449,6 +450,9 @@ class Pipeline:
         headset_grace_s: float = 5.0,
     ) -> None:
         """Run until the transport ends (replay) or ``stop`` is set; then flush what is pending."""
+        self._ingest_error: Exception | None = None
+        if self.config.direct:
+            self.transport.set_sink(self._ingest, self._room)
         await self.transport.start()
         tasks = [asyncio.create_task(self._status_loop(on_status))]
         if not self.lockstep and self.config.max_hold_s > 0:
@@ -486,9 +490,13 @@ class Pipeline:
                 self._drain()
                 if self.lockstep and len(self._imu) > self.config.max_pending:
                     await self._backpressure()
+            if self._ingest_error is not None:  # raised where the receive loop would have raised it
+                raise self._ingest_error
         except _TransportEnded:
-            pass
+            if self._ingest_error is not None:
+                raise self._ingest_error from None
         finally:
+            self.transport.set_sink(None)
             # replay finished: give the headset stream time to catch up, then process everything
             deadline = time.monotonic() + headset_grace_s
             while self._imu and time.monotonic() < deadline and not stopped:
@@ -504,6 +512,24 @@ class Pipeline:
                 t.cancel()
             await self.transport.close()
             self._send_status()
+
+    def _ingest(self, r: Received) -> None:
+        """Direct delivery (``PipelineConfig.direct``): one transport message in, merged at once, on the
+        loop thread, from the transport's read callback or task (no queue, no hop to the run loop)."""
+        if self._ingest_error is not None:
+            return
+        try:
+            self._on_received(r)
+            self._drain()
+        except Exception as exc:  # e.g. a HELLO the model does not match: run() raises it
+            self._ingest_error = exc
+            self.transport.set_sink(None)
+            self.transport.end_recv()
+
+    async def _room(self) -> None:
+        """Awaited by a replay before each direct delivery: the lockstep backpressure."""
+        if self.lockstep and len(self._imu) > self.config.max_pending:
+            await self._backpressure()
 
     async def _backpressure(self) -> None:
         """Lockstep: stop reading the transport while too many samples wait for the headset."""

@@ -17,7 +17,7 @@ from __future__ import annotations
 import asyncio
 import time
 from abc import ABC, abstractmethod
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Awaitable, Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -89,6 +89,8 @@ class Transport(ABC):
         self._queue: asyncio.Queue[Received | None] = asyncio.Queue(maxsize=max_queue)
         self._loop: asyncio.AbstractEventLoop | None = None
         self._closed = False
+        self._sink: Callable[[Received], None] | None = None
+        self._room: Callable[[], Awaitable[None]] | None = None
 
     # ----------------------------------------------------------------------------- interface
     @abstractmethod
@@ -107,6 +109,17 @@ class Transport(ABC):
 
     def describe(self) -> str:
         return self.name
+
+    def set_sink(
+        self, sink: Callable[[Received], None] | None, room: Callable[[], Awaitable[None]] | None = None
+    ) -> None:
+        """Hand each message to ``sink(r)`` on the loop thread as it arrives instead of queueing it for
+        ``recv`` (one event-loop pass less per message); the end (``None`` after ``close``) still comes
+        through ``recv``. ``room``: awaited before each delivery by transports that can wait (a replay),
+        so the consumer can hold them back; live links cannot wait and ignore it. ``None``: queue again.
+        A replay as fast as possible keeps its queue (the consumer merges what is queued in bulk)."""
+        self._sink = sink
+        self._room = room if sink is not None else None
 
     # ------------------------------------------------------------------------------- reading
     async def recv(self, timeout: float | None = None) -> Received | None:
@@ -136,7 +149,15 @@ class Transport(ABC):
     def _bind_loop(self) -> None:
         self._loop = asyncio.get_running_loop()
 
+    def end_recv(self) -> None:
+        """Make a waiting ``recv`` return ``None`` now (the consumer stops; ``close`` still follows)."""
+        self._put(None)
+
     def _put(self, item: Received | None) -> None:
+        sink = self._sink
+        if sink is not None and item is not None:
+            sink(item)
+            return
         try:
             self._queue.put_nowait(item)
         except asyncio.QueueFull:

@@ -166,6 +166,14 @@ class ReplayTransport(Transport):
         return True
 
     async def _put_wait(self, item: Received | None) -> None:
+        # paced: straight to the consumer; as fast as possible: through the queue, which the consumer
+        # empties in bulk and merges once (~3 % faster replay than merging after every batch)
+        if self._sink is not None and item is not None and self.speed is not None:
+            if self._room is not None:
+                await self._room()  # the consumer holds the replay back (lockstep backpressure)
+            if self._sink is not None:
+                self._sink(item)
+                return
         await self._queue.put(item)
 
     async def _run(self) -> None:
