@@ -21,7 +21,7 @@ import logging
 import math
 import time
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Awaitable, Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -526,10 +526,12 @@ class Pipeline:
             self.transport.set_sink(None)
             self.transport.end_recv()
 
-    async def _room(self) -> None:
-        """Awaited by a replay before each direct delivery: the lockstep backpressure."""
+    def _room(self) -> Awaitable[None] | None:
+        """Asked by a paced replay after each direct delivery: ``None`` (go on) or what to await first
+        (the lockstep backpressure)."""
         if self.lockstep and len(self._imu) > self.config.max_pending:
-            await self._backpressure()
+            return self._backpressure()
+        return None
 
     async def _backpressure(self) -> None:
         """Lockstep: stop reading the transport while too many samples wait for the headset."""

@@ -90,7 +90,7 @@ class Transport(ABC):
         self._loop: asyncio.AbstractEventLoop | None = None
         self._closed = False
         self._sink: Callable[[Received], None] | None = None
-        self._room: Callable[[], Awaitable[None]] | None = None
+        self._room: Callable[[], Awaitable[None] | None] | None = None
 
     # ----------------------------------------------------------------------------- interface
     @abstractmethod
@@ -111,12 +111,15 @@ class Transport(ABC):
         return self.name
 
     def set_sink(
-        self, sink: Callable[[Received], None] | None, room: Callable[[], Awaitable[None]] | None = None
+        self,
+        sink: Callable[[Received], None] | None,
+        room: Callable[[], Awaitable[None] | None] | None = None,
     ) -> None:
         """Hand each message to ``sink(r)`` on the loop thread as it arrives instead of queueing it for
         ``recv`` (one event-loop pass less per message); the end (``None`` after ``close``) still comes
-        through ``recv``. ``room``: awaited before each delivery by transports that can wait (a replay),
-        so the consumer can hold them back; live links cannot wait and ignore it. ``None``: queue again.
+        through ``recv``. ``room()``: asked after each delivery by transports that can wait (a replay):
+        ``None`` to go on, or an awaitable to wait for first, so the consumer can hold them back; live
+        links cannot wait and ignore it. ``sink=None``: queue again.
         A replay as fast as possible keeps its queue (the consumer merges what is queued in bulk)."""
         self._sink = sink
         self._room = room if sink is not None else None

@@ -144,6 +144,7 @@ class ReplayTransport(Transport):
         self.sent = 0
         self.commands: list[Message] = []  # what the pipeline sent to the "wristband"
         self.done = asyncio.Event()
+        self._last_hello = 0.0  # device s of the last HELLO sent
 
     def describe(self) -> str:
         sp = "max" if self.speed is None else f"{self.speed:g}x"
@@ -169,12 +170,68 @@ class ReplayTransport(Transport):
         # paced: straight to the consumer; as fast as possible: through the queue, which the consumer
         # empties in bulk and merges once (~3 % faster replay than merging after every batch)
         if self._sink is not None and item is not None and self.speed is not None:
-            if self._room is not None:
-                await self._room()  # the consumer holds the replay back (lockstep backpressure)
+            wait = self._room() if self._room is not None else None
+            if wait is not None:
+                await wait  # the consumer holds the replay back (lockstep backpressure)
             if self._sink is not None:
                 self._sink(item)
                 return
         await self._queue.put(item)
+
+    def _batch_end_s(self, b: ImuBatch, tick_s: float) -> float:
+        return b.t0 * tick_s + (b.n - 1) * b.period_ns * 1e-9  # device s of the batch's last sample
+
+    def _emit(self, k: int, tick_s: float) -> Received:
+        """Batch ``k`` as delivered (a HELLO first when one is due, like the serial firmware's 5 s)."""
+        b = self.batches[k]
+        t_last = self._batch_end_s(b, tick_s)
+        if t_last - self._last_hello >= self.hello_every_s:
+            self._last_hello = t_last
+            self._sink(Received(self.hello, time.monotonic()))  # type: ignore[misc]
+        self.stats.messages_in += 1
+        self.sent += 1
+        return Received(b, time.monotonic())
+
+    async def _paced_into_sink(self, k: int, wall0: float, tick_s: float) -> int:
+        """Paced replay into a sink: each batch is handed over from a loop timer callback at its time, one
+        event-loop pass per batch as the serial loop reader's readiness callback (a task sleeping until
+        each batch costs two). Returns the next batch index (all of them, or where the sink went away)."""
+        loop = asyncio.get_running_loop()
+        speed = float(self.speed)  # type: ignore[arg-type]
+        n = len(self.batches)
+        handle: asyncio.TimerHandle | None = None
+        while k < n and self._sink is not None:
+            fut: asyncio.Future[Any] = loop.create_future()
+
+            def fire(fut: asyncio.Future[Any] = fut) -> None:
+                nonlocal k, handle
+                handle = None
+                while k < n:
+                    sink = self._sink
+                    if sink is None or fut.done():
+                        break
+                    due = wall0 + self._batch_end_s(self.batches[k], tick_s) / speed
+                    if due > loop.time():
+                        handle = loop.call_at(due, fire)
+                        return
+                    sink(self._emit(k, tick_s))
+                    k += 1
+                    wait = self._room() if self._room is not None else None
+                    if wait is not None:  # backpressure: the task waits, then a new chain starts
+                        fut.set_result(wait)
+                        return
+                if not fut.done():
+                    fut.set_result(None)
+
+            fire()
+            try:
+                wait = await fut
+            finally:
+                if handle is not None:
+                    handle.cancel()
+            if wait is not None:
+                await wait
+        return k
 
     async def _run(self) -> None:
         self.stats.connected = True
@@ -184,17 +241,21 @@ class ReplayTransport(Transport):
         self.stats.messages_in += 1
         wall0 = time.monotonic()
         tick_s = self.hello.tick_ns * 1e-9
-        last_hello = 0.0
-        for k, b in enumerate(self.batches):
-            t_last = b.t0 * tick_s + (b.n - 1) * b.period_ns * 1e-9  # device s of the batch's last sample
+        self._last_hello = 0.0
+        k0 = 0
+        if self.speed is not None and self._sink is not None:
+            k0 = await self._paced_into_sink(0, wall0, tick_s)
+        for k in range(k0, len(self.batches)):  # the queue (as fast as possible, or no sink)
+            b = self.batches[k]
+            t_last = self._batch_end_s(b, tick_s)
             if self.speed is not None:
                 delay = wall0 + t_last / self.speed - time.monotonic()
                 if delay > 0:
                     await asyncio.sleep(delay)
             elif k % 64 == 0:
                 await asyncio.sleep(0)
-            if t_last - last_hello >= self.hello_every_s:  # like the serial firmware: HELLO every 5 s
-                last_hello = t_last
+            if t_last - self._last_hello >= self.hello_every_s:  # like the serial firmware: HELLO every 5 s
+                self._last_hello = t_last
                 await self._put_wait(Received(self.hello, time.monotonic()))
             await self._put_wait(Received(b, time.monotonic()))
             self.stats.messages_in += 1
