@@ -176,8 +176,11 @@ class ImuBatch:
         return int(self.samples.shape[0])
 
     def validate(self) -> None:
-        _require(1 <= self.n <= IMU_MAX_SAMPLES, f"n = {self.n} (1..{IMU_MAX_SAMPLES})")
-        _require(self.period_ns > 0, "period_ns = 0")
+        n = self.samples.shape[0]  # the message text only on failure: this runs per received frame
+        if not 1 <= n <= IMU_MAX_SAMPLES:
+            raise ProtocolError("value", f"n = {n} (1..{IMU_MAX_SAMPLES})")
+        if not self.period_ns > 0:
+            raise ProtocolError("value", "period_ns = 0")
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ImuBatch):
@@ -358,7 +361,8 @@ def decode(payload: bytes | bytearray | memoryview) -> Message:
         want = IMU_HEADER_SIZE + IMU_SAMPLE_SIZE * n
         if len(data) != want:
             raise ProtocolError("length", f"IMU batch with n = {n} has {len(data)} bytes, want {want}")
-        samples = np.frombuffer(data, dtype="<i2", offset=IMU_HEADER_SIZE).reshape(n, 6).astype(np.int16)
+        # a read-only view of the payload (ImuBatch converts it where int16 is not little-endian)
+        samples = np.frombuffer(data, dtype="<i2", offset=IMU_HEADER_SIZE).reshape(n, 6)
         msg = ImuBatch(flags, seq, first, t0, period, samples)
     else:
         cls = _FIXED.get(kind)
@@ -407,6 +411,17 @@ def cobs_decode(data: bytes | bytearray | memoryview) -> bytes:
         raise ProtocolError("cobs", "empty COBS block")
     out = bytearray()
     i = 0
+    if 0 not in buf:  # the usual case (a frame split on its delimiters): no per-block zero checks
+        while i < n:
+            code = buf[i]
+            end = i + code
+            if end > n:
+                raise ProtocolError("cobs", f"code {code} at offset {i} runs past the end ({n} bytes)")
+            out += buf[i + 1 : end]
+            i = end
+            if code != 0xFF and i < n:
+                out.append(0)
+        return bytes(out)
     while i < n:
         code = buf[i]
         if code == 0:
