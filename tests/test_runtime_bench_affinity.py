@@ -62,3 +62,43 @@ def test_cpu_split_by_tracker_state(tmp_path) -> None:  # type: ignore[no-untype
     assert 0.5 * r["wall_s"] < walls <= r["wall_s"] + 0.1  # intervals with a state change are left out
     assert all(0.0 <= v["cpu_s"] <= v["wall_s"] + 0.05 for v in by.values())
     assert sum(v["cpu_s"] for v in by.values()) <= r["cpu_s"] + 0.05
+
+
+def test_serial_schedule_decodes_to_the_replay_stream() -> None:
+    """What the pty feeder writes is the replay transport's HELLO + batches, framed as the firmware does."""
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+    from hoov_edge.transport.codec import Hello, ImuBatch, SerialFrameDecoder
+    from hoov_edge.transport.ptyfeed import serial_schedule
+    from hoov_edge.transport.replay import session_to_wire
+
+    session = simulate_session(2, SimConfig(duration=11.0))
+    sched = serial_schedule(session)
+    times = [t for t, _ in sched]
+    assert times == sorted(times) and times[0] == 0.0
+    msgs = SerialFrameDecoder().feed(b"".join(d for _, d in sched))
+    hello, batches, _ = session_to_wire(session)
+    assert [m for m in msgs if isinstance(m, ImuBatch)] == batches
+    assert [m for m in msgs if isinstance(m, Hello)] == [hello] * (1 + int(11.0 // 5.0))
+
+
+def test_serial_link_run_reads_every_sample(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """The bench's live-path run: pty feeder + SerialTransport + headset client on the machine clock."""
+    import asyncio
+
+    from hoov_edge.data.session import write_session
+    from hoov_edge.runtime.bench import run_serial_link
+    from hoov_edge.runtime.engine import StepEngine
+    from hoov_edge.runtime.testmodel import build_test_model
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    engine = StepEngine.from_dir(build_test_model(tmp_path / "model"))
+    session = simulate_session(11, SimConfig(duration=6.0))
+    path = tmp_path / "s.mcap"
+    write_session(path, session)
+    r = asyncio.run(run_serial_link(str(path), session, engine, lead_s=2.0, state_cpu_every_s=0.1))
+    pipe = r["pipeline"]
+    assert pipe.stats.imu_samples == len(session.imu.t)  # every sample crossed the pty
+    assert pipe.transport.stats.errors == 0 and pipe.stats.headset_frames > 0
+    assert pipe.tracker.stats.steps > 0 and pipe.stats.late_frames == 0
+    assert 4.0 < r["wall_s"] < 5.5 and 0.0 < r["cpu_s"] < r["wall_s"]
+    assert "OUT_OF_VIEW" in r["cpu_by_state"]

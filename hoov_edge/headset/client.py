@@ -14,7 +14,7 @@ import asyncio
 import contextlib
 import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -91,16 +91,22 @@ class HeadsetClient:
         speed: float | None = 1.0,
         progress: Callable[[int], None] | None = None,
         end: bool = True,
+        at_frame_times: bool = False,
     ) -> int:
         """Send frames paced by their timestamps (``speed`` x real time; ``None`` = as fast as possible).
 
         Returns the number of frames sent; sends ``end`` afterwards unless ``end=False``.
+        ``at_frame_times``: the frame times are ``time.monotonic()`` values; each goes out at its time.
         """
         n = 0
         t0_wall = time.monotonic()
         t0: float | None = None
         for fr in frames:
-            if speed is not None:
+            if at_frame_times:  # frame times are this machine's monotonic clock: send each at its time
+                delay = fr.t - time.monotonic()
+                if delay > 0:
+                    await asyncio.sleep(delay)
+            elif speed is not None:
                 if t0 is None:
                     t0 = fr.t
                 due = t0_wall + (fr.t - t0) / speed
@@ -191,8 +197,19 @@ async def _main(args: argparse.Namespace) -> int:
 
     session = read_session(args.session)
     frames = frames_from_session(session)
-    async with HeadsetClient(args.url, clock="stream", keep=False) as client:
-        n = await client.replay(frames, speed=None if args.speed <= 0 else args.speed)
+    clock = "stream"
+    if args.t0 is not None:  # a headset with its own clock: frame times = this machine's monotonic time
+        from hoov_edge.transport.replay import session_to_wire
+
+        _, _, origin = session_to_wire(session)
+        k = 1.0 / max(args.speed, 1e-9)
+        frames = [replace(f, t=args.t0 + (f.t - origin) * k) for f in frames]
+        clock = "headset"
+    async with HeadsetClient(args.url, clock=clock, keep=False) as client:
+        if args.t0 is not None:
+            n = await client.replay(frames, at_frame_times=True)
+        else:
+            n = await client.replay(frames, speed=None if args.speed <= 0 else args.speed)
         await asyncio.sleep(args.linger)
     c = client.counts
     print(
@@ -209,6 +226,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--url", default="ws://127.0.0.1:8765")
     ap.add_argument("--speed", type=float, default=1.0, help="x real time; <= 0 = as fast as possible")
     ap.add_argument("--linger", type=float, default=0.5, help="seconds to stay connected after the end")
+    ap.add_argument(
+        "--t0",
+        type=float,
+        default=None,
+        help="send on this machine's clock: the first IMU sample's time is monotonic T0 (clock 'headset'; "
+        "with hoov_edge.transport.ptyfeed for a live-link run)",
+    )
     return asyncio.run(_main(ap.parse_args(argv)))
 
 

@@ -167,6 +167,84 @@ async def run_with_subprocess_client(
     }
 
 
+async def run_serial_link(
+    session_path: str,
+    session: Any,
+    engine: Any,
+    lead_s: float = 3.0,
+    state_cpu_every_s: float | None = 0.25,
+) -> dict[str, Any]:
+    """The session at 1x over the live path: its wristband stream framed as the firmware frames it and
+    written into a pseudo-terminal by another process (``transport.ptyfeed``), read by SerialTransport
+    (loop reader, COBS/CRC decode, device clock model); the headset client in another process sends
+    the headset stream on this machine's clock (``clock="headset"``, mapped by its clock model). The CPU
+    share is taken from 1 s after the first sample to 0.5 s before the last."""
+    import tty
+
+    from hoov_edge.transport.serial import SerialTransport
+
+    master, slave = os.openpty()
+    tty.setraw(slave)  # raw before the first byte arrives (pyserial sets it again when it opens)
+    transport = SerialTransport(os.ttyname(slave))
+    server = HeadsetServer(port=0)
+    await server.start()
+    pipe = Pipeline(transport, engine=engine, server=server, config=PipelineConfig())
+    server.on_message = pipe.on_headset_message
+    server.on_connection = pipe.on_headset_connection
+    duration = float(session.duration)
+    t0 = time.monotonic() + lead_s  # the monotonic clock is the machine's: both processes share it
+    py = sys.executable
+    feeder = subprocess.Popen(
+        [py, "-m", "hoov_edge.transport.ptyfeed", "--session", session_path, "--fd", str(master),
+         "--t0", f"{t0:.6f}"],
+        pass_fds=(master,), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    client = subprocess.Popen(
+        [py, "-m", "hoov_edge.headset.client", "--session", session_path, "--url", server.url,
+         "--t0", f"{t0:.6f}", "--linger", "0.5"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    for proc in (feeder, client):
+        pin_process(proc.pid, client_cpus())
+    stop = asyncio.Event()
+    window: list[tuple[float, float]] = []
+    states: list[tuple[float, float, str]] = []
+
+    async def watch() -> None:
+        await asyncio.sleep(max(0.0, t0 + 1.0 - time.monotonic()))
+        window.append((time.monotonic(), time.process_time()))
+        end = t0 + duration - 0.5
+        while time.monotonic() < end:
+            if state_cpu_every_s is not None:
+                states.append((time.monotonic(), time.process_time(), pipe.tracker.state_name()))
+            await asyncio.sleep(min(state_cpu_every_s or 1.0, max(0.0, end - time.monotonic())))
+        window.append((time.monotonic(), time.process_time()))
+        while feeder.poll() is None or client.poll() is None:
+            await asyncio.sleep(0.25)
+        stop.set()
+
+    try:
+        w = asyncio.create_task(watch())
+        await pipe.run(stop=stop)
+        await w
+    finally:
+        for proc in (feeder, client):
+            if proc.poll() is None:
+                proc.kill()
+            proc.communicate()
+        os.close(master)
+        os.close(slave)
+        await server.stop()
+    (w0, c0), (w1, c1) = window
+    by_state: dict[str, dict[str, float]] = {}
+    for (a0, b0, s0), (a1, b1, s1) in itertools.pairwise(states):
+        if s0 == s1:
+            d = by_state.setdefault(s0, {"cpu_s": 0.0, "wall_s": 0.0})
+            d["cpu_s"] += b1 - b0
+            d["wall_s"] += a1 - a0
+    return {"pipeline": pipe, "wall_s": w1 - w0, "cpu_s": c1 - c0, "cpu_by_state": by_state}
+
+
 def _simulate(duration: float, seed: int, path: Path) -> Any:
     from hoov_edge.data.session import write_session
     from hoov_edge.sim.generator import SimConfig, simulate_session
@@ -243,11 +321,24 @@ def run_bench(
                 "latency_step": _pcts(pipe2.stats.step_latency_s),
                 "latency_e2e_step": _pcts(pipe2.stats.e2e_latency_s),
                 # the share while the hand is in the headset's view (no model steps) and out of it
-                "cpu_share_by_state": {
-                    k: {"share": v["cpu_s"] / v["wall_s"], "wall_s": v["wall_s"]}
-                    for k, v in sorted(r2["cpu_by_state"].items())
-                    if v["wall_s"] > 0
-                },
+                "cpu_share_by_state": _by_state(r2["cpu_by_state"]),
+            }
+            # the same session over the live path: pty + SerialTransport + clock models
+            progress(f"[bench] streaming {realtime_s:g} s at 1x over a serial link (pty) ...")
+            r4 = asyncio.run(run_serial_link(str(p2), s2, engine))
+            pipe4: Pipeline = r4["pipeline"]
+            out["serial_link"] = {
+                "session_s": s2.duration,
+                "wall_s": r4["wall_s"],
+                "cpu_s": r4["cpu_s"],
+                "cpu_share_of_one_core": r4["cpu_s"] / r4["wall_s"],
+                "imu_samples": pipe4.stats.imu_samples,
+                "model_steps": pipe4.tracker.stats.steps,
+                "decode_errors": pipe4.transport.stats.errors
+                if hasattr(pipe4.transport.stats, "errors")
+                else 0,
+                "latency_step": _pcts(pipe4.stats.step_latency_s),
+                "cpu_share_by_state": _by_state(r4["cpu_by_state"]),
             }
         # 3) long run: memory growth
         if memory_minutes > 0:
@@ -273,6 +364,14 @@ def run_bench(
                 "speed_x": s3.duration / r3["wall_s"],
             }
     return out
+
+
+def _by_state(by: dict[str, dict[str, float]]) -> dict[str, dict[str, float]]:
+    return {
+        k: {"share": v["cpu_s"] / v["wall_s"], "wall_s": v["wall_s"]}
+        for k, v in sorted(by.items())
+        if v["wall_s"] > 0
+    }
 
 
 def format_report(r: dict[str, Any]) -> str:
@@ -317,6 +416,16 @@ def format_report(r: dict[str, Any]) -> str:
         parts = [f"{k} {100 * v['share']:.1f} % ({v['wall_s']:.1f} s)" for k, v in by.items()]
         if parts:
             lines.append("  by tracker state: " + ", ".join(parts))
+    if "serial_link" in r:
+        sl = r["serial_link"]
+        parts = [f"{k} {100 * v['share']:.1f} %" for k, v in sl.get("cpu_share_by_state", {}).items()]
+        lines.append(
+            f"CPU at 427 Hz over a serial link (pty, SerialTransport, clock models): "
+            f"{100 * sl['cpu_share_of_one_core']:.1f} % of one core ({sl['cpu_s']:.2f} s CPU in "
+            f"{sl['wall_s']:.1f} s; {sl['imu_samples']} samples, {sl['model_steps']} steps"
+            + (f"; {', '.join(parts)}" if parts else "")
+            + ")"
+        )
     if "memory" in r:
         m = r["memory"]
         lines.append(
