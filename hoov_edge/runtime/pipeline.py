@@ -142,6 +142,7 @@ class Pipeline:
         self.device_hello: DeviceHello | None = None
         self._si_hello: DeviceHello | None = None  # the HELLO that _si_row was computed from
         self._si_row = np.ones(6)
+        self._si_list = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)  # _si_row as floats
         self.resampler: ImuResampler | None = None
         make = tracker_factory or Tracker
         self.tracker = make(engine=engine, config=self.config.tracker)
@@ -192,7 +193,7 @@ class Pipeline:
             raise ValueError(f"another headset (client {self._primary}) is already streaming")
         if src.clock is not None:
             src.clock.observe(msg.t, recv_wall)
-            t = float(src.clock.to_host(msg.t))
+            t = src.clock.to_host_list([float(msg.t)])[0]  # to_host on floats (pinned bit for bit)
         else:
             t = msg.t
         if t <= src.last_t:
@@ -285,17 +286,24 @@ class Pipeline:
             self._imu.append((host[0], None, "gap", tb.gap))  # type: ignore[arg-type]
         if self._si_hello is not self.device_hello:  # raw -> SI factors (ProtocolError on a bad HELLO)
             self._si_row = si_scale_row(self.device_hello)
+            self._si_list = tuple(float(v) for v in self._si_row)
             self._si_hello = self.device_hello
         skip = b.n - len(host)  # overlap trimmed by the timeline
-        si = b.samples[skip:].astype(np.float64) * self._si_row  # (n, 6): acc m/s^2 | gyro rad/s
         if self.recorder is not None:
+            si = b.samples[skip:].astype(np.float64) * self._si_row  # (n, 6): acc m/s^2 | gyro rad/s
             self.recorder.imu(tb.host_t, si[:, :3], si[:, 3:], b.samples[skip:], recv_wall)
+            rows = si.tolist()
+        else:  # the same products on Python floats (int16 -> float64 is exact): numpy costs more for 4 x 6
+            c0, c1, c2, c3, c4, c5 = self._si_list
+            rows = [
+                [r[0] * c0, r[1] * c1, r[2] * c2, r[3] * c3, r[4] * c4, r[5] * c5]
+                for r in b.samples[skip:].tolist()
+            ]
         now = time.monotonic()
         self._rate_window.append((now, len(host)))
         self._imu_watermark = host[-1]
         last = len(host) - 1
         rs = self.resampler
-        rows = si.tolist()
         imu = self._imu
         for k, t in enumerate(host):
             r = rows[k]
