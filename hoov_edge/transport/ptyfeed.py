@@ -16,25 +16,19 @@ import time
 from typing import Any
 
 from hoov_edge.transport.codec import frame_serial
-from hoov_edge.transport.replay import session_to_wire
+from hoov_edge.transport.replay import session_to_wire, wire_schedule
 
 
 def serial_schedule(
     session: Any, samples_per_frame: int = 4, hello_every_s: float = 5.0
 ) -> list[tuple[float, bytes]]:
-    """(device s of the data's last sample, bytes to write) in order; a HELLO leads and recurs."""
+    """(device s of the data's last sample, bytes to write) in order: the replay transport's schedule
+    (``wire_schedule``), each message framed for the serial link; a HELLO leads and recurs."""
     hello, batches, _ = session_to_wire(session, samples_per_frame)
-    tick_s = hello.tick_ns * 1e-9
-    hello_bytes = b"\x00" + frame_serial(hello)  # a leading delimiter, as after a reset
-    out: list[tuple[float, bytes]] = [(0.0, hello_bytes)]
-    last_hello = 0.0
-    for b in batches:
-        t_last = b.t0 * tick_s + (b.n - 1) * b.period_ns * 1e-9
-        data = frame_serial(b)
-        if t_last - last_hello >= hello_every_s:
-            last_hello = t_last
-            data = frame_serial(hello) + data
-        out.append((t_last, data))
+    hello_frame = frame_serial(hello)
+    out: list[tuple[float, bytes]] = [(0.0, b"\x00" + hello_frame)]  # a leading delimiter, as after a reset
+    for t_last, hello_due, b in wire_schedule(hello, batches, hello_every_s):
+        out.append((t_last, (hello_frame if hello_due else b"") + frame_serial(b)))
     return out
 
 

@@ -114,6 +114,23 @@ def wire_arrays(
     return np.concatenate(ts), acc, gyro
 
 
+def wire_schedule(
+    hello: Hello, batches: list[ImuBatch], hello_every_s: float = 5.0
+) -> list[tuple[float, bool, ImuBatch]]:
+    """(device s of the batch's last sample, is a HELLO due before it, batch) in order: when a wristband
+    sends each batch, and where it repeats its HELLO (the serial firmware: every 5 s of stream)."""
+    tick_s = hello.tick_ns * 1e-9
+    out = []
+    last_hello = 0.0
+    for b in batches:
+        t_last = b.t0 * tick_s + (b.n - 1) * b.period_ns * 1e-9
+        due = t_last - last_hello >= hello_every_s
+        if due:
+            last_hello = t_last
+        out.append((t_last, due, b))
+    return out
+
+
 class ReplayTransport(Transport):
     """Wristband messages from a session (object or file path)."""
 
@@ -144,7 +161,7 @@ class ReplayTransport(Transport):
         self.sent = 0
         self.commands: list[Message] = []  # what the pipeline sent to the "wristband"
         self.done = asyncio.Event()
-        self._last_hello = 0.0  # device s of the last HELLO sent
+        self.schedule = wire_schedule(self.hello, self.batches, hello_every_s)
 
     def describe(self) -> str:
         sp = "max" if self.speed is None else f"{self.speed:g}x"
@@ -178,27 +195,23 @@ class ReplayTransport(Transport):
                 return
         await self._queue.put(item)
 
-    def _batch_end_s(self, b: ImuBatch, tick_s: float) -> float:
-        return b.t0 * tick_s + (b.n - 1) * b.period_ns * 1e-9  # device s of the batch's last sample
-
-    def _emit(self, k: int, tick_s: float) -> Received:
-        """Batch ``k`` as delivered (a HELLO first when one is due, like the serial firmware's 5 s)."""
-        b = self.batches[k]
-        t_last = self._batch_end_s(b, tick_s)
-        if t_last - self._last_hello >= self.hello_every_s:
-            self._last_hello = t_last
+    def _emit(self, k: int) -> Received:
+        """Batch ``k`` as delivered to the sink (its HELLO first when one is due)."""
+        _, hello_due, b = self.schedule[k]
+        if hello_due:
             self._sink(Received(self.hello, time.monotonic()))  # type: ignore[misc]
         self.stats.messages_in += 1
         self.sent += 1
         return Received(b, time.monotonic())
 
-    async def _paced_into_sink(self, k: int, wall0: float, tick_s: float) -> int:
+    async def _paced_into_sink(self, k: int, wall0: float) -> int:
         """Paced replay into a sink: each batch is handed over from a loop timer callback at its time, one
         event-loop pass per batch as the serial loop reader's readiness callback (a task sleeping until
         each batch costs two). Returns the next batch index (all of them, or where the sink went away)."""
         loop = asyncio.get_running_loop()
         speed = float(self.speed)  # type: ignore[arg-type]
-        n = len(self.batches)
+        sched = self.schedule
+        n = len(sched)
         handle: asyncio.TimerHandle | None = None
         while k < n and self._sink is not None:
             fut: asyncio.Future[Any] = loop.create_future()
@@ -210,11 +223,11 @@ class ReplayTransport(Transport):
                     sink = self._sink
                     if sink is None or fut.done():
                         break
-                    due = wall0 + self._batch_end_s(self.batches[k], tick_s) / speed
+                    due = wall0 + sched[k][0] / speed
                     if due > loop.time():
                         handle = loop.call_at(due, fire)
                         return
-                    sink(self._emit(k, tick_s))
+                    sink(self._emit(k))
                     k += 1
                     wait = self._room() if self._room is not None else None
                     if wait is not None:  # backpressure: the task waits, then a new chain starts
@@ -240,22 +253,18 @@ class ReplayTransport(Transport):
         await self._put_wait(Received(self.hello, time.monotonic()))
         self.stats.messages_in += 1
         wall0 = time.monotonic()
-        tick_s = self.hello.tick_ns * 1e-9
-        self._last_hello = 0.0
         k0 = 0
         if self.speed is not None and self._sink is not None:
-            k0 = await self._paced_into_sink(0, wall0, tick_s)
-        for k in range(k0, len(self.batches)):  # the queue (as fast as possible, or no sink)
-            b = self.batches[k]
-            t_last = self._batch_end_s(b, tick_s)
+            k0 = await self._paced_into_sink(0, wall0)
+        for k in range(k0, len(self.schedule)):  # the queue (as fast as possible, or no sink)
+            t_last, hello_due, b = self.schedule[k]
             if self.speed is not None:
                 delay = wall0 + t_last / self.speed - time.monotonic()
                 if delay > 0:
                     await asyncio.sleep(delay)
             elif k % 64 == 0:
                 await asyncio.sleep(0)
-            if t_last - self._last_hello >= self.hello_every_s:  # like the serial firmware: HELLO every 5 s
-                self._last_hello = t_last
+            if hello_due:
                 await self._put_wait(Received(self.hello, time.monotonic()))
             await self._put_wait(Received(b, time.monotonic()))
             self.stats.messages_in += 1
