@@ -151,15 +151,9 @@ async def run_with_subprocess_client(
             proc.kill()
             out, _ = proc.communicate()
         await server.stop()
-    by_state: dict[str, dict[str, float]] = {}
-    for (w0, c0, s0), (w1, c1, s1) in itertools.pairwise(states):
-        if s0 == s1:
-            d = by_state.setdefault(s0, {"cpu_s": 0.0, "wall_s": 0.0})
-            d["cpu_s"] += c1 - c0
-            d["wall_s"] += w1 - w0
     return {
         "pipeline": pipe,
-        "cpu_by_state": by_state,
+        "cpu_by_state": _split_by_state(states),
         "wall_s": wall,
         "cpu_s": cpu,
         "rss": samples,
@@ -236,13 +230,19 @@ async def run_serial_link(
         os.close(slave)
         await server.stop()
     (w0, c0), (w1, c1) = window
+    return {"pipeline": pipe, "wall_s": w1 - w0, "cpu_s": c1 - c0, "cpu_by_state": _split_by_state(states)}
+
+
+def _split_by_state(states: list[tuple[float, float, str]]) -> dict[str, dict[str, float]]:
+    """(wall, process CPU, tracker state) samples -> CPU and wall seconds per state, from consecutive
+    samples in the same state (an interval with a state change belongs to neither)."""
     by_state: dict[str, dict[str, float]] = {}
-    for (a0, b0, s0), (a1, b1, s1) in itertools.pairwise(states):
+    for (w0, c0, s0), (w1, c1, s1) in itertools.pairwise(states):
         if s0 == s1:
             d = by_state.setdefault(s0, {"cpu_s": 0.0, "wall_s": 0.0})
-            d["cpu_s"] += b1 - b0
-            d["wall_s"] += a1 - a0
-    return {"pipeline": pipe, "wall_s": w1 - w0, "cpu_s": c1 - c0, "cpu_by_state": by_state}
+            d["cpu_s"] += c1 - c0
+            d["wall_s"] += w1 - w0
+    return by_state
 
 
 def _simulate(duration: float, seed: int, path: Path) -> Any:
