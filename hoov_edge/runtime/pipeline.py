@@ -143,6 +143,7 @@ class Pipeline:
         self._si_hello: DeviceHello | None = None  # the HELLO that _si_row was computed from
         self._si_row = np.ones(6)
         self._si_list = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)  # _si_row as floats
+        self._ingest_error: Exception | None = None  # raised while merging a directly delivered message
         self.resampler: ImuResampler | None = None
         make = tracker_factory or Tracker
         self.tracker = make(engine=engine, config=self.config.tracker)
@@ -458,7 +459,7 @@ class Pipeline:
         headset_grace_s: float = 5.0,
     ) -> None:
         """Run until the transport ends (replay) or ``stop`` is set; then flush what is pending."""
-        self._ingest_error: Exception | None = None
+        self._ingest_error = None
         if self.config.direct:
             self.transport.set_sink(self._ingest, self._room)
         await self.transport.start()
