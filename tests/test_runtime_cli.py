@@ -73,3 +73,19 @@ def test_runtime_packages_never_import_torch() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
+
+
+def test_default_export_keeps_stdout_for_the_command(monkeypatch: pytest.MonkeyPatch, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``bench --json`` / ``demo --json`` export the shipped checkpoint first: the exporter's summary line
+    must not land in the JSON on stdout."""
+    import hoov_edge.export.cli as export_cli
+    from hoov_edge.runtime import cli as runtime_cli
+
+    def fake_export_one(ckpt, profile, out, latency=True, quiet=False):  # type: ignore[no-untyped-def]
+        print(f"{out}: cpu-int8 OK, step 4.83 MB")
+        return 1  # no files written: _export_default returns None
+
+    monkeypatch.setattr(export_cli, "export_one", fake_export_one)
+    assert runtime_cli._export_default() is None
+    got = capsys.readouterr()
+    assert got.out == "" and "cpu-int8 OK" in got.err

@@ -9,7 +9,7 @@ import signal
 import sys
 import tempfile
 import time
-from contextlib import suppress
+from contextlib import redirect_stdout, suppress
 from pathlib import Path
 from typing import Any
 
@@ -119,7 +119,9 @@ def _export_default(note: Any = None) -> Path | None:
     out = Path(tempfile.mkdtemp(prefix="hoov-export-")) / "cpu-int8"
     if note is not None:
         note(f"exporting {ckpt.name} for the CPU (cpu-int8) ...")
-    rc = export_one(str(ckpt), resolve_profile("cpu-int8"), str(out), latency=False, quiet=True)
+    # the exporter prints its summary line on stdout: keep stdout for the command's own output (--json)
+    with redirect_stdout(sys.stderr):
+        rc = export_one(str(ckpt), resolve_profile("cpu-int8"), str(out), latency=False, quiet=True)
     if rc == 0 and (out / "step.onnx").is_file():
         return out
     failed = out.with_name(out.name + ".failed")
