@@ -172,7 +172,8 @@ async def run_serial_link(
     written into a pseudo-terminal by another process (``transport.ptyfeed``), read by SerialTransport
     (loop reader, COBS/CRC decode, device clock model); the headset client in another process sends
     the headset stream on this machine's clock (``clock="headset"``, mapped by its clock model). The CPU
-    share is taken from 1 s after the first sample to 0.5 s before the last."""
+    share is taken from 1 s after the first sample to 0.5 s before the last (a fifth and a tenth of a
+    session shorter than 5 s)."""
     import tty
 
     from hoov_edge.transport.serial import SerialTransport
@@ -205,9 +206,10 @@ async def run_serial_link(
     states: list[tuple[float, float, str]] = []
 
     async def watch() -> None:
-        await asyncio.sleep(max(0.0, t0 + 1.0 - time.monotonic()))
+        # the window: 1 s after the first sample to 0.5 s before the last (less for a short session)
+        await asyncio.sleep(max(0.0, t0 + min(1.0, 0.2 * duration) - time.monotonic()))
         window.append((time.monotonic(), time.process_time()))
-        end = t0 + duration - 0.5
+        end = t0 + duration - min(0.5, 0.1 * duration)
         while time.monotonic() < end:
             if state_cpu_every_s is not None:
                 states.append((time.monotonic(), time.process_time(), pipe.tracker.state_name()))
