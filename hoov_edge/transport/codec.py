@@ -411,17 +411,7 @@ def cobs_decode(data: bytes | bytearray | memoryview) -> bytes:
         raise ProtocolError("cobs", "empty COBS block")
     out = bytearray()
     i = 0
-    if 0 not in buf:  # the usual case (a frame split on its delimiters): no per-block zero checks
-        while i < n:
-            code = buf[i]
-            end = i + code
-            if end > n:
-                raise ProtocolError("cobs", f"code {code} at offset {i} runs past the end ({n} bytes)")
-            out += buf[i + 1 : end]
-            i = end
-            if code != 0xFF and i < n:
-                out.append(0)
-        return bytes(out)
+    zeros = 0 in buf  # one scan; the usual input (a frame split on its delimiters) has none
     while i < n:
         code = buf[i]
         if code == 0:
@@ -430,7 +420,7 @@ def cobs_decode(data: bytes | bytearray | memoryview) -> bytes:
         if end > n:
             raise ProtocolError("cobs", f"code {code} at offset {i} runs past the end ({n} bytes)")
         block = buf[i + 1 : end]
-        if 0 in block:
+        if zeros and 0 in block:
             raise ProtocolError("cobs", "zero byte inside a block")
         out += block
         i = end
