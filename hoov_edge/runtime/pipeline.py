@@ -140,9 +140,8 @@ class Pipeline:
         self.health = StreamHealth()
         self.timeline = DeviceTimeline(clock=clock, health=self.health)
         self.device_hello: DeviceHello | None = None
-        self._si_hello: DeviceHello | None = None  # the HELLO that _si_row was computed from
-        self._si_row = np.ones(6)
-        self._si_list = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)  # _si_row as floats
+        self._si_hello: DeviceHello | None = None  # the HELLO that _si_scale was computed from
+        self._si_scale = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)  # raw -> SI factors (acc m/s^2 x3, gyro rad/s x3)
         self._ingest_error: Exception | None = None  # raised while merging a directly delivered message
         self.resampler: ImuResampler | None = None
         make = tracker_factory or Tracker
@@ -286,20 +285,17 @@ class Pipeline:
         if tb.gap:
             self._imu.append((host[0], None, "gap", tb.gap))  # type: ignore[arg-type]
         if self._si_hello is not self.device_hello:  # raw -> SI factors (ProtocolError on a bad HELLO)
-            self._si_row = si_scale_row(self.device_hello)
-            self._si_list = tuple(float(v) for v in self._si_row)
+            self._si_scale = tuple(float(v) for v in si_scale_row(self.device_hello))
             self._si_hello = self.device_hello
         skip = b.n - len(host)  # overlap trimmed by the timeline
+        # raw -> SI on Python floats (int16 -> float64 is exact; each product the same IEEE multiply as
+        # numpy's): numpy costs more than the math for 4 x 6 values
+        c0, c1, c2, c3, c4, c5 = self._si_scale
+        raw = b.samples[skip:].tolist()
+        rows = [[r[0] * c0, r[1] * c1, r[2] * c2, r[3] * c3, r[4] * c4, r[5] * c5] for r in raw]
         if self.recorder is not None:
-            si = b.samples[skip:].astype(np.float64) * self._si_row  # (n, 6): acc m/s^2 | gyro rad/s
+            si = np.array(rows, dtype=np.float64).reshape(-1, 6)  # (n, 6): acc m/s^2 | gyro rad/s
             self.recorder.imu(tb.host_t, si[:, :3], si[:, 3:], b.samples[skip:], recv_wall)
-            rows = si.tolist()
-        else:  # the same products on Python floats (int16 -> float64 is exact): numpy costs more for 4 x 6
-            c0, c1, c2, c3, c4, c5 = self._si_list
-            rows = [
-                [r[0] * c0, r[1] * c1, r[2] * c2, r[3] * c3, r[4] * c4, r[5] * c5]
-                for r in b.samples[skip:].tolist()
-            ]
         now = time.monotonic()
         self._rate_window.append((now, len(host)))
         self._imu_watermark = host[-1]
