@@ -126,15 +126,8 @@ async def run_with_subprocess_client(
                 )
                 await asyncio.sleep(sample_every_s)
 
-        async def state_sampler() -> None:
-            if state_cpu_every_s is None:
-                return
-            while not stop_sampling.is_set():
-                states.append((time.monotonic(), time.process_time(), pipe.tracker.state_name()))
-                await asyncio.sleep(state_cpu_every_s)
-
         st = asyncio.create_task(sampler())
-        st2 = asyncio.create_task(state_sampler())
+        st2 = asyncio.create_task(_sample_states(states, pipe, state_cpu_every_s, stop_sampling))
         wall0, cpu0 = time.monotonic(), time.process_time()
         await pipe.run()
         wall, cpu = time.monotonic() - wall0, time.process_time() - cpu0
@@ -210,10 +203,8 @@ async def run_serial_link(
         await asyncio.sleep(max(0.0, t0 + min(1.0, 0.2 * duration) - time.monotonic()))
         window.append((time.monotonic(), time.process_time()))
         end = t0 + duration - min(0.5, 0.1 * duration)
-        while time.monotonic() < end:
-            if state_cpu_every_s is not None:
-                states.append((time.monotonic(), time.process_time(), pipe.tracker.state_name()))
-            await asyncio.sleep(min(state_cpu_every_s or 1.0, max(0.0, end - time.monotonic())))
+        await _sample_states(states, pipe, state_cpu_every_s, stop, until=end)
+        await asyncio.sleep(max(0.0, end - time.monotonic()))  # (no sampler: wait for the window's end)
         window.append((time.monotonic(), time.process_time()))
         while feeder.poll() is None or client.poll() is None:
             await asyncio.sleep(0.25)
@@ -233,6 +224,22 @@ async def run_serial_link(
         await server.stop()
     (w0, c0), (w1, c1) = window
     return {"pipeline": pipe, "wall_s": w1 - w0, "cpu_s": c1 - c0, "cpu_by_state": _split_by_state(states)}
+
+
+async def _sample_states(
+    states: list[tuple[float, float, str]],
+    pipe: Pipeline,
+    every_s: float | None,
+    stop: asyncio.Event,
+    until: float = float("inf"),
+) -> None:
+    """Append (wall, process CPU, tracker state) every ``every_s`` (``None``: not at all) until ``stop``
+    is set or the monotonic time ``until`` (the last sleep ends there)."""
+    if every_s is None:
+        return
+    while not stop.is_set() and time.monotonic() < until:
+        states.append((time.monotonic(), time.process_time(), pipe.tracker.state_name()))
+        await asyncio.sleep(min(every_s, max(0.0, until - time.monotonic())))
 
 
 def _split_by_state(states: list[tuple[float, float, str]]) -> dict[str, dict[str, float]]:
@@ -336,9 +343,7 @@ def run_bench(
                 "cpu_share_of_one_core": r4["cpu_s"] / r4["wall_s"],
                 "imu_samples": pipe4.stats.imu_samples,
                 "model_steps": pipe4.tracker.stats.steps,
-                "decode_errors": pipe4.transport.stats.errors
-                if hasattr(pipe4.transport.stats, "errors")
-                else 0,
+                "decode_errors": pipe4.transport.stats.errors,
                 "latency_step": _pcts(pipe4.stats.step_latency_s),
                 "cpu_share_by_state": _by_state(r4["cpu_by_state"]),
             }
