@@ -173,9 +173,7 @@ class HeadsetServer:
         try:
             msg = parse_message(raw)
         except ProtocolError as exc:
-            info.rejected += 1
-            self.stats.rejected += 1
-            c.send_text(encode(ErrorReply(error=str(exc)[:300])).encode())
+            self._reject(c, info, str(exc))
             return
         info.received += 1
         self.stats.received += 1
@@ -186,10 +184,14 @@ class HeadsetServer:
             try:
                 self.on_message(info, msg, now)
             except Exception as exc:  # the runtime rejected it (e.g. a time going backwards)
-                info.rejected += 1
-                self.stats.rejected += 1
                 log.debug("message from client %d rejected: %s", info.id, exc)
-                c.send_text(encode(ErrorReply(error=f"rejected: {exc}"[:300])).encode())
+                self._reject(c, info, f"rejected: {exc}")
+
+    def _reject(self, c: _Connection, info: ClientInfo, text: str) -> None:
+        """Count a rejected message and tell its client why (an ``error`` reply; the connection stays)."""
+        info.rejected += 1
+        self.stats.rejected += 1
+        c.send_text(encode(ErrorReply(error=text[:300])).encode())
 
     async def _keepalive_loop(self) -> None:
         """Ping every open connection each ``ping_interval``; drop those that leave a ping unanswered
