@@ -48,15 +48,8 @@ def replayed(engine: StepEngine, session):  # type: ignore[no-untyped-def]
     return asyncio.run(replay_through_runtime(session, engine, speed=None))
 
 
-def test_runtime_equals_offline_evaluation(engine: StepEngine, session, replayed) -> None:  # type: ignore[no-untyped-def]
-    res = replayed
-    p = res.pipeline
-    assert p.stats.imu_samples == len(session.imu)
-    assert p.tracker.fusion.stats["late_frames"] == 0  # lockstep ordering held
-    fused = offline_fused(session)
-    segs = offline_segments(fused)
-    assert len(segs) >= 2, "the session should leave the view a few times"
-    off = offline_poses(engine, fused)
+def _assert_model_poses_equal(p, off: list[np.ndarray]) -> None:  # type: ignore[no-untyped-def]
+    """The runtime's step outputs, per out-of-view segment, equal the offline evaluation's bit for bit."""
     got: dict[int, list[np.ndarray]] = {}
     for o in p.poses:
         if o.model_pose is not None:
@@ -68,6 +61,17 @@ def test_runtime_equals_offline_evaluation(engine: StepEngine, session, replayed
         run = np.stack(got[k])
         assert run.shape == ref.shape
         np.testing.assert_array_equal(run, ref)  # same features, same graph, same results
+
+
+def test_runtime_equals_offline_evaluation(engine: StepEngine, session, replayed) -> None:  # type: ignore[no-untyped-def]
+    res = replayed
+    p = res.pipeline
+    assert p.stats.imu_samples == len(session.imu)
+    assert p.tracker.fusion.stats["late_frames"] == 0  # lockstep ordering held
+    fused = offline_fused(session)
+    segs = offline_segments(fused)
+    assert len(segs) >= 2, "the session should leave the view a few times"
+    _assert_model_poses_equal(p, offline_poses(engine, fused))
     assert p.tracker.stats.handoffs == len(segs)
     # the runtime's poses went out over the WebSocket to the example client
     assert len(res.client.poses) == p.stats.poses_out
@@ -90,15 +94,8 @@ def test_paced_replay_equals_offline_evaluation(engine: StepEngine, direct: bool
     p = res.pipeline
     assert p.stats.imu_samples == len(short.imu) and p.tracker.fusion.stats["late_frames"] == 0
     off = offline_poses(engine, offline_fused(short))
-    got: dict[int, list[np.ndarray]] = {}
-    for o in p.poses:
-        if o.model_pose is not None:
-            got.setdefault(o.segment, []).append(o.model_pose)
     assert sum(len(x) for x in off) > 0
-    assert sorted(got) == [k for k, x in enumerate(off) if len(x)]
-    for k, ref in enumerate(off):
-        if len(ref):
-            np.testing.assert_array_equal(np.stack(got[k]), ref)
+    _assert_model_poses_equal(p, off)
     assert (res.transport._sink is None) and len(res.client.poses) == p.stats.poses_out
 
 
