@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
+from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.lanes import SCALAR, VECTOR, Ops
 
 GRAVITY = 9.80665  # m/s^2
@@ -137,6 +138,24 @@ class EKFState:
         for k in _COPY_SLOTS:
             setattr(s, k, getattr(self, k))
         s.stats = dict(self.stats)
+        return s
+
+    # the compiled kernel's layout (``_ckernels.Ekf.export`` / ``load``); scalar states only
+    def to_native(self) -> tuple:
+        floats = (*self.q, *self.b, *self.p, *self.sa, self.qa, self.sdt, *self.glp, *self.alp, *self.awl)
+        floats = (*floats, *self.r, self.dlp, self.t, self.t_upd)
+        return floats, bool(self.init), self.rest_t, self.rej_t, tuple(int(self.stats[n]) for n in STAT_NAMES)
+
+    @classmethod
+    def from_native(cls, packed: tuple) -> EKFState:
+        f, init, rest_t, rej_t, stats = packed
+        s = cls()
+        s.q, s.b, s.p, s.sa = f[0:4], f[4:7], f[7:43], f[43:52]
+        s.qa, s.sdt = f[52], f[53]
+        s.glp, s.alp, s.awl, s.r = f[54:57], f[57:60], f[60:63], f[63:72]
+        s.dlp, s.t, s.t_upd = f[72], f[73], f[74]
+        s.init, s.rest_t, s.rej_t = init, rest_t, rej_t
+        s.stats = dict(zip(STAT_NAMES, stats, strict=True))
         return s
 
 
@@ -669,33 +688,76 @@ def _select_state(c: Any, a: EKFState, b: EKFState, keep_stats: bool = False) ->
 
 # ------------------------------------------------------------------------------------------------ public
 class OrientationEKF:
-    """Streaming filter for one IMU (Python-float lanes; the B=1 case of :func:`run_batch`)."""
+    """Streaming filter for one IMU (Python-float lanes; the B=1 case of :func:`run_batch`).
 
-    def __init__(self, config: EKFConfig | None = None) -> None:
+    ``native`` (default): run on the compiled kernels where :func:`hoov_edge.fusion.native.kernels` offers
+    them (the same floats; see that module); False keeps the Python kernels. ``state`` reads and writes
+    the full :class:`EKFState` either way."""
+
+    def __init__(self, config: EKFConfig | None = None, native: bool = True) -> None:
         self.config = config or EKFConfig()
-        self.state = EKFState()
+        self._state = EKFState()
+        self._c: Any = None
+        if native:
+            mod = _native.kernels()
+            if mod is not None:
+                self.attach(mod)
+
+    def attach(self, mod: Any) -> None:
+        """Continue on the compiled kernels of ``mod`` (the current state carries over)."""
+        c = mod.Ekf(_native.ekf_config(self.config))
+        c.load(*self._state.to_native())
+        self._c = c
+
+    @property
+    def native(self) -> bool:
+        return self._c is not None
+
+    @property
+    def state(self) -> EKFState:
+        return self._state if self._c is None else EKFState.from_native(self._c.export())
+
+    @state.setter
+    def state(self, s: EKFState) -> None:
+        if self._c is None:
+            self._state = s
+        else:
+            self._c.load(*s.to_native())
 
     def step(self, t: float, gyro: ArrayLike, acc: ArrayLike) -> NDArray[np.float64]:
         """One sample: host time ``t`` (s), ``gyro`` (rad/s), ``acc`` (m/s^2), sensor frame -> q (4,)."""
         gx, gy, gz = (float(v) for v in gyro)  # type: ignore[union-attr]
         ax, ay, az = (float(v) for v in acc)  # type: ignore[union-attr]
-        self.state = _step(self.state, float(t), (gx, gy, gz), (ax, ay, az), self.config, SCALAR)
-        return np.array(self.state.q)
+        return np.array(self.step_lanes(float(t), (gx, gy, gz), (ax, ay, az)))
 
     def step_lanes(self, t: float, gyro: tuple, acc: tuple) -> tuple:
         """As :meth:`step` with float tuples in and the quaternion tuple out (no numpy overhead)."""
-        self.state = _step(self.state, t, gyro, acc, self.config, SCALAR)
-        return self.state.q
+        if self._c is not None:
+            return self._c.step(t, gyro, acc)  # type: ignore[no-any-return]
+        self._state = _step(self._state, t, gyro, acc, self.config, SCALAR)
+        return self._state.q
+
+    def ori_update_lanes(self, q_meas: tuple, sigma_rad: float) -> None:
+        """Absolute orientation update from a float 4-tuple (sensor->world) with noise ``sigma_rad``."""
+        if self._c is not None:
+            self._c.ori_update(q_meas, sigma_rad)
+        else:
+            self._state = _ori_update(self._state, q_meas, sigma_rad, self.config, SCALAR)
 
     def update_orientation(self, q_meas: ArrayLike, sigma_rad: float) -> NDArray[np.float64]:
         """Absolute orientation update (sensor->world quaternion, noise sigma in rad)."""
         qm = tuple(float(v) for v in np.asarray(q_meas, dtype=np.float64).reshape(4))
-        self.state = _ori_update(self.state, qm, float(sigma_rad), self.config, SCALAR)
-        return np.array(self.state.q)
+        self.ori_update_lanes(qm, float(sigma_rad))
+        return np.array(self.q_lanes)
+
+    @property
+    def q_lanes(self) -> tuple:
+        """The nominal quaternion as a float 4-tuple."""
+        return self._state.q if self._c is None else self._c.q
 
     @property
     def q(self) -> NDArray[np.float64]:
-        return np.array(self.state.q)
+        return np.array(self.q_lanes)
 
     @property
     def bias(self) -> NDArray[np.float64]:
@@ -703,7 +765,7 @@ class OrientationEKF:
 
     @property
     def initialized(self) -> bool:
-        return bool(self.state.init)
+        return bool(self._state.init if self._c is None else self._c.initialized)
 
     @property
     def covariance(self) -> NDArray[np.float64]:

@@ -85,7 +85,7 @@ def _ekf_with_updates(
             # ground truth of sample i refers to the state after sample i
             ekf.update_orientation(noisy[i], sig)
             next_t = tl[i] + period
-        out[i] = ekf.state.q
+        out[i] = ekf.q_lanes
     return out
 
 

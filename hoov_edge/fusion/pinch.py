@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.lanes import VECTOR, Ops
 
 PAPER_RATE = 427.0  # Hz at which D and the threshold were defined
@@ -165,24 +166,71 @@ def _alpha(fc: float, dt: Any) -> Any:
     return dt / (tau + dt)
 
 
-class PinchDetector:
-    """Streaming detector: ``push(t, acc) -> (score, event)``; events are counted in ``events``."""
+# PinchState's fields in the order of ``_ckernels.Pinch.export`` / ``load``
+_NATIVE_FIELDS = ("c", "clp", "m_prev", "x_prev", "lp_hp", "t", "t_event", "armed", "init")
 
-    def __init__(self, config: PinchConfig | None = None) -> None:
+
+class PinchDetector:
+    """Streaming detector: ``push(t, acc) -> (score, event)``; events are counted in ``events``.
+
+    ``native`` (default): the compiled kernel where :func:`hoov_edge.fusion.native.kernels` offers it (the
+    same floats); False keeps the Python kernel. ``state`` reads and writes the :class:`PinchState`."""
+
+    def __init__(self, config: PinchConfig | None = None, native: bool = True) -> None:
         self.config = config or PinchConfig()
         if self.config.mode not in ("reference", "gated"):
             raise ValueError(f"PinchConfig.mode must be 'reference' or 'gated', not {self.config.mode!r}")
-        self.state = PinchState()
-        self.events = 0
+        self._state = PinchState()
+        self._events = 0
+        self._c: Any = None
+        if native:
+            mod = _native.kernels()
+            if mod is not None:
+                self.attach(mod)
+
+    def attach(self, mod: Any) -> None:
+        """Continue on the compiled kernel of ``mod`` (state and event count carry over)."""
+        c = mod.Pinch(_native.pinch_config(self.config, PAPER_RATE))
+        c.load(*(getattr(self._state, k) for k in _NATIVE_FIELDS))
+        c.events = self._events
+        self._c = c
+
+    @property
+    def state(self) -> PinchState:
+        if self._c is None:
+            return self._state
+        s = PinchState()
+        for k, v in zip(_NATIVE_FIELDS, self._c.export(), strict=True):
+            setattr(s, k, v)
+        return s
+
+    @state.setter
+    def state(self, s: PinchState) -> None:
+        if self._c is None:
+            self._state = s
+        else:
+            self._c.load(*(getattr(s, k) for k in _NATIVE_FIELDS))
+
+    @property
+    def events(self) -> int:
+        return self._events if self._c is None else int(self._c.events)
 
     def push(self, t: float, acc: ArrayLike) -> tuple[float, bool]:
         ax, ay, az = (float(v) for v in acc)  # type: ignore[union-attr]
-        return self.push_norm(float(t), math.sqrt(ax * ax + ay * ay + az * az))
+        return self.push_acc(float(t), (ax, ay, az))
+
+    def push_acc(self, t: float, acc: tuple) -> tuple[float, bool]:
+        """One sample from a float 3-tuple (m/s^2): the score of ``|a|``."""
+        if self._c is not None:
+            return self._c.push_acc(t, acc)  # type: ignore[no-any-return]
+        return self.push_norm(t, math.sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]))
 
     def push_norm(self, t: float, m: float) -> tuple[float, bool]:
-        c, ev = _pinch_scalar(self.state, t, m, self.config)
+        if self._c is not None:
+            return self._c.push_norm(t, m)  # type: ignore[no-any-return]
+        c, ev = _pinch_scalar(self._state, t, m, self.config)
         if ev:
-            self.events += 1
+            self._events += 1
         return c, ev
 
 

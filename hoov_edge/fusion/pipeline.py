@@ -35,8 +35,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
 from hoov_edge.fusion import features as F
-from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF, _ori_update
-from hoov_edge.fusion.lanes import SCALAR
+from hoov_edge.fusion import native as _native
+from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
 from hoov_edge.fusion.mount import MountConfig, MountEstimator
 from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
 from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleConfig
@@ -132,17 +132,25 @@ def _flat(v: Any) -> tuple:
 class StreamingFusion:
     """Live form of the pipeline (see the module docstring for the event ordering rule)."""
 
-    def __init__(self, config: FusionConfig | None = None, max_history: int | None = None) -> None:
+    def __init__(
+        self, config: FusionConfig | None = None, max_history: int | None = None, native: bool = True
+    ) -> None:
         """``max_history``: keep at most about that many tracked frames in :attr:`history` (live use; at
-        least ``S_LEN``); None keeps all (needed by :func:`fuse_session`)."""
+        least ``S_LEN``); None keeps all (needed by :func:`fuse_session`). ``native``: the compiled
+        per-sample kernels where available (:mod:`hoov_edge.fusion.native`; the same floats), False: the
+        Python kernels throughout."""
         self.config = cfg = config or FusionConfig()
         if max_history is not None and max_history < F.S_LEN:
             raise ValueError(f"max_history must be >= {F.S_LEN}")
         self._max_history = max_history
-        self.ekf = OrientationEKF(cfg.ekf)
-        self.head = CausalHeadResampler(cfg.resample)
+        self.ekf = OrientationEKF(cfg.ekf, native=native)
+        self.head = CausalHeadResampler(cfg.resample, native=native)
         self.mount = MountEstimator(cfg.mount)
-        self.pinch = PinchDetector(cfg.pinch)
+        self.pinch = PinchDetector(cfg.pinch, native=native)
+        mod = _native.kernels() if native else None
+        self._x_row = _x_row_py if mod is None else mod.x_row
+        self._mul_conj = _mul_conj_py if mod is None else mod.q_mul_conj
+        self._delay = cfg.resample.delay
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
         self._q_mount: tuple = self._fixed or (1.0, 0.0, 0.0, 0.0)
         self._pending: list[tuple] = []
@@ -226,9 +234,9 @@ class StreamingFusion:
             self._q_mount = self.mount.update(qh, q_then)
             self.stats["mount_pairs"] += 1
         if self.config.orientation_updates and (self._fixed is not None or self.mount.calibrated):
-            q_now = self.ekf.state.q
+            q_now = self.ekf.q_lanes
             qm = g.lq_mul(g.lq_mul(qh, self._q_mount), g.lq_mul(g.lq_conj(q_then), q_now))
-            self.ekf.state = _ori(self.ekf, qm, self.config.orientation_sigma)
+            self.ekf.ori_update_lanes(qm, self.config.orientation_sigma)
             self.stats["orientation_updates"] += 1
 
     # ----------------------------------------------------------------------------------------- IMU input
@@ -241,14 +249,13 @@ class StreamingFusion:
         if self._pending:
             self._apply_due(t)
         q = self.ekf.step_lanes(t, gyro_t, acc_t)
-        if math.isfinite(t) and t > self._last_imu_t:
+        if t > self._last_imu_t and t != math.inf:  # (a NaN t compares false)
             self._last_imu_t = t
             self._hist_t.append(t)
             self._hist_q.append(q)
-        hp, hq, hflag = self.head.query(t - self.config.resample.delay)
-        qm = self._q_mount
-        wq = g.lq_mul(q, g.lq_conj(qm))
-        score, ev = self.pinch.push_norm(t, _norm3(acc_t))
+        hp, hq, hflag = self.head.query(t - self._delay)
+        wq = self._mul_conj(q, self._q_mount)
+        score, ev = self.pinch.push_acc(t, acc_t)
         x = None
         if self._frame is not None:
             x = self._x(acc_t, gyro_t, hp, hq, q, wq)
@@ -259,12 +266,7 @@ class StreamingFusion:
 
     def _x(self, acc: tuple, gyro: tuple, hp: tuple, hq: tuple, q: tuple, wq: tuple) -> NDArray[np.float32]:
         o, rl = self._frame_lanes  # type: ignore[misc]
-        isf = math.isfinite
-        if not (isf(acc[0]) and isf(acc[1]) and isf(acc[2])):
-            acc = tuple(v if isf(v) else 0.0 for v in acc)
-        if not (isf(gyro[0]) and isf(gyro[1]) and isf(gyro[2])):
-            gyro = tuple(v if isf(v) else 0.0 for v in gyro)
-        return np.array(F.x_row_lanes(o, rl, acc, gyro, hp, hq, q, wq), dtype=np.float32)
+        return np.array(self._x_row(o, rl, acc, gyro, hp, hq, q, wq), dtype=np.float32)
 
     # ------------------------------------------------------------------------------------------ hand-off
     def begin_out_of_view(self) -> tuple[F.HandoffFrame, NDArray[np.float32]]:
@@ -314,12 +316,20 @@ class StreamingFusion:
         return out
 
 
-def _norm3(v: tuple) -> float:
-    return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+def _x_row_py(
+    o: tuple, rl: tuple, acc: tuple, gyro: tuple, hp: tuple, hq: tuple, q: tuple, wq: tuple
+) -> tuple:
+    """X row with non-finite acc / gyro components read as 0 (the Python form of ``_ckernels.x_row``)."""
+    isf = math.isfinite
+    if not (isf(acc[0]) and isf(acc[1]) and isf(acc[2])):
+        acc = tuple(v if isf(v) else 0.0 for v in acc)
+    if not (isf(gyro[0]) and isf(gyro[1]) and isf(gyro[2])):
+        gyro = tuple(v if isf(v) else 0.0 for v in gyro)
+    return F.x_row_lanes(o, rl, acc, gyro, hp, hq, q, wq)
 
 
-def _ori(ekf: OrientationEKF, qm: tuple, sigma: float) -> Any:
-    return _ori_update(ekf.state, qm, sigma, ekf.config, SCALAR)
+def _mul_conj_py(a: tuple, b: tuple) -> tuple:
+    return g.lq_mul(a, g.lq_conj(b))
 
 
 def _build_s_from(frame: F.HandoffFrame, hist: list[tuple]) -> NDArray[np.float32]:

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
+from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.lanes import SCALAR, VECTOR, Ops
 
 
@@ -105,9 +106,12 @@ def _extrap_lanes(
 
 
 class CausalHeadResampler:
-    """Streaming form: ``push(t, pos, quat)`` visible frames in time order, ``query(tau)`` per IMU sample."""
+    """Streaming form: ``push(t, pos, quat)`` visible frames in time order, ``query(tau)`` per IMU sample.
 
-    def __init__(self, config: ResampleConfig | None = None) -> None:
+    ``native`` (default): queries run on the compiled spline where :func:`hoov_edge.fusion.native.kernels`
+    offers it (the same floats; the frames stay readable in ``t`` / ``p`` / ``q``); False keeps Python."""
+
+    def __init__(self, config: ResampleConfig | None = None, native: bool = True) -> None:
         self.config = config or ResampleConfig()
         self.t: list[float] = []
         self.p: list[tuple] = []
@@ -115,6 +119,19 @@ class CausalHeadResampler:
         self.dropped = 0  # frames refused (non-finite or not after the previous frame)
         self._seg_key: tuple | None = None
         self._seg: tuple = ()
+        self._c: Any = None
+        if native:
+            mod = _native.kernels()
+            if mod is not None and self.config.buffer <= mod.HEAD_MAX:
+                self.attach(mod)
+
+    def attach(self, mod: Any) -> None:
+        """Answer queries with the compiled spline of ``mod`` from now on (the frames carry over)."""
+        c = mod.HeadSpline(self.config.max_gap, self.config.max_extrapolation, self.config.buffer)
+        for t, p, q in zip(self.t, self.p, self.q, strict=True):
+            c.push(t, p, q)
+        self._c = c
+        self.query = c.query  # type: ignore[method-assign]
 
     def push(self, t: float, pos: tuple, quat: tuple) -> bool:
         isf = math.isfinite
@@ -132,6 +149,8 @@ class CausalHeadResampler:
         self.q.append(g.lq_normalize(tuple(float(v) for v in quat)))
         if len(self.t) > self.config.buffer:
             del self.t[0], self.p[0], self.q[0]
+        if self._c is not None:
+            self._c.push(self.t[-1], self.p[-1], self.q[-1])
         return True
 
     def query(self, tau: float) -> tuple[tuple, tuple, int]:

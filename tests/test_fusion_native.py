@@ -1,0 +1,301 @@
+"""The compiled per-sample kernels (``hoov_edge.fusion._ckernels``) against the Python kernels, bit for bit.
+
+Every comparison is on the IEEE bit patterns (so a -0.0 for a 0.0 fails too), on random streams that reach
+the branches a recorded session may not: rest, gaps, saturation, non-finite values, timestamps going
+backwards, orientation updates with and without a reset, head frames with gaps and buffer overflow.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import struct
+import subprocess
+import sys
+import types
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from hoov_edge.fusion import features as F
+from hoov_edge.fusion import native
+from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
+from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
+from hoov_edge.fusion.pipeline import FusionConfig, StreamingFusion
+from hoov_edge.fusion.resample import CausalHeadResampler, ResampleConfig
+
+MOD = native.kernels()
+
+
+def _bits(v: object) -> bytes:
+    """IEEE bit patterns of every float in a nested tuple / list (ints and bools as they are)."""
+    out = bytearray()
+    stack = [v]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, (tuple, list)):
+            stack.extend(reversed(x))
+        elif isinstance(x, bool) or x is None:
+            out += repr(x).encode()
+        elif isinstance(x, float):
+            out += struct.pack("<d", x)
+        elif isinstance(x, int):
+            out += repr(x).encode() + b";"
+        else:
+            raise TypeError(type(x))
+    return bytes(out)
+
+
+def test_compiled_kernels_are_built_and_in_use() -> None:
+    # CI installs with a C compiler: the module must be there and pass its self-check
+    assert MOD is not None, native.status()
+    assert native.status().startswith("compiled kernels in use")
+    assert OrientationEKF().native and not OrientationEKF(native=False).native
+
+
+def _random_imu(rng: np.random.Generator, n: int) -> list[tuple[float, tuple, tuple]]:
+    t = 0.0
+    out = []
+    for i in range(n):
+        mode = ("rest", "fast", "slow", "rest")[(i // 800) % 4]
+        t += float(rng.choice([1.0 / 427.0, 1.0 / 400.0, 1.0 / 460.0]))
+        r = rng.random() if mode != "rest" else 1.0  # rest stays clean (long enough to measure the bias)
+        if r < 0.004:
+            t += rng.uniform(0.1, 0.5)  # gap
+        elif r < 0.008:
+            t -= rng.uniform(0.003, 0.01)  # backwards
+        s = {"rest": 0.002, "slow": 0.5, "fast": 6.0}[mode]
+        gyro = tuple(float(v) for v in rng.normal(0.0, s, 3))
+        acc = tuple(float(v) for v in rng.normal((0.0, 9.80665, 0.0), 0.05 + 3 * s / 6.0))
+        r = rng.random() if mode != "rest" else 1.0
+        if r < 0.01:
+            acc = (float(rng.choice([1.0, -1.0]) * 80.0), acc[1], acc[2])  # accelerometer saturation
+        elif r < 0.02:
+            gyro = (gyro[0], 36.0, gyro[2])  # gyro saturation
+        elif r < 0.025:
+            acc = (acc[0], float(rng.choice([math.nan, math.inf])), acc[2])
+        elif r < 0.027:
+            gyro = (-math.inf, gyro[1], gyro[2])
+        elif r < 0.03:
+            acc = (acc[0] + float(rng.normal(0, 40.0)), acc[1], acc[2])  # knocks (pinch candidates)
+        tt = t if rng.random() > 0.002 or mode == "rest" else float(rng.choice([math.nan, math.inf]))
+        out.append((tt, gyro, acc))
+    return out
+
+
+def _rand_quat(rng: np.random.Generator) -> tuple:
+    q = rng.normal(size=4)
+    return tuple(float(v) for v in q / np.linalg.norm(q))
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built (checked by the test above)")
+@pytest.mark.parametrize("seed", range(4))
+def test_ekf_compiled_equals_python_on_random_streams(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    cfg = EKFConfig()
+    if seed % 2:  # other parameters reach other branches (dynamic noise gain, tight gates, fast updates)
+        cfg = replace(
+            cfg, acc_dyn_gain=0.5, innov_gate=2.0, recovery_time=0.2, update_interval=0.0, rest_min_t=0.3
+        )
+    py, c = OrientationEKF(cfg, native=False), OrientationEKF(cfg)
+    assert c.native
+    for i, (t, gyro, acc) in enumerate(_random_imu(rng, 3000)):
+        assert _bits(py.step_lanes(t, gyro, acc)) == _bits(c.step_lanes(t, gyro, acc)), i
+        if rng.random() < 0.03:  # orientation updates: near the state, far from it (reset), invalid
+            r = rng.random()
+            if r < 0.6:
+                qm = tuple(float(v) for v in np.asarray(py.q_lanes) + rng.normal(0, 0.01, 4))
+            elif r < 0.9:
+                qm = _rand_quat(rng)
+            else:
+                qm = (math.nan, 0.0, 0.0, 1.0) if r < 0.95 else (0.0, 0.0, 0.0, 0.0)
+            sigma = float(rng.choice([0.03, 0.001, -1.0, math.inf])) if rng.random() < 0.1 else 0.03
+            py.ori_update_lanes(qm, sigma)
+            c.ori_update_lanes(qm, sigma)
+        if i % 500 == 0:
+            assert _bits(py.state.to_native()) == _bits(c.state.to_native()), i
+    assert _bits(py.state.to_native()) == _bits(c.state.to_native())
+    assert py.stats == c.stats
+    st = c.stats
+    assert st["gaps"] and st["skipped_dt"] and st["skipped_nonfinite"] and st["rest"]
+    assert st["gyro_saturated"] and st["acc_saturated"] and st["ori_updates"] and st["ori_rejected"]
+    assert st["ori_resets"]
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
+def test_ekf_state_round_trip_continues_identically() -> None:
+    rng = np.random.default_rng(7)
+    stream = _random_imu(rng, 1200)
+    py, c = OrientationEKF(native=False), OrientationEKF()
+    for t, gyro, acc in stream[:600]:
+        py.step_lanes(t, gyro, acc)
+    c.state = py.state.copy()  # a Python state loaded into the compiled filter
+    assert _bits(c.state.to_native()) == _bits(py.state.to_native())
+    for t, gyro, acc in stream[600:]:
+        assert _bits(py.step_lanes(t, gyro, acc)) == _bits(c.step_lanes(t, gyro, acc))
+    assert np.array_equal(py.covariance, c.covariance) and np.array_equal(py.bias, c.bias)
+    assert py.initialized and c.initialized
+    late = OrientationEKF(native=False)  # attach() mid-stream carries the state over
+    for t, gyro, acc in stream[:600]:
+        late.step_lanes(t, gyro, acc)
+    late.attach(MOD)
+    ref = OrientationEKF(native=False)
+    for t, gyro, acc in stream:
+        q_ref = ref.step_lanes(t, gyro, acc)
+    for t, gyro, acc in stream[600:]:
+        q_late = late.step_lanes(t, gyro, acc)
+    assert _bits(q_ref) == _bits(q_late)
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
+@pytest.mark.parametrize("mode", ["gated", "reference"])
+def test_pinch_compiled_equals_python(mode: str) -> None:
+    rng = np.random.default_rng(3)
+    cfg = PinchConfig(mode=mode)
+    py, c = PinchDetector(cfg, native=False), PinchDetector(cfg)
+    for t, _gyro, acc in _random_imu(rng, 4000):
+        assert _bits(py.push_acc(t, acc)) == _bits(c.push_acc(t, acc))
+        m = float(rng.normal(9.8, 3.0))
+        assert _bits(py.push_norm(t + 1e-4, m)) == _bits(c.push_norm(t + 1e-4, m))
+    assert py.events == c.events > 0
+    ps, cs = py.state, c.state
+    assert all(_bits(getattr(ps, k)) == _bits(getattr(cs, k)) for k in type(ps).__slots__)
+    c.state = ps  # load a Python state, continue identically
+    for t, _gyro, acc in _random_imu(rng, 500):
+        assert _bits(py.push_acc(t, acc)) == _bits(c.push_acc(t, acc))
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
+def test_head_spline_compiled_equals_python() -> None:
+    rng = np.random.default_rng(11)
+    cfg = ResampleConfig(buffer=12)  # small buffer: frames drop off the front during the test
+    py, c = CausalHeadResampler(cfg, native=False), CausalHeadResampler(cfg)
+    assert _bits(py.query(0.0)) == _bits(c.query(0.0))  # no frame yet
+    t = 0.0
+    pushed = []
+    for j in range(400):
+        t += float(rng.choice([1 / 72, 1 / 90, 0.004]))
+        if rng.random() < 0.03:
+            t += float(rng.uniform(0.1, 0.4))  # a gap
+        pos = tuple(float(v) for v in rng.normal(0, 1, 3))
+        quat = tuple(float(v) for v in rng.normal(0, 1, 4))
+        if rng.random() < 0.02:
+            quat = (0.0, 0.0, 0.0, 0.0)  # refused by both
+        if rng.random() < 0.02:
+            t_push = t - 0.5  # not after the previous frame: refused
+        else:
+            t_push = t
+        assert py.push(t_push, pos, quat) == c.push(t_push, pos, quat)
+        pushed.append((t_push, pos, quat))
+        for _ in range(6):
+            tau = t + float(rng.uniform(-0.3, 0.12))
+            assert _bits(py.query(tau)) == _bits(c.query(tau)), (j, tau)
+    for tau in (math.nan, math.inf, -math.inf, t, t + 0.049, t + 0.051):
+        assert _bits(py.query(tau)) == _bits(c.query(tau)), tau
+    assert py.dropped == c.dropped > 0
+    late = CausalHeadResampler(cfg, native=False)  # attach() after the frames: they carry over
+    for frame in pushed:
+        late.push(*frame)
+    late.attach(MOD)
+    taus = np.linspace(t - 0.3, t + 0.1, 50).tolist()
+    assert all(_bits(late.query(tau)) == _bits(py.query(tau)) for tau in taus)
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
+def test_x_row_compiled_equals_python() -> None:
+    rng = np.random.default_rng(5)
+    from hoov_edge.fusion.pipeline import _x_row_py
+
+    for _ in range(2000):
+        fr = F.handoff_frame(rng.normal(0, 1, 3), _rand_quat(rng)).lanes()
+        acc = tuple(float(v) for v in rng.normal(0, 10, 3))
+        gyro = tuple(float(v) for v in rng.normal(0, 3, 3))
+        if rng.random() < 0.1:
+            acc = (math.nan, acc[1], acc[2])
+        if rng.random() < 0.1:
+            gyro = (gyro[0], gyro[1], -math.inf)
+        hp = tuple(rng.normal(0, 1, 3).tolist())
+        args = (*fr, acc, gyro, hp, _rand_quat(rng), _rand_quat(rng), _rand_quat(rng))
+        assert _bits(_x_row_py(*args)) == _bits(MOD.x_row(*args))
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
+def test_streaming_fusion_compiled_equals_python_on_a_session() -> None:
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    s = simulate_session(21, SimConfig(duration=12.0))
+    outs = []
+    for nat in (False, True):
+        sf = StreamingFusion(FusionConfig(), native=nat)
+        res, rows = [], []
+        hi = wi = 0
+        tl, al, gl = s.imu.t.tolist(), s.imu.acc.tolist(), s.imu.gyro.tolist()
+        for i in range(len(tl)):  # headset frames pushed as they become due (the live order)
+            while hi < len(s.head.t) and s.head.t[hi] <= tl[i]:
+                sf.push_head(s.head.t[hi], s.head.pos[hi], s.head.quat[hi])
+                hi += 1
+            while wi < len(s.hand.t) and s.hand.t[wi] <= tl[i]:
+                sf.push_hand(s.hand.t[wi], s.hand.pos[wi], s.hand.quat[wi], bool(s.hand.tracked[wi]))
+                wi += 1
+            if i == len(tl) // 3:
+                sf.begin_out_of_view()
+                rows.append(sf.current_x().tobytes())
+            if i == 2 * len(tl) // 3:
+                sf.end_out_of_view()
+            r = sf.push_imu(tl[i], al[i], gl[i])
+            res.append((r.t, r.ekf_quat, r.wrist_quat, r.head_pos, r.head_quat, r.head_flag, r.hand_tracked,
+                        r.pinch_score, r.pinch_event))  # fmt: skip
+            if r.x is not None:
+                rows.append(r.x.tobytes())
+        outs.append((_bits(res), rows, sf.all_stats(), _bits(sf.history)))
+    assert outs[0][0] == outs[1][0]
+    assert outs[0][1] == outs[1][1] and len(outs[0][1]) > 1000
+    assert outs[0][2] == outs[1][2] and outs[1][2]["orientation_updates"] > 0
+    assert outs[0][3] == outs[1][3]
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
+def test_self_check_catches_a_kernel_that_differs() -> None:
+    class _Off:  # the real module with one X component off by one ulp: what an FMA contraction would do
+        def __getattr__(self, name: str) -> object:
+            return getattr(MOD, name)
+
+        @staticmethod
+        def x_row(*args: object) -> tuple:
+            row = list(MOD.x_row(*args))
+            row[4] = math.nextafter(row[4], math.inf)
+            return tuple(row)
+
+    assert native.self_check(MOD) == ""
+    assert native.self_check(types.SimpleNamespace(**{k: getattr(MOD, k) for k in dir(MOD)})) == ""
+    assert native.self_check(_Off()).startswith("X row differs")  # type: ignore[arg-type]
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
+def test_bad_arguments_raise_clear_errors() -> None:
+    e = MOD.Ekf(native.ekf_config(EKFConfig()))
+    with pytest.raises(ValueError, match="expected 3 values"):
+        e.step(0.0, (1.0, 2.0), (0.0, 9.8, 0.0))
+    with pytest.raises(TypeError, match="takes 3 arguments"):
+        e.step(0.0, (1.0, 2.0, 3.0))
+    with pytest.raises(TypeError):
+        e.step(0.0, (1.0, "x", 3.0), (0.0, 9.8, 0.0))
+    with pytest.raises(ValueError, match="expected 26 values"):
+        MOD.Ekf((1.0, 2.0))
+    with pytest.raises(ValueError, match="buffer"):
+        MOD.HeadSpline(0.1, 0.05, MOD.HEAD_MAX + 1)
+    # a resampler configured beyond the compiled buffer stays on Python (and still works)
+    big = CausalHeadResampler(ResampleConfig(buffer=MOD.HEAD_MAX + 1))
+    assert big._c is None and big.query(0.0)[2] == 3
+
+
+def test_disabled_by_environment_runs_on_python() -> None:
+    code = (
+        "from hoov_edge.fusion import native; from hoov_edge.fusion.pipeline import StreamingFusion;"
+        "sf = StreamingFusion(); sf.push_imu(0.0, (0.0, 9.8, 0.0), (0.0, 0.0, 0.0));"
+        "print(native.status(), sf.ekf.native, sf.ekf.initialized)"
+    )
+    env = {**os.environ, "HOOV_EDGE_NATIVE": "0"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "disabled by HOOV_EDGE_NATIVE=0 False True"
