@@ -11,6 +11,7 @@ import numpy as np
 
 from hoov_edge import geometry as g
 from hoov_edge.fusion import features as F
+from hoov_edge.fusion import native
 from hoov_edge.fusion.ekf import OrientationEKF, run_batch
 from hoov_edge.fusion.pinch import PinchDetector
 from hoov_edge.fusion.pipeline import StreamingFusion
@@ -35,31 +36,54 @@ def _signals(n: int, seed: int = 0) -> tuple[list, list, list]:
 def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -> dict[str, Any]:
     t, gyro, acc = _signals(samples)
     out: dict[str, Any] = {"cpu_count": os.cpu_count() or 0, "load_avg_1min": float(os.getloadavg()[0])}
+    out["kernels"] = native.status()
+    # the streaming (per-sample) kernels: compiled where available (the default), and the Python forms
+    for prefix, nat in (("stream", True), ("python_stream", False)):
+        if nat and native.kernels() is None:
+            continue
+        out.update(_stream_bench(prefix, nat, t, gyro, acc))
+    # batch EKF vectorised over B streams
+    rng = np.random.default_rng(1)
+    tb = np.tile(np.arange(batch_steps) / FS, (batch, 1))
+    gb = rng.normal(0.0, 1.0, (batch, batch_steps, 3))
+    ab = np.array([0.0, 9.81, 0.0]) + rng.normal(0.0, 0.5, (batch, batch_steps, 3))
+    t0 = _clock()
+    run_batch(tb, gb, ab, vector=True)
+    dt = _clock() - t0
+    out["batch_streams"] = batch
+    out["batch_ekf_samples_per_s"] = batch * batch_steps / dt
+    out.update(fuse_session_speed(duration=min(20.0, max(2.0, samples / FS))))
+    return out
 
-    ekf = OrientationEKF()
+
+def _stream_bench(prefix: str, nat: bool, t: list, gyro: list, acc: list) -> dict[str, float]:
+    samples = len(t)
+    out: dict[str, float] = {}
+    ekf = OrientationEKF(native=nat)
     t0 = _clock()
     qs = []
     for i in range(samples):
         qs.append(ekf.step_lanes(t[i], gyro[i], acc[i]))
-    out["stream_ekf_us_per_sample"] = (_clock() - t0) / samples * 1e6
+    out[f"{prefix}_ekf_us_per_sample"] = (_clock() - t0) / samples * 1e6
 
     frame = F.handoff_frame([0.1, 1.6, 0.2], g.quat_from_yaw(0.3))
     o, rl = frame.lanes()
     hp, hq = (0.1, 1.6, 0.2), (math.cos(0.15), 0.0, math.sin(0.15), 0.0)
+    mod = native.kernels() if nat else None
+    x_row = F.x_row_lanes if mod is None else mod.x_row
     t0 = _clock()
     for i in range(samples):
-        np.array(F.x_row_lanes(o, rl, acc[i], gyro[i], hp, hq, qs[i], qs[i]), dtype=np.float32)
-    out["stream_features_us_per_sample"] = (_clock() - t0) / samples * 1e6
+        np.array(x_row(o, rl, acc[i], gyro[i], hp, hq, qs[i], qs[i]), dtype=np.float32)
+    out[f"{prefix}_features_us_per_sample"] = (_clock() - t0) / samples * 1e6
 
-    pd = PinchDetector()
+    pd = PinchDetector(native=nat)
     t0 = _clock()
     for i in range(samples):
-        a = acc[i]
-        pd.push_norm(t[i], math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]))
-    out["stream_pinch_us_per_sample"] = (_clock() - t0) / samples * 1e6
+        pd.push_acc(t[i], acc[i])
+    out[f"{prefix}_pinch_us_per_sample"] = (_clock() - t0) / samples * 1e6
 
     # whole pipeline while out of view: head frames at 72 Hz, resampling, mount, EKF, pinch, X rows
-    sf = StreamingFusion()
+    sf = StreamingFusion(native=nat)
     next_head = 0.0
     tr_end = 2.0
     t0 = _clock()
@@ -74,19 +98,7 @@ def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -
         sf.push_imu(ti, acc[i], gyro[i])
         if i > 0 and t[i - 1] < tr_end <= ti:
             sf.begin_out_of_view()
-    out["stream_total_pipeline_us_per_sample"] = (_clock() - t0) / samples * 1e6
-
-    # batch EKF vectorised over B streams
-    rng = np.random.default_rng(1)
-    tb = np.tile(np.arange(batch_steps) / FS, (batch, 1))
-    gb = rng.normal(0.0, 1.0, (batch, batch_steps, 3))
-    ab = np.array([0.0, 9.81, 0.0]) + rng.normal(0.0, 0.5, (batch, batch_steps, 3))
-    t0 = _clock()
-    run_batch(tb, gb, ab, vector=True)
-    dt = _clock() - t0
-    out["batch_streams"] = batch
-    out["batch_ekf_samples_per_s"] = batch * batch_steps / dt
-    out.update(fuse_session_speed(duration=min(20.0, max(2.0, samples / FS))))
+    out[f"{prefix}_total_pipeline_us_per_sample"] = (_clock() - t0) / samples * 1e6
     return out
 
 
