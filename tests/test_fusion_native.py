@@ -299,3 +299,30 @@ def test_disabled_by_environment_runs_on_python() -> None:
     env = {**os.environ, "HOOV_EDGE_NATIVE": "0"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "disabled by HOOV_EDGE_NATIVE=0 False True"
+
+
+@pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
+def test_copy_and_pickle_carry_the_compiled_state() -> None:
+    import copy
+    import pickle
+
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    s = simulate_session(4, SimConfig(duration=6.0))
+    sf = StreamingFusion()
+    for i in range(len(s.head.t)):
+        sf.push_head(s.head.t[i], s.head.pos[i], s.head.quat[i])
+    for i in range(len(s.hand.t)):
+        sf.push_hand(s.hand.t[i], s.hand.pos[i], s.hand.quat[i], bool(s.hand.tracked[i]))
+    tl, al, gl = s.imu.t.tolist(), s.imu.acc.tolist(), s.imu.gyro.tolist()
+    half = len(tl) // 2
+    for i in range(half):
+        sf.push_imu(tl[i], al[i], gl[i])
+    clones = [copy.deepcopy(sf), pickle.loads(pickle.dumps(sf))]
+    assert all(c.ekf.native and c.pinch._c is not None and c.head._c is not None for c in clones)
+    runs = []
+    for f in (sf, *clones):
+        res = [f.push_imu(tl[i], al[i], gl[i]) for i in range(half, len(tl))]
+        runs.append(_bits([(r.ekf_quat, r.head_pos, r.head_quat, r.pinch_score, r.pinch_event) for r in res]))
+    assert runs[0] == runs[1] == runs[2]
+    assert sf.all_stats() == clones[0].all_stats() == clones[1].all_stats()

@@ -713,6 +713,21 @@ class OrientationEKF:
     def native(self) -> bool:
         return self._c is not None
 
+    # copy / pickle: the compiled state travels as the Python state and is re-attached on arrival
+    def __getstate__(self) -> dict[str, Any]:
+        d = dict(self.__dict__)
+        if self._c is not None:
+            d["_state"], d["_c"] = self.state, True
+        return d
+
+    def __setstate__(self, d: dict[str, Any]) -> None:
+        self.__dict__.update(d)
+        if self._c is True:
+            self._c = None
+            mod = _native.kernels()
+            if mod is not None:
+                self.attach(mod)
+
     @property
     def state(self) -> EKFState:
         return self._state if self._c is None else EKFState.from_native(self._c.export())

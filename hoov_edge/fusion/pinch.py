@@ -195,6 +195,21 @@ class PinchDetector:
         c.events = self._events
         self._c = c
 
+    # copy / pickle: the compiled state travels as the Python state and is re-attached on arrival
+    def __getstate__(self) -> dict[str, Any]:
+        d = dict(self.__dict__)
+        if self._c is not None:
+            d["_state"], d["_events"], d["_c"] = self.state, self.events, True
+        return d
+
+    def __setstate__(self, d: dict[str, Any]) -> None:
+        self.__dict__.update(d)
+        if self._c is True:
+            self._c = None
+            mod = _native.kernels()
+            if mod is not None:
+                self.attach(mod)
+
     @property
     def state(self) -> PinchState:
         if self._c is None:

@@ -133,6 +133,20 @@ class CausalHeadResampler:
         self._c = c
         self.query = c.query  # type: ignore[method-assign]
 
+    # copy / pickle: the frames travel in the Python lists; the compiled spline is rebuilt on arrival
+    def __getstate__(self) -> dict[str, Any]:
+        d = dict(self.__dict__)
+        d.pop("query", None)
+        d["_c"] = self._c is not None
+        return d
+
+    def __setstate__(self, d: dict[str, Any]) -> None:
+        self.__dict__.update(d)
+        native_wanted, self._c = self._c, None
+        mod = _native.kernels() if native_wanted else None
+        if mod is not None and self.config.buffer <= mod.HEAD_MAX:
+            self.attach(mod)
+
     def push(self, t: float, pos: tuple, quat: tuple) -> bool:
         isf = math.isfinite
         if not (isf(t) and all(isf(v) for v in pos) and all(isf(v) for v in quat)) or (
