@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from hoov_edge.fusion import native as fusion_native
 from hoov_edge.headset.server import HeadsetServer
 from hoov_edge.runtime.hugepages import anon_huge_pages_mb
 from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
@@ -308,6 +309,7 @@ def run_bench(
         # transparent huge pages in use (the console script asks glibc for them: runtime/hugepages.py)
         out["anon_huge_pages_mb"] = anon_huge_pages_mb()
         out["glibc_tunables"] = os.environ.get("GLIBC_TUNABLES", "")
+        out["fusion_kernels"] = fusion_native.status()  # compiled or Python per-sample fusion, and why
         try:
             out["load_average_1min"] = os.getloadavg()[0]
             out["cpu_count"] = os.cpu_count()
@@ -409,7 +411,8 @@ def format_report(r: dict[str, Any]) -> str:
     if r.get("anon_huge_pages_mb") is not None:
         lines.append(
             f"  (transparent huge pages: {r['anon_huge_pages_mb']:.0f} MB of anonymous memory; "
-            f"GLIBC_TUNABLES {r.get('glibc_tunables') or 'unset'})"
+            f"GLIBC_TUNABLES {r.get('glibc_tunables') or 'unset'}; fusion kernels: "
+            f"{r.get('fusion_kernels', '?')})"
         )
     if "realtime" in r:
         rt = r["realtime"]
