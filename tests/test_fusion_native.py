@@ -272,6 +272,17 @@ def test_self_check_catches_a_kernel_that_differs() -> None:
     assert native.self_check(types.SimpleNamespace(**{k: getattr(MOD, k) for k in dir(MOD)})) == ""
     assert native.self_check(_Off()).startswith("X row differs")  # type: ignore[arg-type]
 
+    class _OffMul:
+        def __getattr__(self, name: str) -> object:
+            return getattr(MOD, name)
+
+        @staticmethod
+        def q_mul_conj(a: tuple, b: tuple) -> tuple:
+            w, x, y, z = MOD.q_mul_conj(a, b)
+            return (w, x, y, math.nextafter(z, -math.inf))
+
+    assert native.self_check(_OffMul()) == "quaternion product differs"  # type: ignore[arg-type]
+
 
 @pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
 def test_bad_arguments_raise_clear_errors() -> None:

@@ -16,6 +16,7 @@ default (``native=False`` forces Python); their results do not depend on the cho
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 from dataclasses import fields
@@ -128,6 +129,7 @@ def _head_frames() -> list[tuple[float, tuple, tuple]]:
 
 def self_check(mod: ModuleType) -> str:
     """Compare the compiled and the Python kernels on the built-in streams: '' or what differs."""
+    from hoov_edge import geometry as g
     from hoov_edge.fusion import features as F
     from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
     from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
@@ -177,6 +179,9 @@ def self_check(mod: ModuleType) -> str:
     for tau in (math.nan, -1.0, frames[-1][0] + 0.01, frames[-1][0] + 1.0):
         if hp.query(tau) != hc.query(tau):
             return f"head spline differs at tau={tau!r}"
+    for (_, _, qa), (_, _, qb) in itertools.pairwise(frames):  # wrist = q_ekf * conj(q_mount)
+        if g.lq_mul(qa, g.lq_conj(qb)) != mod.q_mul_conj(qa, qb):
+            return "quaternion product differs"
     return ""
 
 
