@@ -692,7 +692,8 @@ class OrientationEKF:
 
     ``native`` (default): run on the compiled kernels where :func:`hoov_edge.fusion.native.kernels` offers
     them (the same floats; see that module); False keeps the Python kernels. ``state`` reads and writes
-    the full :class:`EKFState` either way."""
+    the full :class:`EKFState` either way (compiled: reading gives a copy; assign it back to change the
+    filter)."""
 
     def __init__(self, config: EKFConfig | None = None, native: bool = True) -> None:
         self.config = config or EKFConfig()

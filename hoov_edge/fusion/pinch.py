@@ -174,7 +174,8 @@ class PinchDetector:
     """Streaming detector: ``push(t, acc) -> (score, event)``; events are counted in ``events``.
 
     ``native`` (default): the compiled kernel where :func:`hoov_edge.fusion.native.kernels` offers it (the
-    same floats); False keeps the Python kernel. ``state`` reads and writes the :class:`PinchState`."""
+    same floats); False keeps the Python kernel. ``state`` reads and writes the :class:`PinchState`
+    (compiled: reading gives a copy; assign it back to change the detector)."""
 
     def __init__(self, config: PinchConfig | None = None, native: bool = True) -> None:
         self.config = config or PinchConfig()
