@@ -687,7 +687,7 @@ def _select_state(c: Any, a: EKFState, b: EKFState, keep_stats: bool = False) ->
 
 
 # ------------------------------------------------------------------------------------------------ public
-class OrientationEKF:
+class OrientationEKF(_native.CompiledBacked):
     """Streaming filter for one IMU (Python-float lanes; the B=1 case of :func:`run_batch`).
 
     ``native`` (default): run on the compiled kernels where :func:`hoov_edge.fusion.native.kernels` offers
@@ -698,11 +698,7 @@ class OrientationEKF:
     def __init__(self, config: EKFConfig | None = None, native: bool = True) -> None:
         self.config = config or EKFConfig()
         self._state = EKFState()
-        self._c: Any = None
-        if native:
-            mod = _native.kernels()
-            if mod is not None:
-                self.attach(mod)
+        self._attach_default(native)
 
     def attach(self, mod: Any) -> None:
         """Continue on the compiled kernels of ``mod`` (the current state carries over)."""
@@ -714,20 +710,8 @@ class OrientationEKF:
     def native(self) -> bool:
         return self._c is not None
 
-    # copy / pickle: the compiled state travels as the Python state and is re-attached on arrival
-    def __getstate__(self) -> dict[str, Any]:
-        d = dict(self.__dict__)
-        if self._c is not None:
-            d["_state"], d["_c"] = self.state, True
-        return d
-
-    def __setstate__(self, d: dict[str, Any]) -> None:
-        self.__dict__.update(d)
-        if self._c is True:
-            self._c = None
-            mod = _native.kernels()
-            if mod is not None:
-                self.attach(mod)
+    def _python_state(self) -> dict[str, Any]:
+        return {"_state": self.state}
 
     @property
     def state(self) -> EKFState:

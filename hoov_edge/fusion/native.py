@@ -56,6 +56,44 @@ def status() -> str:
     return str(_state["reason"])
 
 
+class CompiledBacked:
+    """Mixin of the objects whose per-sample kernel may run compiled: ``_c`` is the compiled object or
+    None; ``attach(module)`` moves the current state onto it. Copies and pickles carry the Python state
+    (:meth:`_python_state`) and attach again on arrival where the kernels are available there."""
+
+    _c: Any
+    _transient: tuple[str, ...] = ()  # instance attributes bound to the compiled object (not copied)
+
+    def attach(self, mod: ModuleType) -> None:
+        raise NotImplementedError
+
+    def _can_attach(self, mod: ModuleType) -> bool:
+        return True
+
+    def _python_state(self) -> dict[str, Any]:
+        """The attributes that hold the compiled object's state in Python form (for a copy)."""
+        return {}
+
+    def _attach_default(self, native: bool) -> None:
+        self._c = None
+        mod = kernels() if native else None
+        if mod is not None and self._can_attach(mod):
+            self.attach(mod)
+
+    def __getstate__(self) -> dict[str, Any]:
+        d = dict(self.__dict__)
+        for k in self._transient:
+            d.pop(k, None)
+        if self._c is not None:
+            d.update(self._python_state())
+            d["_c"] = True
+        return d
+
+    def __setstate__(self, d: dict[str, Any]) -> None:
+        self.__dict__.update(d)
+        self._attach_default(self._c is True)
+
+
 def ekf_config(cfg: Any) -> tuple[float, ...]:
     """``EKFConfig`` as the flat tuple ``_ckernels.Ekf`` takes: its fields in order, then
     ``cos(reset_angle / 2)`` (``math.cos``, as ``_ori_update`` computes it)."""

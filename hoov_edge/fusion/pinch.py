@@ -170,7 +170,7 @@ def _alpha(fc: float, dt: Any) -> Any:
 _NATIVE_FIELDS = ("c", "clp", "m_prev", "x_prev", "lp_hp", "t", "t_event", "armed", "init")
 
 
-class PinchDetector:
+class PinchDetector(_native.CompiledBacked):
     """Streaming detector: ``push(t, acc) -> (score, event)``; events are counted in ``events``.
 
     ``native`` (default): the compiled kernel where :func:`hoov_edge.fusion.native.kernels` offers it (the
@@ -183,11 +183,7 @@ class PinchDetector:
             raise ValueError(f"PinchConfig.mode must be 'reference' or 'gated', not {self.config.mode!r}")
         self._state = PinchState()
         self._events = 0
-        self._c: Any = None
-        if native:
-            mod = _native.kernels()
-            if mod is not None:
-                self.attach(mod)
+        self._attach_default(native)
 
     def attach(self, mod: Any) -> None:
         """Continue on the compiled kernel of ``mod`` (state and event count carry over)."""
@@ -196,20 +192,8 @@ class PinchDetector:
         c.events = self._events
         self._c = c
 
-    # copy / pickle: the compiled state travels as the Python state and is re-attached on arrival
-    def __getstate__(self) -> dict[str, Any]:
-        d = dict(self.__dict__)
-        if self._c is not None:
-            d["_state"], d["_events"], d["_c"] = self.state, self.events, True
-        return d
-
-    def __setstate__(self, d: dict[str, Any]) -> None:
-        self.__dict__.update(d)
-        if self._c is True:
-            self._c = None
-            mod = _native.kernels()
-            if mod is not None:
-                self.attach(mod)
+    def _python_state(self) -> dict[str, Any]:
+        return {"_state": self.state, "_events": self.events}
 
     @property
     def state(self) -> PinchState:

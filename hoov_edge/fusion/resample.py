@@ -105,7 +105,7 @@ def _extrap_lanes(
     return p, g.lq_normalize(q)
 
 
-class CausalHeadResampler:
+class CausalHeadResampler(_native.CompiledBacked):
     """Streaming form: ``push(t, pos, quat)`` visible frames in time order, ``query(tau)`` per IMU sample.
 
     ``native`` (default): queries run on the compiled spline where :func:`hoov_edge.fusion.native.kernels`
@@ -119,11 +119,12 @@ class CausalHeadResampler:
         self.dropped = 0  # frames refused (non-finite or not after the previous frame)
         self._seg_key: tuple | None = None
         self._seg: tuple = ()
-        self._c: Any = None
-        if native:
-            mod = _native.kernels()
-            if mod is not None and self.config.buffer <= mod.HEAD_MAX:
-                self.attach(mod)
+        self._attach_default(native)
+
+    _transient = ("query",)  # the compiled spline's bound query (frames travel in the lists)
+
+    def _can_attach(self, mod: Any) -> bool:
+        return self.config.buffer <= mod.HEAD_MAX
 
     def attach(self, mod: Any) -> None:
         """Answer queries with the compiled spline of ``mod`` from now on (the frames carry over)."""
@@ -132,20 +133,6 @@ class CausalHeadResampler:
             c.push(t, p, q)
         self._c = c
         self.query = c.query  # type: ignore[method-assign]
-
-    # copy / pickle: the frames travel in the Python lists; the compiled spline is rebuilt on arrival
-    def __getstate__(self) -> dict[str, Any]:
-        d = dict(self.__dict__)
-        d.pop("query", None)
-        d["_c"] = self._c is not None
-        return d
-
-    def __setstate__(self, d: dict[str, Any]) -> None:
-        self.__dict__.update(d)
-        native_wanted, self._c = self._c, None
-        mod = _native.kernels() if native_wanted else None
-        if mod is not None and self.config.buffer <= mod.HEAD_MAX:
-            self.attach(mod)
 
     def push(self, t: float, pos: tuple, quat: tuple) -> bool:
         isf = math.isfinite
