@@ -168,3 +168,14 @@ def test_exported_model_runs() -> None:  # pragma: no cover - depends on the exp
         # (dynamic) or per graph (QDQ), so step and full differ by quantisation noise
         atol = 1e-4 if eng.info.precision == "fp32" else 2e-2
         np.testing.assert_allclose(p, run_full_graph(d / "full.onnx", x, s), atol=atol)
+
+
+def test_bench_idle_penalty_measures_both_and_leaves_the_engine_cleared(model_dir: Path) -> None:
+    from hoov_edge.runtime.bench import step_idle_penalty
+
+    eng = StepEngine.from_dir(model_dir)
+    r = step_idle_penalty(eng, steps=12, idle_s=0.002)
+    assert r["back_to_back_ms"] > 0 and r["after_idle_ms"] > 0 and r["idle_s"] == 0.002
+    assert r["ratio"] == pytest.approx(r["after_idle_ms"] / r["back_to_back_ms"])
+    with pytest.raises(RuntimeError, match="before reset"):  # cleared: the next user must reset it
+        eng.step(np.zeros((8, 21), np.float32))

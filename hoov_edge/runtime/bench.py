@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import asyncio
 import itertools
+import math
 import os
 import subprocess
 import sys
@@ -349,6 +350,10 @@ def run_bench(
                 "latency_step": _pcts(pipe4.stats.step_latency_s),
                 "cpu_share_by_state": _by_state(r4["cpu_by_state"]),
             }
+        # what an idle period costs the step on this machine (explains the 1x step figure)
+        if engine is not None and realtime_s > 0:
+            progress("[bench] the model step back to back and after 18.7 ms idle ...")
+            out["step_idle_penalty"] = step_idle_penalty(engine)
         # 3) long run: memory growth
         if memory_minutes > 0:
             p3 = Path(td) / "long.mcap"
@@ -372,6 +377,34 @@ def run_bench(
                 "fusion_history_frames": len(pipe3.tracker.fusion.history),
                 "speed_x": s3.duration / r3["wall_s"],
             }
+    return out
+
+
+def step_idle_penalty(engine: Any, steps: int = 120, idle_s: float | None = None) -> dict[str, float]:
+    """The step's thread CPU back to back and with ``idle_s`` of sleep before each step (default: the
+    1x stream's step interval, 8 samples at the model's rate), p50 of ``steps`` each. On a machine that
+    loses its caches while idle (a VM whose host runs other work) the second is several times the first,
+    and the 1x step latency and CPU share follow it, whatever the runtime does between steps. Leaves
+    the engine cleared."""
+    if idle_s is None:
+        idle_s = engine.info.step_samples / engine.info.sample_rate
+    rng = np.random.default_rng(0)
+    s = rng.normal(0.0, 1.0, (1, 5, 18))
+    x = rng.normal(0.0, 1.0, (engine.info.step_samples, 21)).astype(np.float32)
+    out = {}
+    for key, idle in (("back_to_back_ms", 0.0), ("after_idle_ms", idle_s)):
+        engine.reset(s)
+        cpu = []
+        for _ in range(steps):
+            if idle:
+                time.sleep(idle)
+            c0 = time.thread_time()
+            engine.step(x)
+            cpu.append(time.thread_time() - c0)
+        out[key] = 1e3 * float(np.median(cpu[steps // 6 :]))
+    engine.clear()
+    out["idle_s"] = idle_s
+    out["ratio"] = out["after_idle_ms"] / out["back_to_back_ms"] if out["back_to_back_ms"] > 0 else math.nan
     return out
 
 
@@ -435,6 +468,13 @@ def format_report(r: dict[str, Any]) -> str:
             f"{sl['wall_s']:.1f} s; {sl['imu_samples']} samples, {sl['model_steps']} steps"
             + (f"; {', '.join(parts)}" if parts else "")
             + ")"
+        )
+    if "step_idle_penalty" in r:
+        ip = r["step_idle_penalty"]
+        lines.append(
+            f"model step on the thread CPU clock: back to back p50 {ip['back_to_back_ms']:.3f} ms, after "
+            f"{1e3 * ip['idle_s']:.1f} ms idle {ip['after_idle_ms']:.3f} ms ({ip['ratio']:.1f}x: what this "
+            "machine's idle costs the 1x step)"
         )
     if "memory" in r:
         m = r["memory"]
