@@ -94,18 +94,28 @@ static void q_from_rotvec_small(double rx, double ry, double rz, double o[4])
 static double op_max(double a, double b) { return a >= b ? a : b; }
 static double op_min(double a, double b) { return a <= b ? a : b; }
 
+static int nargs_is(Py_ssize_t nargs, Py_ssize_t want, const char *name)
+{
+    if (nargs == want)
+        return 0;
+    PyErr_Format(PyExc_TypeError, "%s takes %zd arguments (%zd given)", name, want, nargs);
+    return -1;
+}
+
+static int float_arg(PyObject *o, double *out)
+{
+    *out = PyFloat_AsDouble(o);
+    return (*out == -1.0 && PyErr_Occurred()) ? -1 : 0;
+}
+
+/* exactly ``want`` positional float arguments */
 static int parse_doubles(PyObject *const *args, Py_ssize_t n, double *out, const char *name, Py_ssize_t want)
 {
-    if (n != want) {
-        PyErr_Format(PyExc_TypeError, "%s takes %zd arguments (%zd given)", name, want, n);
+    if (nargs_is(n, want, name) < 0)
         return -1;
-    }
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double v = PyFloat_AsDouble(args[i]);
-        if (v == -1.0 && PyErr_Occurred())
+    for (Py_ssize_t i = 0; i < n; i++)
+        if (float_arg(args[i], out + i) < 0)
             return -1;
-        out[i] = v;
-    }
     return 0;
 }
 
@@ -122,15 +132,31 @@ static int seq_doubles(PyObject *seq, double *out, Py_ssize_t want, const char *
     }
     PyObject **items = PySequence_Fast_ITEMS(f);
     for (Py_ssize_t i = 0; i < want; i++) {
-        double v = PyFloat_AsDouble(items[i]);
-        if (v == -1.0 && PyErr_Occurred()) {
+        if (float_arg(items[i], out + i) < 0) {
             Py_DECREF(f);
             return -1;
         }
-        out[i] = v;
     }
     Py_DECREF(f);
     return 0;
+}
+
+static int no_kwds(PyObject *kwds, const char *name)
+{
+    if (kwds == NULL || PyDict_GET_SIZE(kwds) == 0)
+        return 0;
+    PyErr_Format(PyExc_TypeError, "%s takes no keyword arguments", name);
+    return -1;
+}
+
+/* tp_init of a type constructed from one configuration sequence of ``n`` floats */
+static int init_config(PyObject *args, PyObject *kwds, double *cfg, Py_ssize_t n, const char *type,
+                       const char *what)
+{
+    PyObject *seq;
+    if (no_kwds(kwds, type) < 0 || !PyArg_ParseTuple(args, "O", &seq))
+        return -1;
+    return seq_doubles(seq, cfg, n, what);
 }
 
 static PyObject *tuple_of(const double *v, Py_ssize_t n)
@@ -155,36 +181,19 @@ static int vec_arg(PyObject *o, double *out, Py_ssize_t n, const char *what)
     if (PyTuple_CheckExact(o) && PyTuple_GET_SIZE(o) == n) {
         for (Py_ssize_t i = 0; i < n; i++) {
             PyObject *v = PyTuple_GET_ITEM(o, i);
-            if (PyFloat_CheckExact(v)) {
+            if (PyFloat_CheckExact(v))
                 out[i] = PyFloat_AS_DOUBLE(v);
-            } else {
-                out[i] = PyFloat_AsDouble(v);
-                if (out[i] == -1.0 && PyErr_Occurred())
-                    return -1;
-            }
+            else if (float_arg(v, out + i) < 0)
+                return -1;
         }
         return 0;
     }
     return seq_doubles(o, out, n, what);
 }
 
-static int nargs_is(Py_ssize_t nargs, Py_ssize_t want, const char *name)
-{
-    if (nargs == want)
-        return 0;
-    PyErr_Format(PyExc_TypeError, "%s takes %zd arguments (%zd given)", name, want, nargs);
-    return -1;
-}
-
-static int float_arg(PyObject *o, double *out)
-{
-    *out = PyFloat_AsDouble(o);
-    return (*out == -1.0 && PyErr_Occurred()) ? -1 : 0;
-}
-
 /* ===================================================================================== the EKF */
-/* configuration, in the order of hoov_edge.fusion.native.EKF_CONFIG_FIELDS (EKFConfig's fields, then
- * cos(reset_angle / 2) computed by Python's math.cos) */
+/* configuration, in the order hoov_edge.fusion.native.ekf_config builds it (EKFConfig's fields in
+ * declaration order, then cos(reset_angle / 2) computed by Python's math.cos) */
 enum {
     C_GYRO_NOISE, C_GYRO_SCALE_NOISE, C_ACC_NOISE, C_ACC_DYN_GAIN, C_ACC_GATE, C_INNOV_GATE,
     C_RECOVERY_TIME, C_ACC_TAU, C_UPDATE_INTERVAL, C_REST_RATE, C_BIAS_WALK, C_BIAS_INIT_SIGMA,
@@ -626,14 +635,7 @@ static void ekf_ori_update(EkfState *s, const double *c, const double qm_in[4], 
 
 static int Ekf_init(EkfObject *self, PyObject *args, PyObject *kwds)
 {
-    PyObject *cfg;
-    if (kwds != NULL && PyDict_GET_SIZE(kwds) > 0) {
-        PyErr_SetString(PyExc_TypeError, "Ekf takes no keyword arguments");
-        return -1;
-    }
-    if (!PyArg_ParseTuple(args, "O:Ekf", &cfg))
-        return -1;
-    if (seq_doubles(cfg, self->c, C_NCFG, "Ekf config") < 0)
+    if (init_config(args, kwds, self->c, C_NCFG, "Ekf", "Ekf config") < 0)
         return -1;
     ekf_reset_state(&self->s);
     return 0;
@@ -737,11 +739,7 @@ static PyObject *Ekf_load(EkfObject *self, PyObject *const *args, Py_ssize_t nar
     if (init < 0)
         return NULL;
     s.init = init;
-    s.rest_t = PyFloat_AsDouble(args[2]);
-    if (s.rest_t == -1.0 && PyErr_Occurred())
-        return NULL;
-    s.rej_t = PyFloat_AsDouble(args[3]);
-    if (s.rej_t == -1.0 && PyErr_Occurred())
+    if (float_arg(args[2], &s.rest_t) < 0 || float_arg(args[3], &s.rej_t) < 0)
         return NULL;
     PyObject *st = PySequence_Fast(args[4], "Ekf.load stats");
     if (st == NULL)
@@ -840,14 +838,7 @@ static void pinch_reset(PinchObject *p)
 
 static int Pinch_init(PinchObject *self, PyObject *args, PyObject *kwds)
 {
-    PyObject *cfg;
-    if (kwds != NULL && PyDict_GET_SIZE(kwds) > 0) {
-        PyErr_SetString(PyExc_TypeError, "Pinch takes no keyword arguments");
-        return -1;
-    }
-    if (!PyArg_ParseTuple(args, "O:Pinch", &cfg))
-        return -1;
-    if (seq_doubles(cfg, self->c, P_NCFG, "Pinch config") < 0)
+    if (init_config(args, kwds, self->c, P_NCFG, "Pinch", "Pinch config") < 0)
         return -1;
     pinch_reset(self);
     self->events = 0;
@@ -1076,10 +1067,8 @@ typedef struct {
 static int Head_init(HeadObject *self, PyObject *args, PyObject *kwds)
 {
     int buffer;
-    if (kwds != NULL && PyDict_GET_SIZE(kwds) > 0) {
-        PyErr_SetString(PyExc_TypeError, "HeadSpline takes no keyword arguments");
+    if (no_kwds(kwds, "HeadSpline") < 0)
         return -1;
-    }
     if (!PyArg_ParseTuple(args, "ddi:HeadSpline", &self->max_gap, &self->max_extrapolation, &buffer))
         return -1;
     if (buffer < 1 || buffer > HEAD_MAX) {
@@ -1214,13 +1203,10 @@ static PyObject *Head_query(HeadObject *self, PyObject *arg)
     return pose_result(v, q, H_OK);
 }
 
-static PyObject *Head_len(HeadObject *self, PyObject *Py_UNUSED(ignored)) { return PyLong_FromLong(self->n); }
-
 static PyMethodDef Head_methods[] = {
     {"push", (PyCFunction)(void (*)(void))Head_push, METH_FASTCALL,
      "push(t, pos, quat): an accepted frame (s, m, unit quaternion)"},
     {"query", (PyCFunction)Head_query, METH_O, "query(tau) -> (pos, quat, flag)"},
-    {"frames", (PyCFunction)Head_len, METH_NOARGS, "number of frames held"},
     {NULL, NULL, 0, NULL},
 };
 
@@ -1272,9 +1258,6 @@ PyMODINIT_FUNC PyInit__ckernels(void)
     if (PyModule_AddObject(m, "Ekf", (PyObject *)&EkfType) < 0 ||
         PyModule_AddObject(m, "Pinch", (PyObject *)&PinchType) < 0 ||
         PyModule_AddObject(m, "HeadSpline", (PyObject *)&HeadType) < 0 ||
-        PyModule_AddIntConstant(m, "EKF_CONFIG_SIZE", C_NCFG) < 0 ||
-        PyModule_AddIntConstant(m, "PINCH_CONFIG_SIZE", P_NCFG) < 0 ||
-        PyModule_AddIntConstant(m, "EKF_FLOATS", EKF_NFLOAT) < 0 ||
         PyModule_AddIntConstant(m, "HEAD_MAX", HEAD_MAX) < 0) {
         Py_DECREF(m);
         return NULL;
