@@ -101,19 +101,21 @@ def ekf_config(cfg: Any) -> tuple[float, ...]:
     return (*vals, math.cos(0.5 * cfg.reset_angle))
 
 
-def pinch_config(cfg: Any, paper_rate: float) -> tuple[float, ...]:
-    """``PinchConfig`` as ``_ckernels.Pinch`` takes it: the per-``dt`` factors' constants computed with
-    the very expressions of ``pinch._leak`` / ``pinch._alpha``."""
+def pinch_config(cfg: Any) -> tuple[float, ...]:
+    """``PinchConfig`` as ``_ckernels.Pinch`` takes it: the per-``dt`` factors' constants from the
+    functions ``pinch._leak`` / ``pinch._alpha`` use."""
+    from hoov_edge.fusion.pinch import PAPER_RATE, _leak_rate, _lp_tau
+
     return (
         1.0 if cfg.mode == "reference" else 0.0,
-        paper_rate * math.log(cfg.decay) / 16.0,
-        1.0 / (2.0 * math.pi * cfg.hp_cutoff),
+        _leak_rate(cfg.decay),
+        _lp_tau(cfg.hp_cutoff),
         float(cfg.adapt_tau),
         float(cfg.threshold),
         float(cfg.gated_threshold),
         float(cfg.adapt_gain),
         float(cfg.refractory),
-        1.0 / paper_rate,
+        1.0 / PAPER_RATE,
     )
 
 

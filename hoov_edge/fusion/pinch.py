@@ -140,10 +140,20 @@ def _coeffs(decay: float, hp_cutoff: float, adapt_tau: float, dt: float) -> tupl
     return _leak(decay, dt), _alpha(hp_cutoff, dt), dt / (adapt_tau + dt)
 
 
+def _leak_rate(decay: float) -> float:
+    """``x / dt`` of :func:`_leak`: PAPER_RATE ln(D) / 16 per second (also the compiled kernel's constant)."""
+    return PAPER_RATE * math.log(decay) / 16.0
+
+
+def _lp_tau(fc: float) -> float:
+    """Time constant (s) of the first-order low-pass with cut-off ``fc`` Hz (also the compiled kernel's)."""
+    return 1.0 / (2.0 * math.pi * fc)
+
+
 def _leak(decay: float, dt: Any) -> Any:
     """``(1/D) ** (PAPER_RATE * dt) = exp(-x)``, by the Taylor series of exp(-x/16) squared four times:
     only + and *, so float and array evaluation agree bit for bit (relative error < 1e-11 for dt <= 0.1 s)."""
-    x = (PAPER_RATE * math.log(decay) / 16.0) * dt
+    x = _leak_rate(decay) * dt
     e = 1.0 - x * (
         1.0
         - x
@@ -162,7 +172,7 @@ def _leak(decay: float, dt: Any) -> Any:
 
 def _alpha(fc: float, dt: Any) -> Any:
     """First-order low-pass coefficient for cut-off ``fc`` Hz: dt / (tau + dt)."""
-    tau = 1.0 / (2.0 * math.pi * fc)
+    tau = _lp_tau(fc)
     return dt / (tau + dt)
 
 
@@ -187,7 +197,7 @@ class PinchDetector(_native.CompiledBacked):
 
     def attach(self, mod: Any) -> None:
         """Continue on the compiled kernel of ``mod`` (state and event count carry over)."""
-        c = mod.Pinch(_native.pinch_config(self.config, PAPER_RATE))
+        c = mod.Pinch(_native.pinch_config(self.config))
         c.load(*(getattr(self._state, k) for k in _NATIVE_FIELDS))
         c.events = self._events
         self._c = c
