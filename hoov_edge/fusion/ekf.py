@@ -706,10 +706,6 @@ class OrientationEKF(_native.CompiledBacked):
         c.load(*self._state.to_native())
         self._c = c
 
-    @property
-    def native(self) -> bool:
-        return self._c is not None
-
     def _python_state(self) -> dict[str, Any]:
         return {"_state": self.state}
 

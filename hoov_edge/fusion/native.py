@@ -67,6 +67,11 @@ class CompiledBacked:
     def attach(self, mod: ModuleType) -> None:
         raise NotImplementedError
 
+    @property
+    def native(self) -> bool:
+        """True while the compiled kernel does the work."""
+        return self._c is not None
+
     def _can_attach(self, mod: ModuleType) -> bool:
         return True
 
