@@ -32,6 +32,7 @@ import numpy as np
 
 from hoov_edge.fusion import native as fusion_native
 from hoov_edge.headset.server import HeadsetServer
+from hoov_edge.runtime.engine import S_SHAPE, X_DIM
 from hoov_edge.runtime.hugepages import anon_huge_pages_mb
 from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
 from hoov_edge.transport.replay import ReplayTransport
@@ -352,7 +353,7 @@ def run_bench(
             }
         # what an idle period costs the step on this machine (explains the 1x step figure)
         if engine is not None and realtime_s > 0:
-            progress("[bench] the model step back to back and after 18.7 ms idle ...")
+            progress("[bench] the model step back to back and after one 1x step interval idle ...")
             out["step_idle_penalty"] = step_idle_penalty(engine)
         # 3) long run: memory growth
         if memory_minutes > 0:
@@ -389,8 +390,8 @@ def step_idle_penalty(engine: Any, steps: int = 120, idle_s: float | None = None
     if idle_s is None:
         idle_s = engine.info.step_samples / engine.info.sample_rate
     rng = np.random.default_rng(0)
-    s = rng.normal(0.0, 1.0, (1, 5, 18))
-    x = rng.normal(0.0, 1.0, (engine.info.step_samples, 21)).astype(np.float32)
+    s = rng.normal(0.0, 1.0, (1, *S_SHAPE))
+    x = rng.normal(0.0, 1.0, (engine.info.step_samples, X_DIM)).astype(np.float32)
     out = {}
     for key, idle in (("back_to_back_ms", 0.0), ("after_idle_ms", idle_s)):
         engine.reset(s)
