@@ -1,9 +1,13 @@
-"""Build of the optional compiled fusion kernels; everything else about the package is in pyproject.toml.
+"""Build of the optional compiled extensions; everything else about the package is in pyproject.toml.
 
-``hoov_edge/fusion/_ckernels.c`` is built where a C compiler is found. It must keep every floating-point
-operation as written (no FMA contraction, no fast-math): ``hoov_edge.fusion.native`` checks at first use
-that it reproduces the Python kernels bit for bit and falls back to them if not. Without a compiler the
-build is skipped (``optional``) and the package runs on the Python kernels.
+Both are built where a C compiler is found; without one the build is skipped (``optional``) and the
+package runs on its Python code, with the same results.
+
+* ``hoov_edge/fusion/_ckernels.c``, the per-sample fusion kernels. It must keep every floating-point
+  operation as written (no FMA contraction, no fast-math): ``hoov_edge.fusion.native`` checks at first use
+  that it reproduces the Python kernels bit for bit and falls back to them if not.
+* ``hoov_edge/transport/_cwire.c``, the serial frame decoder's path for intact IMU batches;
+  ``hoov_edge.transport.codec.native_decoder`` checks it against the Python decoder at first use.
 """
 
 from setuptools import Extension, setup
@@ -22,6 +26,9 @@ class _BuildExt(build_ext):
 
 
 setup(
-    ext_modules=[Extension("hoov_edge.fusion._ckernels", ["hoov_edge/fusion/_ckernels.c"], optional=True)],
+    ext_modules=[
+        Extension("hoov_edge.fusion._ckernels", ["hoov_edge/fusion/_ckernels.c"], optional=True),
+        Extension("hoov_edge.transport._cwire", ["hoov_edge/transport/_cwire.c"], optional=True),
+    ],
     cmdclass={"build_ext": _BuildExt},
 )

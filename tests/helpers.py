@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import json
+import shutil
+import subprocess
+import sysconfig
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -90,3 +93,24 @@ def fused_closed_loop(
         fst = out[1:]
         worst = max(worst, float((p - out[0]).abs().max()))
     return {"worst": worst, "s": s, "x": x, "st": st, "names": list(st), "fst": fst}
+
+
+def check_extension_source(src: Path, tmp_path: Path) -> None:
+    """A CPython extension's C source must compile as C11 with -Werror -Wpedantic (setup.py builds with
+    -Wall -Wextra only, so an unusual compiler cannot break an install) and pass cppcheck."""
+    inc = sysconfig.get_paths()["include"]
+    gcc = shutil.which("gcc") or shutil.which("cc")
+    cppcheck = shutil.which("cppcheck")
+    assert gcc and cppcheck, "CI installs build-essential and cppcheck (.ci/run)"
+    res = subprocess.run(
+        [gcc, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-Wpedantic", "-ffp-contract=off", f"-I{inc}",
+         "-fPIC", "-c", str(src), "-o", str(tmp_path / f"{src.stem}.o")],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr[-3000:]
+    res = subprocess.run(
+        [cppcheck, "--std=c11", "--enable=warning,style,performance,portability", "--error-exitcode=1", "-q",
+         "--suppress=toomanyconfigs", f"-I{inc}", str(src)],
+        capture_output=True, text=True, timeout=240,
+    )  # fmt: skip
+    assert res.returncode == 0 and not res.stderr.strip(), res.stderr[-3000:]

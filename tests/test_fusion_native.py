@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import check_extension_source
 
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion import native
@@ -341,25 +342,4 @@ def test_copy_and_pickle_carry_the_compiled_state() -> None:
 
 
 def test_kernel_source_builds_warning_free_and_cppcheck_clean(tmp_path) -> None:
-    """setup.py builds with -Wall -Wextra (no -Werror, so an unusual compiler cannot break an install);
-    here it must also pass -Werror -Wpedantic as C11, and cppcheck."""
-    import shutil
-    import sysconfig
-
-    src = Path(native.__file__).with_name("_ckernels.c")
-    inc = sysconfig.get_paths()["include"]
-    gcc = shutil.which("gcc") or shutil.which("cc")
-    cppcheck = shutil.which("cppcheck")
-    assert gcc and cppcheck, "CI installs build-essential and cppcheck (.ci/run)"
-    res = subprocess.run(
-        [gcc, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-Wpedantic", "-ffp-contract=off", f"-I{inc}",
-         "-fPIC", "-c", str(src), "-o", str(tmp_path / "k.o")],
-        capture_output=True, text=True, timeout=120,
-    )  # fmt: skip
-    assert res.returncode == 0, res.stderr[-3000:]
-    res = subprocess.run(
-        [cppcheck, "--std=c11", "--enable=warning,style,performance,portability", "--error-exitcode=1", "-q",
-         "--suppress=toomanyconfigs", f"-I{inc}", str(src)],
-        capture_output=True, text=True, timeout=240,
-    )  # fmt: skip
-    assert res.returncode == 0 and not res.stderr.strip(), res.stderr[-3000:]
+    check_extension_source(Path(native.__file__).with_name("_ckernels.c"), tmp_path)

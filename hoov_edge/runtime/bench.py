@@ -35,6 +35,7 @@ from hoov_edge.headset.server import HeadsetServer
 from hoov_edge.runtime.engine import S_SHAPE, X_DIM
 from hoov_edge.runtime.hugepages import anon_huge_pages_mb
 from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
+from hoov_edge.transport.codec import native_decoder_status
 from hoov_edge.transport.replay import ReplayTransport
 
 
@@ -312,6 +313,7 @@ def run_bench(
         out["anon_huge_pages_mb"] = anon_huge_pages_mb()
         out["glibc_tunables"] = os.environ.get("GLIBC_TUNABLES", "")
         out["fusion_kernels"] = fusion_native.status()  # compiled or Python per-sample fusion, and why
+        out["serial_decoder"] = native_decoder_status()  # compiled or Python wristband frame decoding
         try:
             out["load_average_1min"] = os.getloadavg()[0]
             out["cpu_count"] = os.cpu_count()
@@ -446,7 +448,7 @@ def format_report(r: dict[str, Any]) -> str:
         lines.append(
             f"  (transparent huge pages: {r['anon_huge_pages_mb']:.0f} MB of anonymous memory; "
             f"GLIBC_TUNABLES {r.get('glibc_tunables') or 'unset'}; fusion kernels: "
-            f"{r.get('fusion_kernels', '?')})"
+            f"{r.get('fusion_kernels', '?')}; serial decoder: {r.get('serial_decoder', '?')})"
         )
     if "realtime" in r:
         rt = r["realtime"]

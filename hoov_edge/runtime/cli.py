@@ -187,8 +187,10 @@ async def _run_live(args: argparse.Namespace, engine: Any, recorder: Any = None)
     pipe = Pipeline(transport, engine=engine, server=server, config=PipelineConfig(), recorder=recorder)
     print(f"headset WebSocket: {server.url}  wristband: {transport.describe()}", file=sys.stderr)
     from hoov_edge.fusion import native as fusion_native
+    from hoov_edge.transport.codec import native_decoder_status
 
     print(f"fusion kernels: {fusion_native.status()}", file=sys.stderr)
+    print(f"serial decoder: {native_decoder_status()}", file=sys.stderr)
     stop = asyncio.Event()
     loop = asyncio.get_running_loop()
     for sig in (signal.SIGINT, signal.SIGTERM):

@@ -14,8 +14,11 @@ held to ``firmware/protocol/vectors.json``. numpy only (no torch): this runs in 
 from __future__ import annotations
 
 import binascii
+import itertools
 import math
+import os
 import struct
+import sys
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
@@ -64,6 +67,7 @@ ACK_BUSY = 4
 IMU_HEADER_SIZE = 17
 IMU_SAMPLE_SIZE = 12
 IMU_MAX_SAMPLES = 8
+_LITTLE_ENDIAN = sys.byteorder == "little"
 
 ACCEL_SENS_NG = {2: 61000, 4: 122000, 8: 244000, 16: 488000}  # nano-g per LSB (data sheet)
 GYRO_SENS_UDPS = {125: 4375, 250: 8750, 500: 17500, 1000: 35000, 2000: 70000}  # micro-dps per LSB
@@ -170,6 +174,22 @@ class ImuBatch:
         arr = np.ascontiguousarray(arr)
         arr.setflags(write=False)
         object.__setattr__(self, "samples", arr)
+
+    @classmethod
+    def _from_wire(cls, flags: int, seq: int, first: int, t0: int, period_ns: int, raw: bytes) -> ImuBatch:
+        """A batch from the compiled decoder's tuple, whose fields it has checked as ``decode`` does;
+        ``raw``: the samples as int16 little-endian bytes."""
+        if not _LITTLE_ENDIAN:
+            return cls(flags, seq, first, t0, period_ns, np.frombuffer(raw, dtype="<i2").reshape(-1, 6))
+        obj = object.__new__(cls)
+        put = object.__setattr__
+        put(obj, "flags", flags)
+        put(obj, "seq", seq)
+        put(obj, "first_sample_index", first)
+        put(obj, "t0", t0)
+        put(obj, "period_ns", period_ns)
+        put(obj, "samples", np.frombuffer(raw, dtype=np.int16).reshape(-1, 6))  # read-only view
+        return obj
 
     @property
     def n(self) -> int:
@@ -484,18 +504,31 @@ class SerialFrameDecoder:
     the decoder resynchronises on the next 0x00, counts the failure in ``stats`` by reason and goes on.
     Bytes beyond MAX_ENCODED without a delimiter are dropped as one ``oversized`` frame.
     ``last_error`` keeps the most recent ProtocolError for diagnostics.
+
+    ``native=True`` (the default) splits the stream and decodes intact IMU_BATCH frames with the compiled
+    ``_cwire`` module where it is available (:func:`native_decoder_status`); every other frame still goes
+    through :func:`decode` here, so messages, counters and error texts do not depend on the choice.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, native: bool = True) -> None:
         self.stats = DecoderStats()
         self.last_error: ProtocolError | None = None
         self._buf = bytearray()
         self._discarding = False
+        mod = native_decoder() if native else None
+        self._c: Any = mod.Decoder() if mod is not None else None
+
+    @property
+    def native(self) -> bool:
+        """True while the compiled decoder splits the stream."""
+        return self._c is not None
 
     def reset(self) -> None:
         """Drop any partial frame (e.g. after reopening the port); keeps the counters."""
         self._buf.clear()
         self._discarding = False
+        if self._c is not None:
+            self._c.reset()
 
     def _fail(self, err: ProtocolError) -> None:
         setattr(self.stats, err.reason, getattr(self.stats, err.reason) + 1)
@@ -512,7 +545,12 @@ class SerialFrameDecoder:
         self.stats.frames_ok += 1
         return msg
 
+    def _oversized(self, n: int) -> None:
+        self._fail(ProtocolError("oversized", f"{n} bytes without a delimiter"))
+
     def feed(self, data: bytes | bytearray | memoryview) -> list[Message]:
+        if self._c is not None:
+            return self._feed_native(data)
         out: list[Message] = []
         mv = bytes(data)
         self.stats.bytes_in += len(mv)
@@ -530,7 +568,7 @@ class SerialFrameDecoder:
             else:
                 chunk = part
             if len(chunk) > MAX_ENCODED:
-                self._fail(ProtocolError("oversized", f"{len(chunk)} bytes without a delimiter"))
+                self._oversized(len(chunk))
                 continue
             msg = self._chunk(chunk)
             if msg is not None:
@@ -539,10 +577,112 @@ class SerialFrameDecoder:
         if not self._discarding and tail:
             self._buf += tail
             if len(self._buf) > MAX_ENCODED:
-                self._fail(ProtocolError("oversized", f"{len(self._buf)} bytes without a delimiter"))
+                self._oversized(len(self._buf))
                 self._buf.clear()
                 self._discarding = True
         return out
+
+    def _feed_native(self, data: bytes | bytearray | memoryview) -> list[Message]:
+        if type(data) is not bytes:
+            data = bytes(data)
+        self.stats.bytes_in += len(data)
+        out: list[Message] = []
+        ok = 0
+        for item in self._c.feed(data):
+            kind = type(item)
+            if kind is tuple:
+                out.append(ImuBatch._from_wire(*item))
+                ok += 1
+            elif kind is int:
+                self._oversized(item)
+            else:
+                msg = self._chunk(item)
+                if msg is not None:
+                    out.append(msg)
+        self.stats.frames_ok += ok
+        return out
+
+
+_native: dict[str, Any] = {"checked": False, "module": None, "reason": "not checked yet"}
+
+
+def _decoder_self_check(mod: Any) -> str:
+    """'' if ``mod.Decoder`` agrees with the Python decoder on a built-in stream, else what differs."""
+    for name in ("MAX_PAYLOAD", "MAX_ENCODED", "IMU_HEADER_SIZE", "IMU_SAMPLE_SIZE", "IMU_MAX_SAMPLES"):
+        if getattr(mod, name) != globals()[name]:
+            return f"{name} = {getattr(mod, name)}, the codec has {globals()[name]}"
+    if mod.TYPE_IMU_BATCH != TYPE_IMU_BATCH:
+        return "TYPE_IMU_BATCH differs"
+    rng = np.random.default_rng(11)
+    frames = [b"\x00", frame_serial(Ping(id=3, flags=PING_FLAG_HELLO))]
+    for k in range(24):
+        n = 1 + k % IMU_MAX_SAMPLES
+        smp = rng.integers(-32768, 32768, (n, 6)).astype(np.int16)
+        smp[0, k % 6] = 0  # zeros inside the payload exercise the COBS blocks
+        seq, first = (65530 + k) & 0xFFFF, (2**32 - 40 + 4 * k) & 0xFFFFFFFF  # both wrap
+        frames.append(frame_serial(ImuBatch(k & 0x1F, seq, first, 7 * k, 2341920, smp)))
+    good = frames[5]
+    frames += [
+        good[:-3] + bytes([good[-3] ^ 0x40]) + good[-2:],  # a CRC failure
+        good[: len(good) // 2] + b"\x00",  # truncated
+        b"\x11" * (MAX_ENCODED + 5) + b"\x00",  # oversized
+        b"\x05\x02\x01",  # a COBS code past the end...
+        b"\x00",  # ...ended
+        frame_payload(encode(ImuBatch(0, 1, 2, 3, 1, np.zeros((2, 6), np.int16)))[:-12]),  # n=2, one row
+        frame_payload(b"\x02" + bytes(16)),  # n = 0
+        frame_payload(struct.pack(ImuBatch.HEADER, 2, 0, 0, 0, 0, 0, 1) + bytes(12)),  # period 0
+        frame_payload(b"\x7f"),  # unknown type
+    ]
+    stream = b"".join(frames) + b"\x33" * (MAX_ENCODED + 1) + b"\x00" + frames[3]
+    cuts = sorted({0, len(stream), *rng.integers(0, len(stream), 40).tolist()})
+    py, cc = SerialFrameDecoder(native=False), SerialFrameDecoder(native=False)
+    cc._c = mod.Decoder()
+    got_py: list[Message] = []
+    got_cc: list[Message] = []
+    for a, b in itertools.pairwise(cuts):
+        got_py += py.feed(stream[a:b])
+        got_cc += cc.feed(stream[a:b])
+    if len(got_cc) != len(got_py) or any(
+        type(x) is not type(y) or x != y for x, y in zip(got_cc, got_py, strict=True)
+    ):
+        return "messages differ"
+    if cc.stats != py.stats:
+        return f"counters differ: {cc.stats.as_dict()} vs {py.stats.as_dict()}"
+    if str(cc.last_error) != str(py.last_error):
+        return "last errors differ"
+    if py.stats.frames_ok != 26 or py.stats.errors != 9:  # the stream itself: a guard on this check
+        return f"the built-in stream decoded to {py.stats.as_dict()}"
+    return ""
+
+
+def native_decoder() -> Any:
+    """The compiled ``_cwire`` module if it is built, not disabled (``HOOV_EDGE_NATIVE=0``) and agrees with
+    the Python decoder on a built-in stream (checked once per process); else None."""
+    if not _native["checked"]:
+        _native["checked"] = True
+        if os.environ.get("HOOV_EDGE_NATIVE", "1").strip() == "0":
+            _native["reason"] = "disabled by HOOV_EDGE_NATIVE=0"
+            return None
+        try:
+            from hoov_edge.transport import _cwire  # type: ignore[attr-defined]
+        except ImportError as exc:
+            _native["reason"] = f"not built ({exc})"
+            return None
+        try:
+            bad = _decoder_self_check(_cwire)
+        except Exception as exc:  # a broken build must not take the runtime down: fall back, say why
+            bad = f"self-check raised {type(exc).__name__}: {exc}"
+        if bad:
+            _native["reason"] = f"self-check failed: {bad}"
+            return None
+        _native["module"], _native["reason"] = _cwire, "compiled decoder in use (self-check passed)"
+    return _native["module"]
+
+
+def native_decoder_status() -> str:
+    """One line: whether the compiled serial decoder is in use, and if not, why."""
+    native_decoder()
+    return str(_native["reason"])
 
 
 # ---- SI conversion ------------------------------------------------------------------------------------
