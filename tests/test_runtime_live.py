@@ -18,6 +18,7 @@ import pytest
 from hoov_edge.headset.client import HeadsetClient, frames_from_session
 from hoov_edge.headset.protocol import Frame
 from hoov_edge.headset.server import HeadsetServer
+from hoov_edge.runtime import loop as event_loop
 from hoov_edge.runtime.engine import StepEngine
 from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
 from hoov_edge.runtime.testmodel import build_test_model
@@ -52,7 +53,12 @@ def _wristband(master: int, hello, batches, t0_wall: float, stop: threading.Even
             got.extend(dec.feed(os.read(master, 4096)))
 
 
-def test_live_serial_and_headset_in_real_time(tmp_path: Path) -> None:
+@pytest.mark.parametrize("loop", ["asyncio", "uvloop"])
+def test_live_serial_and_headset_in_real_time(
+    tmp_path: Path, loop: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The whole live path on both event loops the runtime can run on (``runtime/loop.py``)."""
+    monkeypatch.setenv("HOOV_EDGE_LOOP", loop)
     session = simulate_session(31, SimConfig(duration=6.0))
     engine = StepEngine.from_dir(build_test_model(tmp_path / "m"))
     hello, batches, _ = session_to_wire(session)
@@ -89,7 +95,7 @@ def test_live_serial_and_headset_in_real_time(tmp_path: Path) -> None:
         return pipe
 
     try:
-        pipe = asyncio.run(body())
+        pipe = event_loop.run(body())
     finally:
         stop.set()
         os.close(m)

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from hoov_edge.fusion import features as F
+from hoov_edge.runtime import loop as event_loop
 from hoov_edge.runtime.demo import replay_through_runtime
 from hoov_edge.runtime.engine import StepEngine
 from hoov_edge.runtime.offline import offline_fused
@@ -82,6 +83,21 @@ def test_runtime_equals_offline_evaluation(engine: StepEngine, session, replayed
     assert p.stats.pinches == int(fused.pinch_event.sum())
     # no NaN anywhere
     assert all(np.all(np.isfinite(o.pos)) and np.all(np.isfinite(o.quat)) for o in p.poses)
+
+
+def test_uvloop_gives_the_same_outputs(engine: StepEngine, session, replayed, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """The runtime on uvloop (its default where installed) emits what it emits on asyncio's loop."""
+    monkeypatch.setenv("HOOV_EDGE_LOOP", "uvloop")
+    assert event_loop.loop_name().startswith("uvloop")
+    res = event_loop.run(replay_through_runtime(session, engine, speed=None))
+    a, b = res.pipeline, replayed.pipeline
+    assert len(a.poses) == len(b.poses) > 0 and a.stats.pinches == b.stats.pinches
+    for x, y in zip(a.poses, b.poses, strict=True):
+        assert (x.t, x.source, x.segment, x.pos, x.quat) == (y.t, y.source, y.segment, y.pos, y.quat)
+        assert (x.model_pose is None) == (y.model_pose is None)
+        if x.model_pose is not None:
+            np.testing.assert_array_equal(x.model_pose, y.model_pose)
+    assert res.client.poses == replayed.client.poses
 
 
 @pytest.mark.parametrize("direct", [True, False])

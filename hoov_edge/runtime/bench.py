@@ -32,6 +32,7 @@ import numpy as np
 
 from hoov_edge.fusion import native as fusion_native
 from hoov_edge.headset.server import HeadsetServer
+from hoov_edge.runtime import loop as event_loop
 from hoov_edge.runtime.engine import S_SHAPE, X_DIM
 from hoov_edge.runtime.hugepages import anon_huge_pages_mb
 from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
@@ -290,7 +291,7 @@ def run_bench(
         progress(f"[bench] simulating {duration_s:g} s session ...")
         s1 = _simulate(duration_s, seed, p1)
         progress("[bench] replaying as fast as possible ...")
-        r1 = asyncio.run(run_with_subprocess_client(str(p1), s1, engine, None, measure_cpu=True))
+        r1 = event_loop.run(run_with_subprocess_client(str(p1), s1, engine, None, measure_cpu=True))
         pipe: Pipeline = r1["pipeline"]
         out["replay"] = {
             "session_s": s1.duration,
@@ -314,6 +315,7 @@ def run_bench(
         out["glibc_tunables"] = os.environ.get("GLIBC_TUNABLES", "")
         out["fusion_kernels"] = fusion_native.status()  # compiled or Python per-sample fusion, and why
         out["serial_decoder"] = native_decoder_status()  # compiled or Python wristband frame decoding
+        out["event_loop"] = event_loop.loop_name()
         try:
             out["load_average_1min"] = os.getloadavg()[0]
             out["cpu_count"] = os.cpu_count()
@@ -324,7 +326,7 @@ def run_bench(
             p2 = Path(td) / "rt.mcap"
             s2 = _simulate(realtime_s, seed + 1, p2)
             progress(f"[bench] streaming {realtime_s:g} s at 1x for the CPU share ...")
-            r2 = asyncio.run(run_with_subprocess_client(str(p2), s2, engine, 1.0, state_cpu_every_s=0.25))
+            r2 = event_loop.run(run_with_subprocess_client(str(p2), s2, engine, 1.0, state_cpu_every_s=0.25))
             pipe2: Pipeline = r2["pipeline"]
             rate = pipe2.stats.imu_samples / s2.duration
             out["realtime"] = {
@@ -340,7 +342,7 @@ def run_bench(
             }
             # the same session over the live path: pty + SerialTransport + clock models
             progress(f"[bench] streaming {realtime_s:g} s at 1x over a serial link (pty) ...")
-            r4 = asyncio.run(run_serial_link(str(p2), s2, engine))
+            r4 = event_loop.run(run_serial_link(str(p2), s2, engine))
             pipe4: Pipeline = r4["pipeline"]
             out["serial_link"] = {
                 "session_s": s2.duration,
@@ -363,7 +365,7 @@ def run_bench(
             progress(f"[bench] simulating {memory_minutes:g} min session ...")
             s3 = _simulate(60.0 * memory_minutes, seed + 2, p3)
             progress("[bench] long replay (memory) ...")
-            r3 = asyncio.run(run_with_subprocess_client(str(p3), s3, engine, None, sample_every_s=0.5))
+            r3 = event_loop.run(run_with_subprocess_client(str(p3), s3, engine, None, sample_every_s=0.5))
             rss = r3["rss"]
             i0 = next((i for i, (t, _, _) in enumerate(rss) if t >= 60.0), 0)
             base, blocks0 = rss[i0][1], rss[i0][2]
@@ -448,7 +450,8 @@ def format_report(r: dict[str, Any]) -> str:
         lines.append(
             f"  (transparent huge pages: {r['anon_huge_pages_mb']:.0f} MB of anonymous memory; "
             f"GLIBC_TUNABLES {r.get('glibc_tunables') or 'unset'}; fusion kernels: "
-            f"{r.get('fusion_kernels', '?')}; serial decoder: {r.get('serial_decoder', '?')})"
+            f"{r.get('fusion_kernels', '?')}; serial decoder: {r.get('serial_decoder', '?')}; event loop: "
+            f"{r.get('event_loop', '?')})"
         )
     if "realtime" in r:
         rt = r["realtime"]

@@ -13,6 +13,8 @@ from contextlib import redirect_stdout, suppress
 from pathlib import Path
 from typing import Any
 
+from hoov_edge.runtime import loop as event_loop
+
 
 def _add_source(p: argparse.ArgumentParser, replay: bool = True) -> None:
     g = p.add_mutually_exclusive_group(required=True)
@@ -190,7 +192,7 @@ async def _run_live(args: argparse.Namespace, engine: Any, recorder: Any = None)
     from hoov_edge.transport.codec import native_decoder_status
 
     print(f"fusion kernels: {fusion_native.status()}", file=sys.stderr)
-    print(f"serial decoder: {native_decoder_status()}", file=sys.stderr)
+    print(f"serial decoder: {native_decoder_status()}; event loop: {event_loop.loop_name()}", file=sys.stderr)
     stop = asyncio.Event()
     loop = asyncio.get_running_loop()
     for sig in (signal.SIGINT, signal.SIGTERM):
@@ -232,7 +234,7 @@ async def _run_live(args: argparse.Namespace, engine: Any, recorder: Any = None)
 # ---------------------------------------------------------------------------------------------- commands
 def _cmd_run(args: argparse.Namespace) -> int:
     engine = _engine(args.model, allow_fixture=False)
-    return asyncio.run(_run_live(args, engine))
+    return event_loop.run(_run_live(args, engine))
 
 
 def _cmd_record(args: argparse.Namespace) -> int:
@@ -240,7 +242,7 @@ def _cmd_record(args: argparse.Namespace) -> int:
 
     rec = Recorder(args.out)
     try:
-        rc = asyncio.run(_run_live(args, None, recorder=rec))
+        rc = event_loop.run(_run_live(args, None, recorder=rec))
     finally:
         rec.close()
     print(
@@ -268,7 +270,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         sys.stderr.write(f"\r      [{'#' * bar}{'.' * (30 - bar)}] {100 * frac:5.1f} %")
         sys.stderr.flush()
 
-    res = asyncio.run(replay_through_runtime(session, engine, speed=None, progress=prog))
+    res = event_loop.run(replay_through_runtime(session, engine, speed=None, progress=prog))
     sys.stderr.write("\n")
     say("[3/3] scoring against the simulation's ground truth")
     sc = score_replay(session, res)
