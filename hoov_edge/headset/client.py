@@ -21,7 +21,16 @@ import numpy as np
 from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import ConnectionClosed
 
-from hoov_edge.headset.protocol import End, Frame, Hello, Inbound, encode, make_pose, parse_outbound
+from hoov_edge.headset.protocol import (
+    End,
+    Frame,
+    Hello,
+    Inbound,
+    encode,
+    encode_frame_binary,
+    make_pose,
+    parse_outbound,
+)
 
 
 @dataclass
@@ -40,11 +49,17 @@ class HeadsetClient:
     """``async with HeadsetClient(url) as c: await c.replay(frames)``; results in ``c.received``."""
 
     def __init__(
-        self, url: str, name: str = "hoov-edge-example", clock: str = "headset", keep: bool = True
+        self,
+        url: str,
+        name: str = "hoov-edge-example",
+        clock: str = "headset",
+        keep: bool = True,
+        binary: bool = False,
     ) -> None:
         self.url = url
         self.name = name
         self.clock = clock
+        self.binary = binary  # frames out and poses in as binary messages (PROTOCOL.md)
         self.keep = keep  # False: only count what arrives (long runs)
         self.counts: dict[str, int] = {}
         self.received = Received()
@@ -62,7 +77,7 @@ class HeadsetClient:
     async def connect(self, timeout: float = 5.0) -> None:
         self._ws = await connect(self.url, compression=None, proxy=None, open_timeout=timeout)
         self._reader = asyncio.create_task(self._read())
-        await self.send(Hello(client=self.name, clock=self.clock))
+        await self.send(Hello(client=self.name, clock=self.clock, binary=self.binary))
 
     async def close(self) -> None:
         if self._ws is not None:
@@ -78,7 +93,10 @@ class HeadsetClient:
 
     async def send(self, msg: Inbound) -> None:
         assert self._ws is not None, "connect() first"
-        await self._ws.send(encode(msg))
+        if self.binary and isinstance(msg, Frame):
+            await self._ws.send(encode_frame_binary(msg))
+        else:
+            await self._ws.send(encode(msg))
 
     async def send_raw(self, text: str | bytes) -> None:
         """Send anything (tests use it to send junk)."""
@@ -205,7 +223,7 @@ async def _main(args: argparse.Namespace) -> int:
         k = 1.0 / max(args.speed, 1e-9)
         frames = [replace(f, t=args.t0 + (f.t - origin) * k) for f in frames]
         clock = "headset"
-    async with HeadsetClient(args.url, clock=clock, keep=False) as client:
+    async with HeadsetClient(args.url, clock=clock, keep=False, binary=args.binary) as client:
         if args.t0 is not None:
             n = await client.replay(frames, at_frame_times=True)
         else:
@@ -226,6 +244,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--url", default="ws://127.0.0.1:8765")
     ap.add_argument("--speed", type=float, default=1.0, help="x real time; <= 0 = as fast as possible")
     ap.add_argument("--linger", type=float, default=0.5, help="seconds to stay connected after the end")
+    ap.add_argument("--binary", action="store_true", help="binary frames and poses instead of JSON")
     ap.add_argument(
         "--t0",
         type=float,

@@ -1,6 +1,7 @@
 """Headset <-> runtime WebSocket protocol (JSON text messages), version 1. See ``PROTOCOL.md``.
 
-Every message is one JSON object with ``"v": 1`` and a ``"type"``. Positions are metres, quaternions
+Every message is one JSON object with ``"v": 1`` and a ``"type"``; ``frame`` and ``pose`` also have a
+fixed-size binary form (``encode_frame_binary``, ``encode_pose_binary``). Positions are metres, quaternions
 ``[w, x, y, z]`` body -> world, world right-handed **y up** (OpenXR). Times are float seconds.
 
 This module only parses, validates and serialises; it has no I/O. ``parse_message`` raises
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import struct
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -19,6 +21,18 @@ from numpy.typing import ArrayLike, NDArray
 
 PROTOCOL_VERSION = 1
 MAX_MESSAGE_BYTES = 64 * 1024
+
+# Binary messages (WebSocket binary frames; PROTOCOL.md, *Binary messages*): little-endian, fixed size,
+# told apart from JSON by their first byte (no JSON text starts with it: it is not valid UTF-8 there).
+BINARY_FRAME = 0xB1  # headset -> server: frame
+BINARY_POSE = 0xB2  # server -> headset: pose
+BIN_FLAG_HEAD = 0x01  # frame: the head pose is present
+BIN_FLAG_HAND = 0x02  # frame: the hand is tracked (its wrist pose is present)
+BIN_FLAG_SINCE = 0x01  # pose: since_handoff is present
+_FRAME_BIN = struct.Struct("<BBHd7d7d")  # type, flags, reserved, t, head p q, hand p q: 124 bytes
+_POSE_BIN = struct.Struct("<BBBxd3d4d3dd")  # type, source, flags, t, p, q, pinch point, since: 100 bytes
+_SOURCE_CODE = {"headset": 0, "hoov": 1}
+_SOURCE_NAME = {v: k for k, v in _SOURCE_CODE.items()}
 
 SOURCE_HEADSET = "headset"
 SOURCE_HOOV = "hoov"
@@ -47,10 +61,12 @@ class Hello:
 
     ``clock``: ``"headset"`` (times are the headset's own clock; the server aligns them) or
     ``"stream"`` (times are already on the runtime's stream timeline, e.g. a session replay).
+    ``binary``: send this client its ``pose`` messages as binary (``encode_pose_binary``).
     """
 
     client: str = ""
     clock: str = "headset"
+    binary: bool = False
     type: str = field(default="hello", init=False)
 
 
@@ -181,8 +197,11 @@ def _pose(obj: Any, where: str) -> Pose:
 
 
 def parse_message(data: str | bytes) -> Inbound:
-    """Parse one headset -> server message; ``ProtocolError`` says what is wrong."""
+    """Parse one headset -> server message (JSON text, or a binary ``frame``); ``ProtocolError`` says
+    what is wrong."""
     if isinstance(data, (bytes, bytearray, memoryview)):
+        if len(data) and data[0] == BINARY_FRAME:
+            return _parse_binary_frame(data)
         if len(data) > MAX_MESSAGE_BYTES:
             raise ProtocolError(f"message too large ({len(data)} bytes > {MAX_MESSAGE_BYTES})")
         try:
@@ -223,10 +242,90 @@ def parse_message(data: str | bytes) -> Inbound:
             raise ProtocolError("hello: 'client' must be a string")
         if clock not in ("headset", "stream"):
             raise ProtocolError("hello: 'clock' must be 'headset' or 'stream'")
-        return Hello(client=client[:64], clock=clock)
+        binary = obj.get("binary", False)
+        if not isinstance(binary, bool):
+            raise ProtocolError("hello: 'binary' must be true or false")
+        return Hello(client=client[:64], clock=clock, binary=binary)
     if kind == "end":
         return End()
     raise ProtocolError(f"unknown message type {kind!r}")
+
+
+def _bin_pose(v: tuple[float, ...], where: str) -> Pose:
+    """Seven floats (p, q) of a binary frame -> Pose, with the JSON path's checks and normalisation."""
+    if not all(x - x == 0.0 for x in v):
+        raise ProtocolError(f"{where}: 'p' and 'q' must be finite numbers")
+    n = math.sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6])
+    if not n >= 1e-6:
+        raise ProtocolError(f"{where}: quaternion 'q' has zero norm")
+    if n - n != 0.0:
+        raise ProtocolError(f"{where}: quaternion 'q' is too large to normalise")
+    return Pose(p=(v[0], v[1], v[2]), q=(v[3] / n, v[4] / n, v[5] / n, v[6] / n))
+
+
+def _parse_binary_frame(data: bytes | bytearray | memoryview) -> Frame:
+    if len(data) != _FRAME_BIN.size:
+        raise ProtocolError(f"binary frame: {len(data)} bytes, want {_FRAME_BIN.size}")
+    vals = _FRAME_BIN.unpack_from(data)
+    flags, t = vals[1], vals[3]
+    if t - t != 0.0:
+        raise ProtocolError("frame: 't' is not finite")
+    head = _bin_pose(vals[4:11], "frame.head") if flags & BIN_FLAG_HEAD else None
+    tracked = bool(flags & BIN_FLAG_HAND)
+    hand = _bin_pose(vals[11:18], "frame.hand") if tracked else None
+    return Frame(t=t, head=head, hand_tracked=tracked, hand=hand)
+
+
+_NO_POSE = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
+
+
+def encode_frame_binary(frame: Frame) -> bytes:
+    """A ``frame`` as its binary message (the same values as ``encode``'s JSON, not rounded)."""
+    flags = (BIN_FLAG_HEAD if frame.head is not None else 0) | (
+        BIN_FLAG_HAND if frame.hand_tracked and frame.hand is not None else 0
+    )
+    head = (*frame.head.p, *frame.head.q) if frame.head is not None else _NO_POSE
+    hand = (*frame.hand.p, *frame.hand.q) if flags & BIN_FLAG_HAND and frame.hand is not None else _NO_POSE
+    return _FRAME_BIN.pack(BINARY_FRAME, flags, 0, float(frame.t), *head, *hand)
+
+
+def encode_pose_binary(
+    t: float,
+    source: str,
+    p: tuple[float, ...],
+    q: tuple[float, ...],
+    pinch_point: tuple[float, ...],
+    since_handoff: float | None,
+) -> bytes:
+    """The ``pose`` message as binary (full doubles, no rounding); ``ValueError`` for NaN/inf or an
+    unknown source, as ``encode_pose``."""
+    since = math.nan if since_handoff is None else float(since_handoff)
+    nums = (float(t), *p, *q, *pinch_point)
+    if (
+        len(nums) != 11
+        or not all(v - v == 0.0 for v in nums)
+        or not (since_handoff is None or since - since == 0.0)
+    ):
+        raise ValueError(f"pose message needs finite numbers (p 3, q 4, pinch_point 3), got {nums}, {since}")
+    code = _SOURCE_CODE.get(source)
+    if code is None:
+        raise ValueError(f"binary pose: unknown source {source!r}")
+    flags = BIN_FLAG_SINCE if since_handoff is not None else 0
+    return _POSE_BIN.pack(BINARY_POSE, code, flags, *nums, since)
+
+
+def _parse_binary_pose(data: bytes | bytearray | memoryview) -> dict[str, Any]:
+    if len(data) != _POSE_BIN.size:
+        raise ProtocolError(f"binary pose: {len(data)} bytes, want {_POSE_BIN.size}")
+    v = _POSE_BIN.unpack_from(data)
+    source = _SOURCE_NAME.get(v[1])
+    if source is None:
+        raise ProtocolError(f"binary pose: unknown source code {v[1]}")
+    return {
+        "v": PROTOCOL_VERSION, "type": "pose", "t": v[3], "source": source,
+        "wrist": {"p": list(v[4:7]), "q": list(v[7:11])}, "pinch_point": list(v[11:14]),
+        "since_handoff": v[14] if v[2] & BIN_FLAG_SINCE else None,
+    }  # fmt: skip
 
 
 _JSON_STR = {SOURCE_HOOV: '"hoov"', SOURCE_HEADSET: '"headset"'}
@@ -275,6 +374,8 @@ def encode(msg: Inbound | Outbound) -> str:
     elif isinstance(msg, Hello):
         out["client"] = msg.client
         out["clock"] = msg.clock
+        if msg.binary:
+            out["binary"] = True
     elif isinstance(msg, End):
         pass
     elif isinstance(msg, PoseEstimate):
@@ -304,7 +405,10 @@ def encode(msg: Inbound | Outbound) -> str:
 
 
 def parse_outbound(data: str | bytes) -> dict[str, Any]:
-    """Client side: decode a server message to a dict (checked for version and type)."""
+    """Client side: decode a server message to a dict (checked for version and type); a binary ``pose``
+    gives the same keys as its JSON form."""
+    if isinstance(data, (bytes, bytearray, memoryview)) and len(data) and data[0] == BINARY_POSE:
+        return _parse_binary_pose(data)
     obj = json.loads(data)
     if not isinstance(obj, dict) or obj.get("v") != PROTOCOL_VERSION:
         raise ProtocolError(f"unexpected server message: {str(data)[:120]}")

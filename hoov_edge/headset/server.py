@@ -37,6 +37,8 @@ from hoov_edge.headset.protocol import (
     Outbound,
     ProtocolError,
     encode,
+    encode_pose,
+    encode_pose_binary,
     parse_message,
 )
 
@@ -51,6 +53,7 @@ class ClientInfo:
     remote: str
     name: str = ""
     clock: str = "headset"  # "headset" (align its clock) | "stream" (already on the stream timeline)
+    binary: bool = False  # its hello asked for binary pose messages
     received: int = 0
     rejected: int = 0
     connected_at: float = field(default_factory=time.monotonic)
@@ -150,6 +153,32 @@ class HeadsetServer:
             c.send_text(data)
         self.stats.published += 1
 
+    def publish_pose(
+        self,
+        t: float,
+        source: str,
+        p: tuple[float, ...],
+        q: tuple[float, ...],
+        pinch_point: tuple[float, ...],
+        since_handoff: float | None,
+    ) -> None:
+        """A ``pose`` message to every client, as JSON or as binary (``Hello.binary``), each form encoded
+        once and only if some client takes it."""
+        if not self._conns:
+            return
+        text: bytes | None = None
+        binary: bytes | None = None
+        for c, info in list(self._conns.items()):
+            if info.binary:
+                if binary is None:
+                    binary = encode_pose_binary(t, source, p, q, pinch_point, since_handoff)
+                c.send_binary(binary)
+            else:
+                if text is None:
+                    text = encode_pose(t, source, p, q, pinch_point, since_handoff).encode()
+                c.send_text(text)
+        self.stats.published += 1
+
     # ------------------------------------------------------------------------------- inbound
     def _opened(self, c: _Connection) -> None:
         peer = c.peer
@@ -180,6 +209,7 @@ class HeadsetServer:
         if isinstance(msg, Hello):
             info.name = msg.client
             info.clock = msg.clock
+            info.binary = msg.binary
         if self.on_message is not None:
             try:
                 self.on_message(info, msg, now)
@@ -269,15 +299,25 @@ class _Connection(asyncio.Protocol):
 
     # server side --------------------------------------------------------------------------
     def send_text(self, data: bytes) -> None:
+        if self._writable():
+            self.ws.send_text(data)
+            self._flush()
+
+    def send_binary(self, data: bytes) -> None:
+        if self._writable():
+            self.ws.send_binary(data)
+            self._flush()
+
+    def _writable(self) -> bool:
+        """Open, and reading what we send (a client that stopped reading is dropped)."""
         if self.ws.state is not State.OPEN:
-            return
+            return False
         tr = self.transport
         if tr is not None and tr.get_write_buffer_size() > self.server.max_buffer:
             log.warning("headset client %s is not reading: dropping it", self.peer)
             self.abort()
-            return
-        self.ws.send_text(data)
-        self._flush()
+            return False
+        return True
 
     def keepalive(self, now: float, timeout: float) -> None:
         if self.ws.state is not State.OPEN:

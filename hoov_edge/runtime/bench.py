@@ -94,8 +94,10 @@ async def run_with_subprocess_client(
     sample_every_s: float | None = None,
     measure_cpu: bool = False,
     state_cpu_every_s: float | None = None,
+    binary: bool = False,
 ) -> dict[str, Any]:
-    """Replay ``session`` through the runtime with the headset client in another process.
+    """Replay ``session`` through the runtime with the headset client in another process (``binary``:
+    it speaks the binary frame / pose messages instead of JSON).
 
     ``state_cpu_every_s``: also split the process CPU by tracker state (``cpu_by_state``: CPU and wall
     seconds per state, from samples this far apart; intervals with a state change are left out)."""
@@ -109,6 +111,7 @@ async def run_with_subprocess_client(
     cmd = [
         sys.executable, "-m", "hoov_edge.headset.client", "--session", session_path, "--url", server.url,
         "--speed", "0" if speed is None else f"{speed:g}", "--linger", "0.5",
+        *(["--binary"] if binary else []),
     ]  # fmt: skip
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     pin_process(proc.pid, client_cpus())  # while it imports, before it connects
@@ -165,6 +168,7 @@ async def run_serial_link(
     engine: Any,
     lead_s: float = 3.0,
     state_cpu_every_s: float | None = 0.25,
+    binary: bool = False,
 ) -> dict[str, Any]:
     """The session at 1x over the live path: its wristband stream framed as the firmware frames it and
     written into a pseudo-terminal by another process (``transport.ptyfeed``), read by SerialTransport
@@ -194,7 +198,7 @@ async def run_serial_link(
     )  # fmt: skip
     client = subprocess.Popen(
         [py, "-m", "hoov_edge.headset.client", "--session", session_path, "--url", server.url,
-         "--t0", f"{t0:.6f}", "--linger", "0.5"],
+         "--t0", f"{t0:.6f}", "--linger", "0.5", *(["--binary"] if binary else [])],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
     )  # fmt: skip
     for proc in (feeder, client):
@@ -275,9 +279,14 @@ def run_bench(
     memory_minutes: float = 10.0,
     seed: int = 5,
     progress: Any = print,
+    headset_binary: bool = False,
 ) -> dict[str, Any]:
     cc = client_cpus()
-    out: dict[str, Any] = {"engine": None, "client_cpus": sorted(cc) if cc else "any"}
+    out: dict[str, Any] = {
+        "engine": None,
+        "client_cpus": sorted(cc) if cc else "any",
+        "headset_protocol": "binary" if headset_binary else "json",
+    }
     if engine is not None:
         out["engine"] = {
             "step_path": str(engine.step_path),
@@ -291,7 +300,9 @@ def run_bench(
         progress(f"[bench] simulating {duration_s:g} s session ...")
         s1 = _simulate(duration_s, seed, p1)
         progress("[bench] replaying as fast as possible ...")
-        r1 = event_loop.run(run_with_subprocess_client(str(p1), s1, engine, None, measure_cpu=True))
+        r1 = event_loop.run(
+            run_with_subprocess_client(str(p1), s1, engine, None, measure_cpu=True, binary=headset_binary)
+        )
         pipe: Pipeline = r1["pipeline"]
         out["replay"] = {
             "session_s": s1.duration,
@@ -326,7 +337,11 @@ def run_bench(
             p2 = Path(td) / "rt.mcap"
             s2 = _simulate(realtime_s, seed + 1, p2)
             progress(f"[bench] streaming {realtime_s:g} s at 1x for the CPU share ...")
-            r2 = event_loop.run(run_with_subprocess_client(str(p2), s2, engine, 1.0, state_cpu_every_s=0.25))
+            r2 = event_loop.run(
+                run_with_subprocess_client(
+                    str(p2), s2, engine, 1.0, state_cpu_every_s=0.25, binary=headset_binary
+                )
+            )
             pipe2: Pipeline = r2["pipeline"]
             rate = pipe2.stats.imu_samples / s2.duration
             out["realtime"] = {
@@ -342,7 +357,7 @@ def run_bench(
             }
             # the same session over the live path: pty + SerialTransport + clock models
             progress(f"[bench] streaming {realtime_s:g} s at 1x over a serial link (pty) ...")
-            r4 = event_loop.run(run_serial_link(str(p2), s2, engine))
+            r4 = event_loop.run(run_serial_link(str(p2), s2, engine, binary=headset_binary))
             pipe4: Pipeline = r4["pipeline"]
             out["serial_link"] = {
                 "session_s": s2.duration,
@@ -365,7 +380,11 @@ def run_bench(
             progress(f"[bench] simulating {memory_minutes:g} min session ...")
             s3 = _simulate(60.0 * memory_minutes, seed + 2, p3)
             progress("[bench] long replay (memory) ...")
-            r3 = event_loop.run(run_with_subprocess_client(str(p3), s3, engine, None, sample_every_s=0.5))
+            r3 = event_loop.run(
+                run_with_subprocess_client(
+                    str(p3), s3, engine, None, sample_every_s=0.5, binary=headset_binary
+                )
+            )
             rss = r3["rss"]
             i0 = next((i for i, (t, _, _) in enumerate(rss) if t >= 60.0), 0)
             base, blocks0 = rss[i0][1], rss[i0][2]
@@ -444,7 +463,7 @@ def format_report(r: dict[str, Any]) -> str:
     if "load_average_1min" in r:
         lines.append(
             f"  (machine load average {r['load_average_1min']:.2f} on {r['cpu_count']} cores; headset "
-            f"client on CPUs {r.get('client_cpus', 'any')})"
+            f"client on CPUs {r.get('client_cpus', 'any')}, speaking {r.get('headset_protocol', 'json')})"
         )
     if r.get("anon_huge_pages_mb") is not None:
         lines.append(

@@ -72,6 +72,12 @@ def register(subparsers: Any) -> None:
     )
     bench.add_argument("--memory-minutes", type=float, default=10.0, help="long run for memory growth (min)")
     bench.add_argument("--json", action="store_true", help="print JSON")
+    bench.add_argument(
+        "--headset",
+        choices=("json", "binary"),
+        default="json",
+        help="the headset client's messages (PROTOCOL.md)",
+    )
     bench.set_defaults(func=_cmd_bench)
 
 
@@ -308,7 +314,14 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         print(msg, file=sys.stderr, flush=True)
 
     engine = _engine(args.model, allow_fixture=True, note=say)
-    r = run_bench(engine, args.duration, args.realtime, args.memory_minutes, progress=say)
+    r = run_bench(
+        engine,
+        args.duration,
+        args.realtime,
+        args.memory_minutes,
+        progress=say,
+        headset_binary=args.headset == "binary",
+    )
     if args.json:
         print(json.dumps(r, indent=2))
     else:

@@ -41,8 +41,10 @@ async def replay_through_runtime(
     progress: Callable[[float], None] | None = None,
     host: str = "127.0.0.1",
     port: int = 0,
+    binary: bool = False,
 ) -> ReplayResult:
-    """Run ``session`` through transport, fusion, tracker, engine, pinch and WebSocket; see module doc."""
+    """Run ``session`` through transport, fusion, tracker, engine, pinch and WebSocket; see module doc.
+    ``binary``: the example client speaks the binary frame / pose messages instead of JSON."""
     cfg = config or PipelineConfig(keep_outputs=True)
     transport = ReplayTransport(session, speed=speed)
     server = HeadsetServer(host=host, port=port)
@@ -51,7 +53,7 @@ async def replay_through_runtime(
     server.on_message = pipeline.on_headset_message
     server.on_connection = pipeline.on_headset_connection
     frames = frames_from_session(session)
-    client = HeadsetClient(server.url, name="hoov-edge demo", clock="stream")
+    client = HeadsetClient(server.url, name="hoov-edge demo", clock="stream", binary=binary)
     t0 = time.monotonic()
     try:
         await client.connect()

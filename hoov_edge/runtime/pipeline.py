@@ -34,7 +34,6 @@ from hoov_edge.headset.protocol import (
     Hello,
     PinchEvent,
     Status,
-    encode_pose,
 )
 from hoov_edge.runtime.resample_imu import ImuResampler
 from hoov_edge.runtime.tracker import PoseOut, Tracker, TrackerConfig, finite6
@@ -374,7 +373,7 @@ class Pipeline:
             if self.config.keep_outputs:
                 self.poses.append(o)
             if self.server is not None and o.publish and self.server.has_clients:
-                self.server.publish(encode_pose(o.t, o.source, o.pos, o.quat, o.pinch_point, o.since_handoff))
+                self.server.publish_pose(o.t, o.source, o.pos, o.quat, o.pinch_point, o.since_handoff)
 
     def _on_pinch(self, p: Any) -> None:
         """One event -> ONE haptic command to the wristband and ONE pinch message to the headset."""
