@@ -145,6 +145,44 @@ def test_compiled_decoder_bytewise_and_reset() -> None:
     assert cc.stats == py.stats
 
 
+@pytest.mark.skipif(MOD is None, reason="compiled decoder not built")
+@pytest.mark.parametrize("seed", range(4))
+def test_payload_decoder_equals_decode_on_random_payloads(seed: int) -> None:
+    """BLE notifications are unframed payloads: ``payload_decoder()`` gives what ``decode`` gives."""
+    rng = np.random.default_rng(100 + seed)
+    payloads = [bytes.fromhex(m["payload_hex"]) for m in VECTORS["messages"]]
+    for _ in range(400):
+        n = int(rng.integers(0, 10))
+        head = struct.pack(ImuBatch.HEADER, 2, int(rng.integers(0, 256)), int(rng.integers(0, 2**16)),
+                           int(rng.integers(0, 2**32)), int(rng.integers(0, 2**32)),
+                           int(rng.integers(0, 2**32)) if rng.random() < 0.8 else 0, n)  # fmt: skip
+        body = bytes(
+            rng.integers(0, 256, max(0, 12 * n + int(rng.integers(-13, 14)) * (rng.random() < 0.3)), np.uint8)
+        )
+        p = (
+            (head + body)[: int(rng.integers(0, len(head) + len(body) + 1))]
+            if rng.random() < 0.1
+            else head + body
+        )
+        payloads.append(p)
+    fast, slow = codec.payload_decoder(), codec.payload_decoder(native=False)
+    assert fast is not slow and slow is codec.decode
+    kinds = set()
+    for p in payloads:
+        for data in (p, bytearray(p), memoryview(p)):
+            try:
+                want: object = slow(bytes(data))
+            except codec.ProtocolError as err:
+                want = ("error", err.reason, str(err))
+            try:
+                got: object = fast(data)
+            except codec.ProtocolError as err:
+                got = ("error", err.reason, str(err))
+            assert type(got) is type(want) and got == want, p.hex()
+        kinds.add(type(want).__name__ if not isinstance(want, tuple) else want[1])
+    assert {"ImuBatch", "length", "value"} <= kinds
+
+
 def test_self_check_catches_a_decoder_that_differs() -> None:
     real = MOD if MOD is not None else pytest.skip("compiled decoder not built")
 

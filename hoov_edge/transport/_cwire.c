@@ -14,7 +14,9 @@
  *                                                              (int16 little-endian, n rows of 6)
  *   bytes                                                      any other non-empty frame (no delimiter)
  *   int                                                        an oversized run of that many bytes
- * Decoder().reset() drops a partial frame. No allocation besides the Python objects returned.
+ * Decoder().reset() drops a partial frame. imu_payload(payload) does the same for one unframed payload
+ * (a BLE notification): the tuple, or None for anything decode() must look at. No allocation besides
+ * the Python objects returned.
  * C11; the constants are checked against the Python codec's at first use (codec._native_decoder).
  */
 #define PY_SSIZE_T_CLEAN
@@ -59,6 +61,27 @@ static uint32_t le32(const uint8_t *p)
     return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
+/* An IMU_BATCH payload (no framing, no CRC) -> its tuple, or NULL with no error set when it is anything
+ * else or fails a check decode() makes (the caller hands it to Python), or NULL with an error set. */
+static PyObject *imu_payload_fields(const uint8_t *raw, Py_ssize_t len, int *other)
+{
+    *other = 1;
+    if (len > MAX_PAYLOAD || len < IMU_HEADER_SIZE || raw[0] != TYPE_IMU_BATCH) {
+        return NULL;
+    }
+    unsigned ns = raw[16];
+    uint32_t period_ns = le32(raw + 12);
+    if (ns < 1 || ns > IMU_MAX_SAMPLES || len != IMU_HEADER_SIZE + IMU_SAMPLE_SIZE * (Py_ssize_t)ns ||
+        period_ns == 0) {
+        return NULL;
+    }
+    *other = 0;
+    return Py_BuildValue("(IIkkky#)", (unsigned)raw[1], (unsigned)(raw[2] | (raw[3] << 8)),
+                         (unsigned long)le32(raw + 4), (unsigned long)le32(raw + 8),
+                         (unsigned long)period_ns, (const char *)(raw + IMU_HEADER_SIZE),
+                         (Py_ssize_t)(IMU_SAMPLE_SIZE * ns));
+}
+
 /* One frame body (no delimiter, 1..MAX_ENCODED bytes) -> the IMU tuple, or NULL with no error set when
  * the frame is anything else (the caller hands it to Python), or NULL with an error set (no memory). */
 static PyObject *imu_fast(const uint8_t *c, Py_ssize_t n, int *other)
@@ -83,21 +106,10 @@ static PyObject *imu_fast(const uint8_t *c, Py_ssize_t n, int *other)
     }
     Py_ssize_t len = o - CRC_SIZE;
     uint16_t want = (uint16_t)(raw[len] | (raw[len + 1] << 8));
-    if (len > MAX_PAYLOAD || crc16(raw, (size_t)len) != want || raw[0] != TYPE_IMU_BATCH ||
-        len < IMU_HEADER_SIZE) {
+    if (crc16(raw, (size_t)len) != want) {
         return NULL;
     }
-    unsigned ns = raw[16];
-    uint32_t period_ns = le32(raw + 12);
-    if (ns < 1 || ns > IMU_MAX_SAMPLES || len != IMU_HEADER_SIZE + IMU_SAMPLE_SIZE * (Py_ssize_t)ns ||
-        period_ns == 0) {
-        return NULL;
-    }
-    *other = 0;
-    return Py_BuildValue("(IIkkky#)", (unsigned)raw[1], (unsigned)(raw[2] | (raw[3] << 8)),
-                         (unsigned long)le32(raw + 4), (unsigned long)le32(raw + 8),
-                         (unsigned long)period_ns, (const char *)(raw + IMU_HEADER_SIZE),
-                         (Py_ssize_t)(IMU_SAMPLE_SIZE * ns));
+    return imu_payload_fields(raw, len, other);
 }
 
 typedef struct {
@@ -255,8 +267,25 @@ static PyObject *crc16_py(PyObject *Py_UNUSED(mod), PyObject *arg)
     return PyLong_FromUnsignedLong(c);
 }
 
+static PyObject *imu_payload_py(PyObject *Py_UNUSED(mod), PyObject *arg)
+{
+    Py_buffer view;
+    if (PyObject_GetBuffer(arg, &view, PyBUF_SIMPLE) < 0) {
+        return NULL;
+    }
+    int other;
+    PyObject *out = imu_payload_fields((const uint8_t *)view.buf, view.len, &other);
+    PyBuffer_Release(&view);
+    if (out == NULL && other && !PyErr_Occurred()) {
+        Py_RETURN_NONE;
+    }
+    return out;
+}
+
 static PyMethodDef module_methods[] = {
     {"crc16", crc16_py, METH_O, "CRC-16/CCITT-FALSE of a bytes-like object"},
+    {"imu_payload", imu_payload_py, METH_O,
+     "an unframed payload (a BLE notification) -> the IMU tuple if it is an intact IMU_BATCH, else None"},
     {NULL, NULL, 0, NULL},
 };
 

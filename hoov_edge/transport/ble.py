@@ -28,8 +28,8 @@ from hoov_edge.transport.codec import (
     BLE_SERVICE_UUID,
     Message,
     ProtocolError,
-    decode,
     encode,
+    payload_decoder,
 )
 
 log = logging.getLogger(__name__)
@@ -65,6 +65,7 @@ class BleTransport(Transport):
         self._task: asyncio.Task[None] | None = None
         self._disconnected = asyncio.Event()
         self.device_name: str | None = None
+        self._decode = payload_decoder()  # intact IMU batches in C where built (codec.native_decoder)
 
     def describe(self) -> str:
         return f"ble {self.device_name or self.want_name or self.address or '(scan)'}"
@@ -117,7 +118,7 @@ class BleTransport(Transport):
         now = time.monotonic()
         self.stats.bytes_in += len(data)
         try:
-            msg = decode(bytes(data))
+            msg = self._decode(data)
         except ProtocolError as err:
             self.stats.count_error(err.reason)
             return

@@ -652,6 +652,18 @@ def _decoder_self_check(mod: Any) -> str:
         return "last errors differ"
     if py.stats.frames_ok != 26 or py.stats.errors != 9:  # the stream itself: a guard on this check
         return f"the built-in stream decoded to {py.stats.as_dict()}"
+    # unframed payloads (BLE notifications): the same message, or None where decode() must look
+    payloads = [encode(m) for m in got_py] + [b"", b"\x02", b"\x02" + bytes(16), b"\x02" * (MAX_PAYLOAD + 1)]
+    payloads += [p[:-1] for p in payloads[1:6]] + [p + b"\x00" for p in payloads[1:6]]
+    for p in payloads:
+        t = mod.imu_payload(p)
+        try:
+            want: Message | None = decode(p)
+        except ProtocolError:
+            want = None
+        got = None if t is None else ImuBatch._from_wire(*t)
+        if (got is None) != (not isinstance(want, ImuBatch)) or (got is not None and got != want):
+            return f"imu_payload differs on {p[:24].hex()}"
     return ""
 
 
@@ -683,6 +695,21 @@ def native_decoder_status() -> str:
     """One line: whether the compiled serial decoder is in use, and if not, why."""
     native_decoder()
     return str(_native["reason"])
+
+
+def payload_decoder(native: bool = True) -> Any:
+    """``decode`` for unframed payloads (BLE notifications), with intact IMU batches taken by the compiled
+    module where :func:`native_decoder` hands it out; the same messages and errors either way."""
+    mod = native_decoder() if native else None
+    if mod is None:
+        return decode
+    fast, from_wire = mod.imu_payload, ImuBatch._from_wire
+
+    def decode_payload(payload: bytes | bytearray | memoryview) -> Message:
+        t = fast(payload)
+        return from_wire(*t) if t is not None else decode(payload)
+
+    return decode_payload
 
 
 # ---- SI conversion ------------------------------------------------------------------------------------
