@@ -325,7 +325,7 @@ def run_bench(
         out["anon_huge_pages_mb"] = anon_huge_pages_mb()
         out["glibc_tunables"] = os.environ.get("GLIBC_TUNABLES", "")
         out["fusion_kernels"] = fusion_native.status()  # compiled or Python per-sample fusion, and why
-        out["serial_decoder"] = native_decoder_status()  # compiled or Python wristband frame decoding
+        out["wire_decoder"] = native_decoder_status()  # compiled or Python wristband message decoding
         out["event_loop"] = event_loop.loop_name()
         try:
             out["load_average_1min"] = os.getloadavg()[0]
@@ -469,7 +469,7 @@ def format_report(r: dict[str, Any]) -> str:
         lines.append(
             f"  (transparent huge pages: {r['anon_huge_pages_mb']:.0f} MB of anonymous memory; "
             f"GLIBC_TUNABLES {r.get('glibc_tunables') or 'unset'}; fusion kernels: "
-            f"{r.get('fusion_kernels', '?')}; serial decoder: {r.get('serial_decoder', '?')}; event loop: "
+            f"{r.get('fusion_kernels', '?')}; wire decoder: {r.get('wire_decoder', '?')}; event loop: "
             f"{r.get('event_loop', '?')})"
         )
     if "realtime" in r:

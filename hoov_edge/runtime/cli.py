@@ -198,7 +198,8 @@ async def _run_live(args: argparse.Namespace, engine: Any, recorder: Any = None)
     from hoov_edge.transport.codec import native_decoder_status
 
     print(f"fusion kernels: {fusion_native.status()}", file=sys.stderr)
-    print(f"serial decoder: {native_decoder_status()}; event loop: {event_loop.loop_name()}", file=sys.stderr)
+    print(f"wire decoder (serial and BLE): {native_decoder_status()}", file=sys.stderr)
+    print(f"event loop: {event_loop.loop_name()}", file=sys.stderr)
     stop = asyncio.Event()
     loop = asyncio.get_running_loop()
     for sig in (signal.SIGINT, signal.SIGTERM):
