@@ -187,13 +187,17 @@ def _pose(obj: Any, where: str) -> Pose:
     if type(obj) is not dict:
         raise ProtocolError(f"{where}: must be an object with 'p' and 'q'")
     p = _vec(obj, "p", 3, where)
-    q = _vec(obj, "q", 4, where)
+    return Pose(p=(p[0], p[1], p[2]), q=_unit_quat(_vec(obj, "q", 4, where), where))
+
+
+def _unit_quat(q: tuple[float, ...], where: str) -> tuple[float, float, float, float]:
+    """Four finite floats -> the unit quaternion (a zero or overflowing norm is a ProtocolError)."""
     n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
     if not n >= 1e-6:
         raise ProtocolError(f"{where}: quaternion 'q' has zero norm")
     if n - n != 0.0:  # finite components whose squares overflow
         raise ProtocolError(f"{where}: quaternion 'q' is too large to normalise")
-    return Pose(p=(p[0], p[1], p[2]), q=(q[0] / n, q[1] / n, q[2] / n, q[3] / n))
+    return (q[0] / n, q[1] / n, q[2] / n, q[3] / n)
 
 
 def parse_message(data: str | bytes) -> Inbound:
@@ -255,12 +259,7 @@ def _bin_pose(v: tuple[float, ...], where: str) -> Pose:
     """Seven floats (p, q) of a binary frame -> Pose, with the JSON path's checks and normalisation."""
     if not all(x - x == 0.0 for x in v):
         raise ProtocolError(f"{where}: 'p' and 'q' must be finite numbers")
-    n = math.sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6])
-    if not n >= 1e-6:
-        raise ProtocolError(f"{where}: quaternion 'q' has zero norm")
-    if n - n != 0.0:
-        raise ProtocolError(f"{where}: quaternion 'q' is too large to normalise")
-    return Pose(p=(v[0], v[1], v[2]), q=(v[3] / n, v[4] / n, v[5] / n, v[6] / n))
+    return Pose(p=(v[0], v[1], v[2]), q=_unit_quat(v[3:7], where))
 
 
 def _parse_binary_frame(data: bytes | bytearray | memoryview) -> Frame:
