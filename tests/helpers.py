@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
+import sys
 import sysconfig
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -114,3 +116,11 @@ def check_extension_source(src: Path, tmp_path: Path) -> None:
         capture_output=True, text=True, timeout=240,
     )  # fmt: skip
     assert res.returncode == 0 and not res.stderr.strip(), res.stderr[-3000:]
+
+
+def python_output(code: str, **env: str) -> str:
+    """stdout of ``python -c code`` in a fresh interpreter with ``env`` added (e.g. HOOV_EDGE_NATIVE=0)."""
+    out = subprocess.run(
+        [sys.executable, "-c", code], env={**os.environ, **env}, capture_output=True, text=True, check=True
+    )
+    return out.stdout.strip()

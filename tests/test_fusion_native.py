@@ -8,17 +8,14 @@ backwards, orientation updates with and without a reset, head frames with gaps a
 from __future__ import annotations
 
 import math
-import os
 import struct
-import subprocess
-import sys
 import types
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import check_extension_source
+from helpers import check_extension_source, python_output
 
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion import native
@@ -309,9 +306,7 @@ def test_disabled_by_environment_runs_on_python() -> None:
         "sf = StreamingFusion(); sf.push_imu(0.0, (0.0, 9.8, 0.0), (0.0, 0.0, 0.0));"
         "print(native.status(), sf.ekf.native, sf.ekf.initialized)"
     )
-    env = {**os.environ, "HOOV_EDGE_NATIVE": "0"}
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "disabled by HOOV_EDGE_NATIVE=0 False True"
+    assert python_output(code, HOOV_EDGE_NATIVE="0") == "disabled by HOOV_EDGE_NATIVE=0 False True"
 
 
 @pytest.mark.skipif(MOD is None, reason="compiled kernels not built")

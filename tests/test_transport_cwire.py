@@ -9,16 +9,13 @@ from __future__ import annotations
 
 import itertools
 import json
-import os
 import struct
-import subprocess
-import sys
 import types
 from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import check_extension_source
+from helpers import check_extension_source, python_output
 
 from hoov_edge.transport import codec
 from hoov_edge.transport.codec import (
@@ -209,9 +206,8 @@ def test_disabled_by_environment_decodes_in_python() -> None:
         "f = codec.frame_serial(codec.Ping(id=2, flags=0));"
         "print(codec.native_decoder_status(), d.native, d.feed(f))"
     )
-    env = {**os.environ, "HOOV_EDGE_NATIVE": "0"}
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "disabled by HOOV_EDGE_NATIVE=0 False [Ping(id=2, flags=0)]"
+    out = python_output(code, HOOV_EDGE_NATIVE="0")
+    assert out == "disabled by HOOV_EDGE_NATIVE=0 False [Ping(id=2, flags=0)]"
 
 
 def test_bad_arguments_raise_clear_errors() -> None:
