@@ -64,6 +64,44 @@ def test_cpu_split_by_tracker_state(tmp_path) -> None:  # type: ignore[no-untype
     assert sum(v["cpu_s"] for v in by.values()) <= r["cpu_s"] + 0.05
 
 
+def test_replay_client_stays_for_every_pose(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Replaying as fast as possible, the bench's headset client stays connected until the runtime is
+    done (it left 0.5 s after its last frame before, and the poses after that were never sent): every
+    pose is published to it, and it exits once the server closes, long before its linger."""
+    import asyncio
+    import time
+
+    from hoov_edge.data.session import write_session
+    from hoov_edge.runtime.bench import run_with_subprocess_client
+    from hoov_edge.runtime.engine import StepEngine
+    from hoov_edge.runtime.testmodel import build_test_model
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    class SlowEngine:  # a model slower than the client: the runtime is still busy after its last frame
+        def __init__(self, engine: StepEngine) -> None:
+            self._engine = engine
+
+        def __getattr__(self, name: str) -> object:
+            return getattr(self._engine, name)
+
+        def step(self, x: object) -> object:
+            time.sleep(0.008)
+            return self._engine.step(x)
+
+    engine = SlowEngine(StepEngine.from_dir(build_test_model(tmp_path / "model")))
+    session = simulate_session(12, SimConfig(duration=8.0))
+    path = tmp_path / "s.mcap"
+    write_session(path, session)
+    t0 = time.monotonic()
+    r = asyncio.run(run_with_subprocess_client(str(path), session, engine, None, binary=True))
+    assert r["wall_s"] > 1.0  # (so a client gone 0.5 s after its last frame would miss poses)
+    assert time.monotonic() - t0 < 30.0  # the linger is 60 s: the server's close ended it
+    pipe = r["pipeline"]
+    assert pipe.tracker.stats.steps > 0
+    assert pipe.stats.poses_out > 0 and pipe.server.stats.published >= pipe.stats.poses_out  # + status, pinch
+    assert r["client_said"] and f"received {pipe.stats.poses_out} poses" in r["client_said"][0]
+
+
 def test_serial_schedule_decodes_to_the_replay_stream() -> None:
     """What the pty feeder writes is the replay transport's HELLO + batches, framed as the firmware does."""
     from hoov_edge.sim.generator import SimConfig, simulate_session

@@ -141,6 +141,13 @@ class HeadsetClient:
             await self.send(End())
         return n
 
+    async def wait_closed(self, timeout: float) -> bool:
+        """Stay connected until the server closes the connection or ``timeout`` s pass (True: it closed)."""
+        if self._reader is None:
+            return True
+        done, _ = await asyncio.wait({self._reader}, timeout=timeout)
+        return bool(done)
+
     async def wait_for(self, predicate: Callable[[Received], bool], timeout: float = 5.0) -> bool:
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
@@ -228,7 +235,7 @@ async def _main(args: argparse.Namespace) -> int:
             n = await client.replay(frames, at_frame_times=True)
         else:
             n = await client.replay(frames, speed=None if args.speed <= 0 else args.speed)
-        await asyncio.sleep(args.linger)
+        await client.wait_closed(args.linger)
     c = client.counts
     print(
         f"sent {n} frames; received {c.get('pose', 0)} poses, {c.get('pinch', 0)} pinch events, "
@@ -243,7 +250,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--session", required=True)
     ap.add_argument("--url", default="ws://127.0.0.1:8765")
     ap.add_argument("--speed", type=float, default=1.0, help="x real time; <= 0 = as fast as possible")
-    ap.add_argument("--linger", type=float, default=0.5, help="seconds to stay connected after the end")
+    ap.add_argument(
+        "--linger",
+        type=float,
+        default=0.5,
+        help="seconds to stay connected after the end (less if the server closes)",
+    )
     ap.add_argument("--binary", action="store_true", help="binary frames and poses instead of JSON")
     ap.add_argument(
         "--t0",

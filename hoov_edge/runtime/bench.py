@@ -108,9 +108,10 @@ async def run_with_subprocess_client(
     pipe = Pipeline(transport, engine=engine, server=server, config=cfg)
     server.on_message = pipe.on_headset_message
     server.on_connection = pipe.on_headset_connection
+    # a headset stays connected: it gets every pose; the server's stop() at the end ends its linger
     cmd = [
         sys.executable, "-m", "hoov_edge.headset.client", "--session", session_path, "--url", server.url,
-        "--speed", "0" if speed is None else f"{speed:g}", "--linger", "0.5",
+        "--speed", "0" if speed is None else f"{speed:g}", "--linger", "60",
         *(["--binary"] if binary else []),
     ]  # fmt: skip
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
@@ -146,12 +147,12 @@ async def run_with_subprocess_client(
             (pipe._last_processed_t - transport.stream_offset, rss_bytes(), sys.getallocatedblocks())
         )
     finally:
+        await server.stop()  # closes the client's connection, which ends its linger
         try:
             out, _ = proc.communicate(timeout=30)
         except subprocess.TimeoutExpired:
             proc.kill()
             out, _ = proc.communicate()
-        await server.stop()
     return {
         "pipeline": pipe,
         "cpu_by_state": _split_by_state(states),
