@@ -162,3 +162,68 @@ def test_runtime_with_a_binary_client_gives_the_same_outputs(tmp_path) -> None: 
     for x, y in zip(a.client.poses, b.client.poses, strict=True):
         assert x["source"] == y["source"] and x["t"] == y["t"]
         np.testing.assert_allclose(x["wrist"]["p"], y["wrist"]["p"], rtol=0, atol=5.1e-7)  # JSON's rounding
+
+
+# ------------------------------------------------------------------------------- coalesced writes
+def test_queued_poses_go_out_in_order_on_flush_and_after_a_read() -> None:
+    """``publish_pose(..., flush=False)`` (a replay as fast as possible) writes nothing until ``flush``;
+    a flush asked for while one socket read's messages are being handled waits for the end of it."""
+
+    async def body() -> None:
+        flushes_inside: list[int] = []
+        server = HeadsetServer(port=0)
+
+        def on_message(c, m, t) -> None:  # type: ignore[no-untyped-def]
+            if isinstance(m, Frame):
+                server.publish_pose(
+                    m.t, "hoov", (m.t, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.1, False
+                )
+                server.flush()  # inside the read: deferred
+                flushes_inside.append(len(server._queued))
+
+        server.on_message = on_message
+        await server.start()
+        try:
+            async with HeadsetClient(server.url, binary=True) as b, HeadsetClient(server.url) as j:
+                for _ in range(200):
+                    if len(server.clients) == 2 and all(c.name for c in server.clients):
+                        break
+                    await asyncio.sleep(0.01)
+                for k in range(3):
+                    server.publish_pose(
+                        float(k), "hoov", (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0), None, False
+                    )
+                await asyncio.sleep(0.2)
+                assert b.received.poses == [] and j.received.poses == []  # queued, not written
+                server.flush()
+                assert await b.wait_for(lambda r: len(r.poses) == 3)
+                assert await j.wait_for(lambda r: len(r.poses) == 3)
+                assert (
+                    [p["t"] for p in b.received.poses]
+                    == [0.0, 1.0, 2.0]
+                    == [p["t"] for p in j.received.poses]
+                )
+                # frames sent in one burst: each queues a pose, written once the read is handled
+                await b.replay([_frame(10.0 + 0.01 * i) for i in range(20)], speed=None, end=False)
+                assert await j.wait_for(lambda r: len(r.poses) == 23)
+                assert [p["t"] for p in j.received.poses[3:]] == [10.0 + 0.01 * i for i in range(20)]
+                assert flushes_inside and all(n > 0 for n in flushes_inside)
+                assert not server._queued
+        finally:
+            await server.stop()
+
+    asyncio.run(body())
+
+
+def test_poses_are_coalesced_only_in_a_replay_as_fast_as_possible(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
+    from hoov_edge.transport.replay import ReplayTransport
+    from hoov_edge.transport.serial import SerialTransport
+
+    session = simulate_session(3, SimConfig(duration=2.0))
+    assert Pipeline(ReplayTransport(session, speed=None))._coalesce
+    assert not Pipeline(ReplayTransport(session, speed=1.0))._coalesce  # paced: a stand-in for live
+    assert not Pipeline(SerialTransport("/dev/null-no-such-port"))._coalesce
+    assert not Pipeline(
+        ReplayTransport(session, speed=None), config=PipelineConfig(coalesce_poses=False)
+    )._coalesce

@@ -100,6 +100,8 @@ class HeadsetServer:
         self._all: set[_Connection] = set()  # also those still in the opening handshake
         self._next_id = 1
         self._keepalive: asyncio.Task[None] | None = None
+        self._queued: set[_Connection] = set()  # connections holding unflushed pose messages
+        self._dispatching = False  # handing one socket read's messages to on_message
 
     # ------------------------------------------------------------------------------ lifecycle
     async def start(self) -> int:
@@ -161,9 +163,11 @@ class HeadsetServer:
         q: tuple[float, ...],
         pinch_point: tuple[float, ...],
         since_handoff: float | None,
+        flush: bool = True,
     ) -> None:
         """A ``pose`` message to every client, as JSON or as binary (``Hello.binary``), each form encoded
-        once and only if some client takes it."""
+        once and only if some client takes it. ``flush=False`` leaves it queued on each connection for
+        :meth:`flush` (a replay as fast as possible writes many poses with one system call)."""
         if not self._conns:
             return
         text: bytes | None = None
@@ -172,12 +176,23 @@ class HeadsetServer:
             if info.binary:
                 if binary is None:
                     binary = encode_pose_binary(t, source, p, q, pinch_point, since_handoff)
-                c.send_binary(binary)
+                c.send_binary(binary, flush)
             else:
                 if text is None:
                     text = encode_pose(t, source, p, q, pinch_point, since_handoff).encode()
-                c.send_text(text)
+                c.send_text(text, flush)
+            if not flush:
+                self._queued.add(c)
         self.stats.published += 1
+
+    def flush(self) -> None:
+        """Write what ``publish_pose(..., flush=False)`` left queued; while the server is handing one
+        socket read's messages to ``on_message``, at the end of that read instead."""
+        if self._dispatching or not self._queued:
+            return
+        queued, self._queued = self._queued, set()
+        for c in queued:
+            c._flush()
 
     # ------------------------------------------------------------------------------- inbound
     def _opened(self, c: _Connection) -> None:
@@ -190,6 +205,7 @@ class HeadsetServer:
 
     def _closed(self, c: _Connection) -> None:
         self._all.discard(c)
+        self._queued.discard(c)
         info = self._conns.pop(c, None)
         if info is not None:
             self.stats.disconnects += 1
@@ -259,6 +275,16 @@ class _Connection(asyncio.Protocol):
         self.server._all.add(self)
 
     def data_received(self, data: bytes) -> None:
+        server = self.server
+        outer, server._dispatching = server._dispatching, True
+        try:
+            self._events(data)
+        finally:
+            server._dispatching = outer
+        server.flush()  # the poses queued while this read's messages were handled, in one write each
+        self._flush()
+
+    def _events(self, data: bytes) -> None:
         now = self.server.clock()
         ws = self.ws
         ws.receive_data(data)
@@ -284,7 +310,6 @@ class _Connection(asyncio.Protocol):
                     self.server._message(self, raw, now)
             elif op is Opcode.PONG and self._ping is not None and ev.data == self._ping[0]:
                 self._ping = None
-        self._flush()
 
     def eof_received(self) -> bool | None:
         self.ws.receive_eof()
@@ -298,15 +323,17 @@ class _Connection(asyncio.Protocol):
         self.server._closed(self)
 
     # server side --------------------------------------------------------------------------
-    def send_text(self, data: bytes) -> None:
+    def send_text(self, data: bytes, flush: bool = True) -> None:
         if self._writable():
             self.ws.send_text(data)
-            self._flush()
+            if flush:
+                self._flush()
 
-    def send_binary(self, data: bytes) -> None:
+    def send_binary(self, data: bytes, flush: bool = True) -> None:
         if self._writable():
             self.ws.send_binary(data)
-            self._flush()
+            if flush:
+                self._flush()
 
     def _writable(self) -> bool:
         """Open, and reading what we send (a client that stopped reading is dropped)."""
@@ -350,13 +377,24 @@ class _Connection(asyncio.Protocol):
         if tr is None or tr.is_closing():
             self.ws.data_to_send()
             return
-        for d in self.ws.data_to_send():
-            if d:
-                tr.write(d)
-            elif tr.can_write_eof():
-                tr.write_eof()
-            else:
-                tr.close()
+        chunks = self.ws.data_to_send()
+        if len(chunks) == 1 and chunks[0]:
+            tr.write(chunks[0])
+        elif chunks:  # several frames queued: one write for the run of them before an end-of-stream marker
+            data: list[bytes] = []
+            for d in chunks:
+                if d:
+                    data.append(d)
+                    continue
+                if data:
+                    tr.writelines(data)
+                    data = []
+                if tr.can_write_eof():
+                    tr.write_eof()
+                else:
+                    tr.close()
+            if data:
+                tr.writelines(data)
         if self.ws.close_expected() and self._close_timer is None:
             # the peer closes the TCP connection after the closing handshake; if it does not, we do
             self._close_timer = asyncio.get_running_loop().call_later(2.0, tr.close)

@@ -66,6 +66,10 @@ class PipelineConfig:
     keep_outputs: bool = False  # keep every pose/pinch output in memory (tests, demo, bench)
     measure_cpu: bool = False  # also time each sample on the thread CPU clock (bench; 2 syscalls/sample)
     direct: bool = True  # transport messages straight into the merge (Transport.set_sink), not its queue
+    # Write the pose messages once per drain / socket read instead of one by one. None: in a replay as
+    # fast as possible (a drain emits many there); never on a live or paced stream, where each pose is
+    # written as it is made, inside its measured latency.
+    coalesce_poses: bool | None = None
     # Resample the IMU onto the model's rate beyond this mismatch. Training sessions already span a
     # +-2.5 % device-rate spread (hoov_edge.sim.imu), so only streams outside what training saw are resampled.
     resample_tolerance: float = 0.025
@@ -131,6 +135,9 @@ class Pipeline:
         self.lockstep = (
             bool(transport.stream_timeline) if self.config.lockstep is None else bool(self.config.lockstep)
         )
+        fast_replay = bool(transport.stream_timeline) and getattr(transport, "speed", 1.0) is None
+        want = self.config.coalesce_poses
+        self._coalesce = fast_replay if want is None else bool(want)
         clock: ClockModel = (
             IdentityClock(getattr(transport, "stream_offset", 0.0))
             if transport.stream_timeline
@@ -313,6 +320,11 @@ class Pipeline:
     # ========================================================================== the merge
     def _drain(self, force: bool = False) -> None:
         """Process everything whose turn has come (see module docstring)."""
+        self._merge(force)
+        if self._coalesce and self.server is not None:
+            self.server.flush()  # (inside a headset socket read: at the end of that read)
+
+    def _merge(self, force: bool) -> None:
         imu, frames = self._imu, self._frames
         now_wall = time.monotonic()
         holds, watermark = (False, math.inf) if force else self._headset_holds(now_wall)
@@ -373,7 +385,8 @@ class Pipeline:
             if self.config.keep_outputs:
                 self.poses.append(o)
             if self.server is not None and o.publish and self.server.has_clients:
-                self.server.publish_pose(o.t, o.source, o.pos, o.quat, o.pinch_point, o.since_handoff)
+                flush = not self._coalesce
+                self.server.publish_pose(o.t, o.source, o.pos, o.quat, o.pinch_point, o.since_handoff, flush)
 
     def _on_pinch(self, p: Any) -> None:
         """One event -> ONE haptic command to the wristband and ONE pinch message to the headset."""
