@@ -116,6 +116,15 @@ def test_hello_binary_field() -> None:
 
 
 # --------------------------------------------------------------------------------------- server
+async def _hellos_seen(server: HeadsetServer, n: int) -> None:
+    """Wait until ``n`` clients are connected and the server has their hellos (binary or not)."""
+    for _ in range(200):
+        if len(server.clients) == n and all(c.name for c in server.clients):
+            return
+        await asyncio.sleep(0.01)
+    raise AssertionError(f"{n} clients with a hello: got {server.clients}")
+
+
 def test_binary_and_json_clients_each_get_their_form() -> None:
     async def body() -> None:
         got: list = []
@@ -123,10 +132,7 @@ def test_binary_and_json_clients_each_get_their_form() -> None:
         await server.start()
         try:
             async with HeadsetClient(server.url, binary=True) as b, HeadsetClient(server.url) as j:
-                for _ in range(200):
-                    if len(server.clients) == 2 and all(c.name for c in server.clients):
-                        break
-                    await asyncio.sleep(0.01)
+                await _hellos_seen(server, 2)
                 assert sorted(c.binary for c in server.clients) == [False, True]
                 await b.replay([_frame(0.01 * i) for i in range(5)], speed=None, end=False)
                 # a malformed binary frame: an error reply, the connection stays
@@ -185,10 +191,7 @@ def test_queued_poses_go_out_in_order_on_flush_and_after_a_read() -> None:
         await server.start()
         try:
             async with HeadsetClient(server.url, binary=True) as b, HeadsetClient(server.url) as j:
-                for _ in range(200):
-                    if len(server.clients) == 2 and all(c.name for c in server.clients):
-                        break
-                    await asyncio.sleep(0.01)
+                await _hellos_seen(server, 2)
                 for k in range(3):
                     server.publish_pose(
                         float(k), "hoov", (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0), None, False
