@@ -97,22 +97,24 @@ def fused_closed_loop(
     return {"worst": worst, "s": s, "x": x, "st": st, "names": list(st), "fst": fst}
 
 
-def check_extension_source(src: Path, tmp_path: Path) -> None:
+def check_extension_source(src: Path, tmp_path: Path, include_dirs: Sequence[Path] = ()) -> None:
     """A CPython extension's C source must compile as C11 with -Werror -Wpedantic (setup.py builds with
-    -Wall -Wextra only, so an unusual compiler cannot break an install) and pass cppcheck."""
+    -Wall -Wextra only, so an unusual compiler cannot break an install) and pass cppcheck;
+    ``include_dirs``: its other headers (setup.py's ``include_dirs``)."""
     inc = sysconfig.get_paths()["include"]
+    extra = [f"-I{d}" for d in include_dirs]
     gcc = shutil.which("gcc") or shutil.which("cc")
     cppcheck = shutil.which("cppcheck")
     assert gcc and cppcheck, "CI installs build-essential and cppcheck (.ci/run)"
     res = subprocess.run(
         [gcc, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-Wpedantic", "-ffp-contract=off", f"-I{inc}",
-         "-fPIC", "-c", str(src), "-o", str(tmp_path / f"{src.stem}.o")],
+         *extra, "-fPIC", "-c", str(src), "-o", str(tmp_path / f"{src.stem}.o")],
         capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert res.returncode == 0, res.stderr[-3000:]
     res = subprocess.run(
         [cppcheck, "--std=c11", "--enable=warning,style,performance,portability", "--error-exitcode=1", "-q",
-         "--suppress=toomanyconfigs", f"-I{inc}", str(src)],
+         "--suppress=toomanyconfigs", f"-I{inc}", *extra, str(src)],
         capture_output=True, text=True, timeout=240,
     )  # fmt: skip
     assert res.returncode == 0 and not res.stderr.strip(), res.stderr[-3000:]

@@ -222,4 +222,6 @@ def test_bad_arguments_raise_clear_errors() -> None:
 
 
 def test_decoder_source_builds_warning_free_and_cppcheck_clean(tmp_path: Path) -> None:
-    check_extension_source(Path(codec.__file__).with_name("_cwire.c"), tmp_path)
+    check_extension_source(
+        Path(codec.__file__).with_name("_cwire.c"), tmp_path, [ROOT / "firmware" / "core" / "include"]
+    )

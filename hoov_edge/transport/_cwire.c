@@ -17,7 +17,9 @@
  * Decoder().reset() drops a partial frame. imu_payload(payload) does the same for one unframed payload
  * (a BLE notification): the tuple, or None for anything decode() must look at. No allocation besides
  * the Python objects returned.
- * C11; the constants are checked against the Python codec's at first use (codec._native_decoder).
+ * C11. The CRC, the COBS decoder and the wire constants are the firmware core's (firmware/core: the same
+ * code the wristband runs, held to firmware/protocol/vectors.json); setup.py compiles those sources in.
+ * The constants are checked against the Python codec's at first use (codec._decoder_self_check).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -25,36 +27,18 @@
 #include <stdint.h>
 #include <string.h>
 
-#define MAX_PAYLOAD 244 /* bytes: ATT MTU 247 - 3 */
-#define CRC_SIZE 2
-#define MAX_ENCODED (MAX_PAYLOAD + CRC_SIZE + 1) /* COBS of payload + CRC */
-#define TYPE_IMU_BATCH 0x02
-#define IMU_HEADER_SIZE 17
-#define IMU_SAMPLE_SIZE 12
-#define IMU_MAX_SAMPLES 8
+#include "hoov/cobs.h"
+#include "hoov/crc16.h"
+#include "hoov/error.h"
+#include "hoov/protocol.h"
 
-/* CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF), as binascii.crc_hqx(data, 0xFFFF). */
-static uint16_t crc_table[256];
-
-static void crc_init(void)
-{
-    for (unsigned i = 0; i < 256; i++) {
-        unsigned c = i << 8;
-        for (int b = 0; b < 8; b++) {
-            c = (c & 0x8000u) ? ((c << 1) ^ 0x1021u) : (c << 1);
-        }
-        crc_table[i] = (uint16_t)(c & 0xFFFFu);
-    }
-}
-
-static uint16_t crc16(const uint8_t *p, size_t n)
-{
-    unsigned c = 0xFFFFu;
-    for (size_t i = 0; i < n; i++) {
-        c = ((c << 8) ^ crc_table[((c >> 8) ^ p[i]) & 0xFFu]) & 0xFFFFu;
-    }
-    return (uint16_t)c;
-}
+/* The wire constants are the firmware core's (firmware/core/include/hoov/protocol.h), as signed sizes. */
+#define MAX_PAYLOAD ((Py_ssize_t)HOOV_MAX_PAYLOAD)
+#define MAX_ENCODED ((Py_ssize_t)HOOV_MAX_ENCODED)
+#define TYPE_IMU_BATCH HOOV_MSG_IMU_BATCH
+#define IMU_HEADER_SIZE ((Py_ssize_t)HOOV_IMU_HEADER_SIZE)
+#define IMU_SAMPLE_SIZE ((Py_ssize_t)HOOV_IMU_SAMPLE_SIZE)
+#define IMU_MAX_SAMPLES HOOV_IMU_MAX_SAMPLES
 
 static uint32_t le32(const uint8_t *p)
 {
@@ -86,30 +70,19 @@ static PyObject *imu_payload_fields(const uint8_t *raw, Py_ssize_t len, int *oth
  * the frame is anything else (the caller hands it to Python), or NULL with an error set (no memory). */
 static PyObject *imu_fast(const uint8_t *c, Py_ssize_t n, int *other)
 {
-    uint8_t raw[MAX_ENCODED];
-    Py_ssize_t i = 0, o = 0;
+    uint8_t raw[HOOV_MAX_ENCODED];
+    size_t o = 0;
     *other = 1;
-    while (i < n) {
-        unsigned code = c[i];
-        if (code == 0 || i + (Py_ssize_t)code > n) {
-            return NULL; /* not COBS: Python names the fault */
-        }
-        memcpy(raw + o, c + i + 1, code - 1u);
-        o += (Py_ssize_t)code - 1;
-        i += (Py_ssize_t)code;
-        if (code != 0xFFu && i < n) {
-            raw[o++] = 0;
-        }
-    }
-    if (o < 1 + CRC_SIZE) {
+    /* the firmware core's COBS and CRC (firmware/core/src/cobs.c, crc16.c): any fault goes to Python */
+    if (hoov_cobs_decode(c, (size_t)n, raw, sizeof raw, &o) != HOOV_OK || o < 1u + HOOV_CRC_SIZE) {
         return NULL;
     }
-    Py_ssize_t len = o - CRC_SIZE;
+    size_t len = o - HOOV_CRC_SIZE;
     uint16_t want = (uint16_t)(raw[len] | (raw[len + 1] << 8));
-    if (crc16(raw, (size_t)len) != want) {
+    if (hoov_crc16(HOOV_CRC16_INIT, raw, len) != want) {
         return NULL;
     }
-    return imu_payload_fields(raw, len, other);
+    return imu_payload_fields(raw, (Py_ssize_t)len, other);
 }
 
 typedef struct {
@@ -262,7 +235,7 @@ static PyObject *crc16_py(PyObject *Py_UNUSED(mod), PyObject *arg)
     if (PyObject_GetBuffer(arg, &view, PyBUF_SIMPLE) < 0) {
         return NULL;
     }
-    uint16_t c = crc16((const uint8_t *)view.buf, (size_t)view.len);
+    uint16_t c = hoov_crc16(HOOV_CRC16_INIT, (const uint8_t *)view.buf, (size_t)view.len);
     PyBuffer_Release(&view);
     return PyLong_FromUnsignedLong(c);
 }
@@ -297,7 +270,6 @@ static struct PyModuleDef cwire_module = {
 
 PyMODINIT_FUNC PyInit__cwire(void)
 {
-    crc_init();
     if (PyType_Ready(&DecoderType) < 0) {
         return NULL;
     }
@@ -307,10 +279,10 @@ PyMODINIT_FUNC PyInit__cwire(void)
     }
     Py_INCREF(&DecoderType);
     if (PyModule_AddObject(m, "Decoder", (PyObject *)&DecoderType) < 0 ||
-        PyModule_AddIntConstant(m, "MAX_PAYLOAD", MAX_PAYLOAD) < 0 ||
-        PyModule_AddIntConstant(m, "MAX_ENCODED", MAX_ENCODED) < 0 ||
-        PyModule_AddIntConstant(m, "IMU_HEADER_SIZE", IMU_HEADER_SIZE) < 0 ||
-        PyModule_AddIntConstant(m, "IMU_SAMPLE_SIZE", IMU_SAMPLE_SIZE) < 0 ||
+        PyModule_AddIntConstant(m, "MAX_PAYLOAD", (long)MAX_PAYLOAD) < 0 ||
+        PyModule_AddIntConstant(m, "MAX_ENCODED", (long)MAX_ENCODED) < 0 ||
+        PyModule_AddIntConstant(m, "IMU_HEADER_SIZE", (long)IMU_HEADER_SIZE) < 0 ||
+        PyModule_AddIntConstant(m, "IMU_SAMPLE_SIZE", (long)IMU_SAMPLE_SIZE) < 0 ||
         PyModule_AddIntConstant(m, "IMU_MAX_SAMPLES", IMU_MAX_SAMPLES) < 0 ||
         PyModule_AddIntConstant(m, "TYPE_IMU_BATCH", TYPE_IMU_BATCH) < 0) {
         Py_DECREF(&DecoderType);
