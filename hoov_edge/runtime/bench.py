@@ -13,6 +13,9 @@ it right after each pose send (replay p99 5.2 ms instead of 1.4 ms on this 2-cor
 * CPU share: runtime process CPU seconds / wall seconds while streaming at 1x (427 Hz).
 * replay speed: session seconds / wall seconds when replaying as fast as possible.
 * memory growth: RSS of the runtime process after the first minute vs at the end of a long replay.
+* floors: what this machine leaves to any runtime - an event loop that only wakes and reads once per
+  incoming message at the serial link's rates (:func:`wakeup_floor`), the model steps at their
+  after-idle cost out of view, and the replay speed the steps alone allow (:func:`floors`).
 """
 
 from __future__ import annotations
@@ -375,6 +378,14 @@ def run_bench(
         if engine is not None and realtime_s > 0:
             progress("[bench] the model step back to back and after one 1x step interval idle ...")
             out["step_idle_penalty"] = step_idle_penalty(engine)
+        if realtime_s > 0:
+            rates = {
+                "wristband_frames": pipe4.transport.stats.messages_in / s2.duration,
+                "headset_frames": pipe4.stats.headset_frames / s2.duration,
+            }
+            progress("[bench] an event loop woken at the same message rates, doing nothing else ...")
+            wake = event_loop.run(wakeup_floor(rates, duration_s=min(10.0, realtime_s)))
+            out["floors"] = floors(out, wake)
         # 3) long run: memory growth
         if memory_minutes > 0:
             p3 = Path(td) / "long.mcap"
@@ -430,6 +441,111 @@ def step_idle_penalty(engine: Any, steps: int = 120, idle_s: float | None = None
     engine.clear()
     out["idle_s"] = idle_s
     out["ratio"] = out["after_idle_ms"] / out["back_to_back_ms"] if out["back_to_back_ms"] > 0 else math.nan
+    return out
+
+
+def feed_wakeups(fd: int, rates_hz: tuple[float, ...], t0: float, duration_s: float, nbytes: int = 64) -> int:
+    """Write ``nbytes`` into ``fd`` once per message of each stream (``rates_hz``), on an absolute
+    schedule from ``t0`` (monotonic clock) for ``duration_s``; returns the writes. The other end of
+    :func:`wakeup_floor`: it runs in its own process, as the wristband and the headset are other
+    devices."""
+    times = sorted(
+        t0 + k / r for r in rates_hz if r > 0 and math.isfinite(r) for k in range(int(duration_s * r))
+    )
+    msg = b"\0" * nbytes
+    for t in times:
+        dt = t - time.monotonic()
+        if dt > 0:
+            time.sleep(dt)
+        os.write(fd, msg)
+    return len(times)
+
+
+async def wakeup_floor(
+    rates_hz: dict[str, float], duration_s: float = 5.0, lead_s: float = 1.0
+) -> dict[str, Any]:
+    """The CPU share of an event loop (the runtime's: uvloop or asyncio) that does nothing but wake up
+    and ``read`` once per incoming message at the live stream's rates (``rates_hz``, e.g. wristband
+    frames and headset frames per second), fed through a pipe by another process. No decoding, fusion,
+    model or replies: a floor under the runtime's 1x share on this machine, whatever the runtime does
+    per message. Taken from 0.2 s after the first message to 0.2 s before the last."""
+    rates = tuple(float(v) for v in rates_hz.values())
+    if not rates or not all(math.isfinite(v) and v >= 0.0 for v in rates):
+        raise ValueError(f"wake-up rates must be finite and >= 0 Hz, got {rates_hz!r}")
+    r_fd, w_fd = os.pipe()
+    os.set_blocking(r_fd, False)
+    loop = asyncio.get_running_loop()
+    eof = asyncio.Event()
+    reads = [0]
+
+    def on_read() -> None:
+        try:
+            data = os.read(r_fd, 65536)
+        except BlockingIOError:
+            return
+        if not data:
+            loop.remove_reader(r_fd)
+            eof.set()
+            return
+        reads[0] += 1
+
+    loop.add_reader(r_fd, on_read)
+    t0 = time.monotonic() + lead_s
+    code = (
+        "import sys; from hoov_edge.runtime.bench import feed_wakeups; "
+        f"print(feed_wakeups({w_fd}, {rates!r}, {t0!r}, {float(duration_s)!r}))"
+    )
+    feeder = subprocess.Popen(
+        [sys.executable, "-c", code], pass_fds=(w_fd,), stdout=subprocess.PIPE, stderr=subprocess.PIPE
+    )
+    os.close(w_fd)  # the feeder holds the only write end: its exit is the pipe's EOF
+    pin_process(feeder.pid, client_cpus())
+    try:
+        margin = min(0.2, 0.1 * duration_s)
+        await asyncio.sleep(max(0.0, t0 + margin - time.monotonic()))
+        w0, c0, n0 = time.monotonic(), time.process_time(), reads[0]
+        await asyncio.sleep(max(0.0, t0 + duration_s - margin - time.monotonic()))
+        w1, c1, n1 = time.monotonic(), time.process_time(), reads[0]
+        await asyncio.wait_for(eof.wait(), timeout=duration_s + lead_s + 30.0)
+    finally:
+        loop.remove_reader(r_fd)
+        os.close(r_fd)
+        if feeder.poll() is None:
+            feeder.kill()
+        out, err = feeder.communicate()
+    if feeder.returncode != 0:
+        raise RuntimeError(f"wake-up feeder failed: {err.decode(errors='replace').strip()[-300:]}")
+    return {
+        "rates_hz": {k: float(v) for k, v in rates_hz.items()},
+        "share": (c1 - c0) / (w1 - w0) if w1 > w0 else math.nan,
+        "wall_s": w1 - w0,
+        "reads_in_window": n1 - n0,
+        "reads": reads[0],
+        "writes": int(out.decode().strip() or 0),
+    }
+
+
+def floors(r: dict[str, Any], wake: dict[str, Any] | None) -> dict[str, Any]:
+    """What this machine leaves to the runtime, from a bench result ``r``: the 1x share out of view can
+    not go below the wake-up floor plus the steps at their after-idle cost (one per 8 samples); the
+    replay can not go faster than the steps alone back to back (one engine run per step is what makes
+    the replay reproduce the live outputs: dynamic INT8 quantises each run's activations with their own
+    scale, so batched steps would give other poses)."""
+    out: dict[str, Any] = {}
+    ip = r.get("step_idle_penalty")
+    eng = r.get("engine") or {}
+    if ip and eng:
+        steps_per_s = float(eng["sample_rate"]) / 8.0
+        out["steps_per_s_out_of_view"] = steps_per_s
+        out["step_share_out_of_view"] = steps_per_s * ip["after_idle_ms"] / 1e3
+        rp = r["replay"]
+        busy = rp["model_steps"] * ip["back_to_back_ms"] / 1e3
+        out["replay_steps_s"] = busy
+        out["replay_bound_x"] = rp["session_s"] / busy if busy > 0 else math.inf
+    if wake is not None:
+        out["wakeup"] = wake
+        if "step_share_out_of_view" in out:
+            out["share_out_of_view_floor"] = wake["share"] + out["step_share_out_of_view"]
     return out
 
 
@@ -501,6 +617,29 @@ def format_report(r: dict[str, Any]) -> str:
             f"model step on the thread CPU clock: back to back p50 {ip['back_to_back_ms']:.3f} ms, after "
             f"{1e3 * ip['idle_s']:.1f} ms idle {ip['after_idle_ms']:.3f} ms ({ip['ratio']:.1f}x: what this "
             "machine's idle costs the 1x step)"
+        )
+    fl = r.get("floors") or {}
+    if fl.get("wakeup"):
+        wk = fl["wakeup"]
+        rates = " + ".join(f"{v:.0f} {k.replace('_', ' ')}/s" for k, v in wk["rates_hz"].items())
+        lines.append(
+            f"floor: an event loop ({r.get('event_loop', '?')}) woken once per incoming message ({rates}) "
+            f"and doing nothing else: {100 * wk['share']:.1f} % of one core"
+        )
+    if "share_out_of_view_floor" in fl:
+        oov = r.get("serial_link", {}).get("cpu_share_by_state", {}).get("OUT_OF_VIEW")
+        lines.append(
+            "  + the model steps out of view at their after-idle cost "
+            f"({fl['steps_per_s_out_of_view']:.1f}/s): {100 * fl['step_share_out_of_view']:.1f} % -> "
+            f"{100 * fl['share_out_of_view_floor']:.1f} % out of view before any decoding, fusion or reply"
+            + (f" (measured over the serial link: {100 * oov['share']:.1f} %)" if oov else "")
+        )
+    if "replay_bound_x" in fl:
+        rp = r["replay"]
+        lines.append(
+            f"  replay: the {rp['model_steps']} steps alone, back to back, take "
+            f"{fl['replay_steps_s']:.2f} s of the {rp['session_s']:.0f} s session: at most "
+            f"{fl['replay_bound_x']:.0f}x with one engine run per step"
         )
     if "memory" in r:
         m = r["memory"]
