@@ -45,6 +45,13 @@ def test_floors_from_a_bench_result() -> None:
     assert f["step_share_out_of_view"] == pytest.approx(427.0 / 8 * 1.2e-3)
     assert f["share_out_of_view_floor"] == pytest.approx(0.015 + 427.0 / 8 * 1.2e-3)
     assert f["replay_steps_s"] == pytest.approx(0.4) and f["replay_bound_x"] == pytest.approx(150.0)
+    assert "replay_bound_as_run_x" not in f  # no step CPU measured in the replay
+    r["cpu_step"] = {"n": 1000, "p50_ms": 0.5}
+    f = floors(r, None)
+    assert f["replay_steps_as_run_s"] == pytest.approx(0.5) and f["replay_bound_as_run_x"] == pytest.approx(
+        120.0
+    )
+    assert "wakeup" not in f and "share_out_of_view_floor" not in f
     assert floors({"replay": {}}, None) == {}  # no model: nothing to bound
 
 
@@ -65,6 +72,9 @@ def test_bench_end_to_end_with_the_test_model(tmp_path: Path) -> None:
         r["replay"]["session_s"] / (r["replay"]["model_steps"] * ip["back_to_back_ms"] / 1e3)
     )
     assert math.isfinite(fl["share_out_of_view_floor"]) and fl["share_out_of_view_floor"] > wk["share"]
+    assert fl["replay_steps_as_run_s"] == pytest.approx(
+        r["replay"]["model_steps"] * r["cpu_step"]["p50_ms"] / 1e3
+    )
     text = format_report(r)
     for part in ("replay:", "CPU at 427 Hz over a serial link", "floor: an event loop", "at most"):
         assert part in text, part

@@ -542,6 +542,11 @@ def floors(r: dict[str, Any], wake: dict[str, Any] | None) -> dict[str, Any]:
         busy = rp["model_steps"] * ip["back_to_back_ms"] / 1e3
         out["replay_steps_s"] = busy
         out["replay_bound_x"] = rp["session_s"] / busy if busy > 0 else math.inf
+        cs = r.get("cpu_step") or {}
+        if cs.get("n"):  # the same steps at the thread CPU they took inside this replay (p50 x steps)
+            ran = rp["model_steps"] * cs["p50_ms"] / 1e3
+            out["replay_steps_as_run_s"] = ran
+            out["replay_bound_as_run_x"] = rp["session_s"] / ran if ran > 0 else math.inf
     if wake is not None:
         out["wakeup"] = wake
         if "step_share_out_of_view" in out:
@@ -640,6 +645,13 @@ def format_report(r: dict[str, Any]) -> str:
             f"  replay: the {rp['model_steps']} steps alone, back to back, take "
             f"{fl['replay_steps_s']:.2f} s of the {rp['session_s']:.0f} s session: at most "
             f"{fl['replay_bound_x']:.0f}x with one engine run per step"
+            + (
+                f"; as this replay ran them (p50 {r['cpu_step']['p50_ms']:.3f} ms of CPU each, the "
+                f"Python between them cooling the caches) {fl['replay_steps_as_run_s']:.2f} s: at most "
+                f"{fl['replay_bound_as_run_x']:.0f}x"
+                if "replay_bound_as_run_x" in fl
+                else ""
+            )
         )
     if "memory" in r:
         m = r["memory"]
