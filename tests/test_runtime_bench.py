@@ -53,6 +53,8 @@ def test_floors_from_a_bench_result() -> None:
     )
     assert "wakeup" not in f and "share_out_of_view_floor" not in f
     assert floors({"replay": {}}, None) == {}  # no model: nothing to bound
+    r["engine"]["step_samples"] = 16  # a model stepping every 16 samples steps half as often
+    assert floors(r, wake)["steps_per_s_out_of_view"] == pytest.approx(427.0 / 16)
 
 
 def test_bench_end_to_end_with_the_test_model(tmp_path: Path) -> None:

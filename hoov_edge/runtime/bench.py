@@ -297,6 +297,7 @@ def run_bench(
             "variant": engine.info.variant,
             "precision": engine.info.precision,
             "sample_rate": engine.info.sample_rate,
+            "step_samples": engine.info.step_samples,
         }
     with tempfile.TemporaryDirectory() as td:
         # 1) as fast as possible: replay speed and per-sample / per-step latency
@@ -492,7 +493,7 @@ async def wakeup_floor(
     loop.add_reader(r_fd, on_read)
     t0 = time.monotonic() + lead_s
     code = (
-        "import sys; from hoov_edge.runtime.bench import feed_wakeups; "
+        "from hoov_edge.runtime.bench import feed_wakeups; "
         f"print(feed_wakeups({w_fd}, {rates!r}, {t0!r}, {float(duration_s)!r}))"
     )
     feeder = subprocess.Popen(
@@ -527,7 +528,7 @@ async def wakeup_floor(
 
 def floors(r: dict[str, Any], wake: dict[str, Any] | None) -> dict[str, Any]:
     """What this machine leaves to the runtime, from a bench result ``r``: the 1x share out of view can
-    not go below the wake-up floor plus the steps at their after-idle cost (one per 8 samples); the
+    not go below the wake-up floor plus the steps at their after-idle cost (one per step's samples); the
     replay can not go faster than the steps alone back to back (one engine run per step is what makes
     the replay reproduce the live outputs: dynamic INT8 quantises each run's activations with their own
     scale, so batched steps would give other poses)."""
@@ -535,7 +536,7 @@ def floors(r: dict[str, Any], wake: dict[str, Any] | None) -> dict[str, Any]:
     ip = r.get("step_idle_penalty")
     eng = r.get("engine") or {}
     if ip and eng:
-        steps_per_s = float(eng["sample_rate"]) / 8.0
+        steps_per_s = float(eng["sample_rate"]) / float(eng.get("step_samples", 8))
         out["steps_per_s_out_of_view"] = steps_per_s
         out["step_share_out_of_view"] = steps_per_s * ip["after_idle_ms"] / 1e3
         rp = r["replay"]
