@@ -72,7 +72,7 @@ def _export(net, out: Path) -> Path:  # type: ignore[no-untyped-def]
         for graph, mod, args, ins, outs in jobs:
             p = out / f"{graph}.onnx"
             torch.onnx.export(
-                mod, args, str(p), dynamo=True, opset_version=18, input_names=ins, output_names=outs,
+                mod.eval(), args, str(p), dynamo=True, opset_version=18, input_names=ins, output_names=outs,
                 external_data=False, optimize=True,
             )  # fmt: skip
             m = onnx.load(str(p))
