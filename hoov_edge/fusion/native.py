@@ -18,42 +18,21 @@ from __future__ import annotations
 
 import itertools
 import math
-import os
 from dataclasses import fields
 from types import ModuleType
 from typing import Any
 
-_state: dict[str, Any] = {"checked": False, "module": None, "reason": "not checked yet"}
-
-
-def _load() -> tuple[ModuleType | None, str]:
-    if os.environ.get("HOOV_EDGE_NATIVE", "1").strip() == "0":
-        return None, "disabled by HOOV_EDGE_NATIVE=0"
-    try:
-        from hoov_edge.fusion import _ckernels  # type: ignore[attr-defined]
-    except ImportError as exc:
-        return None, f"not built ({exc})"
-    try:
-        bad = self_check(_ckernels)
-    except Exception as exc:  # a broken build must not take the runtime down: fall back, say why
-        return None, f"self-check raised {type(exc).__name__}: {exc}"
-    if bad:
-        return None, f"self-check failed: {bad}"
-    return _ckernels, "compiled kernels in use (self-check passed)"
+from hoov_edge.compiled import CompiledExtension
 
 
 def kernels() -> ModuleType | None:
     """The compiled kernel module, or None where the Python kernels are to be used."""
-    if not _state["checked"]:
-        _state["module"], _state["reason"] = _load()
-        _state["checked"] = True
-    return _state["module"]
+    return _EXT.module()  # (_EXT: below, after self_check)
 
 
 def status() -> str:
     """One line: whether the compiled kernels are in use, and if not, why."""
-    kernels()
-    return str(_state["reason"])
+    return _EXT.status()
 
 
 class CompiledBacked:
@@ -228,6 +207,11 @@ def self_check(mod: ModuleType) -> str:
         if g.lq_mul(qa, g.lq_conj(qb)) != mod.q_mul_conj(qa, qb):
             return "quaternion product differs"
     return ""
+
+
+_EXT = CompiledExtension(
+    "hoov_edge.fusion._ckernels", self_check, "compiled kernels in use (self-check passed)"
+)
 
 
 def _finite(v: tuple) -> tuple:

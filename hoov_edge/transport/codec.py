@@ -16,13 +16,14 @@ from __future__ import annotations
 import binascii
 import itertools
 import math
-import os
 import struct
 import sys
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
 import numpy as np
+
+from hoov_edge.compiled import CompiledExtension
 
 PROTOCOL_VERSION = 1
 MAX_PAYLOAD = 244  # bytes: ATT MTU 247 - 3
@@ -603,9 +604,6 @@ class SerialFrameDecoder:
         return out
 
 
-_native: dict[str, Any] = {"checked": False, "module": None, "reason": "not checked yet"}
-
-
 def _decoder_self_check(mod: Any) -> str:
     """'' if ``mod.Decoder`` agrees with the Python decoder on a built-in stream, else what differs."""
     for name in ("MAX_PAYLOAD", "MAX_ENCODED", "IMU_HEADER_SIZE", "IMU_SAMPLE_SIZE", "IMU_MAX_SAMPLES"):
@@ -667,34 +665,20 @@ def _decoder_self_check(mod: Any) -> str:
     return ""
 
 
+_EXT = CompiledExtension(
+    "hoov_edge.transport._cwire", _decoder_self_check, "compiled decoder in use (self-check passed)"
+)
+
+
 def native_decoder() -> Any:
     """The compiled ``_cwire`` module if it is built, not disabled (``HOOV_EDGE_NATIVE=0``) and agrees with
     the Python decoder on a built-in stream (checked once per process); else None."""
-    if not _native["checked"]:
-        _native["checked"] = True
-        if os.environ.get("HOOV_EDGE_NATIVE", "1").strip() == "0":
-            _native["reason"] = "disabled by HOOV_EDGE_NATIVE=0"
-            return None
-        try:
-            from hoov_edge.transport import _cwire  # type: ignore[attr-defined]
-        except ImportError as exc:
-            _native["reason"] = f"not built ({exc})"
-            return None
-        try:
-            bad = _decoder_self_check(_cwire)
-        except Exception as exc:  # a broken build must not take the runtime down: fall back, say why
-            bad = f"self-check raised {type(exc).__name__}: {exc}"
-        if bad:
-            _native["reason"] = f"self-check failed: {bad}"
-            return None
-        _native["module"], _native["reason"] = _cwire, "compiled decoder in use (self-check passed)"
-    return _native["module"]
+    return _EXT.module()
 
 
 def native_decoder_status() -> str:
     """One line: whether the compiled serial decoder is in use, and if not, why."""
-    native_decoder()
-    return str(_native["reason"])
+    return _EXT.status()
 
 
 def payload_decoder(native: bool = True) -> Any:
