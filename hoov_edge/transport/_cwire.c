@@ -162,14 +162,11 @@ static PyObject *Decoder_feed(Decoder *self, PyObject *arg)
     if (!self->discarding && tail > 0) {
         Py_ssize_t total = self->len + tail;
         if (total > MAX_ENCODED) {
-            PyObject *len = PyLong_FromSsize_t(total);
-            if (len == NULL || PyList_Append(out, len) < 0) {
-                Py_XDECREF(len);
+            if (emit(out, NULL, total) < 0) { /* reported by its length only, as in the loop */
                 Py_DECREF(out);
                 PyBuffer_Release(&view);
                 return NULL;
             }
-            Py_DECREF(len);
             self->len = 0;
             self->discarding = 1;
         } else {
