@@ -88,6 +88,15 @@ def _pcts(a: Any) -> dict[str, float]:
     }
 
 
+def _start_client(session_path: str, url: str, binary: bool, *args: str) -> subprocess.Popen[bytes]:
+    """The example headset client (``python -m hoov_edge.headset.client``) on ``session_path``'s headset
+    stream in its own process, output piped; ``args``: its timing options."""
+    cmd = [sys.executable, "-m", "hoov_edge.headset.client", "--session", session_path, "--url", url, *args]
+    if binary:
+        cmd.append("--binary")
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+
 async def run_with_subprocess_client(
     session_path: str,
     session: Any,
@@ -112,12 +121,9 @@ async def run_with_subprocess_client(
     server.on_message = pipe.on_headset_message
     server.on_connection = pipe.on_headset_connection
     # a headset stays connected: it gets every pose; the server's stop() at the end ends its linger
-    cmd = [
-        sys.executable, "-m", "hoov_edge.headset.client", "--session", session_path, "--url", server.url,
-        "--speed", "0" if speed is None else f"{speed:g}", "--linger", "60",
-        *(["--binary"] if binary else []),
-    ]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc = _start_client(
+        session_path, server.url, binary, "--speed", "0" if speed is None else f"{speed:g}", "--linger", "60"
+    )
     pin_process(proc.pid, client_cpus())  # while it imports, before it connects
     samples: list[tuple[float, int, int]] = []
     states: list[tuple[float, float, str]] = []  # (wall, process CPU, tracker state)
@@ -200,11 +206,7 @@ async def run_serial_link(
          "--t0", f"{t0:.6f}"],
         pass_fds=(master,), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
     )  # fmt: skip
-    client = subprocess.Popen(
-        [py, "-m", "hoov_edge.headset.client", "--session", session_path, "--url", server.url,
-         "--t0", f"{t0:.6f}", "--linger", "0.5", *(["--binary"] if binary else [])],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-    )  # fmt: skip
+    client = _start_client(session_path, server.url, binary, "--t0", f"{t0:.6f}", "--linger", "0.5")
     for proc in (feeder, client):
         pin_process(proc.pid, client_cpus())
     stop = asyncio.Event()
