@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from hoov_edge import geometry as g
 from hoov_edge.data.dataset import Window
+from hoov_edge.data.segments import out_of_view_segments
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion.pipeline import fuse_session, segment_features
 
@@ -42,13 +43,8 @@ def windows_from_session(
     fused = fuse_session(
         imu.t, imu.acc, imu.gyro, head.t, head.pos, head.quat, hand.t, hand.pos, hand.quat, hand.tracked
     )
-    tr = fused.hand_tracked.astype(bool)
-    n = len(tr)
-    starts = np.flatnonzero(tr[:-1] & ~tr[1:]) + 1
     out: list[Window] = []
-    for start in starts.tolist():
-        nxt = np.flatnonzero(tr[start:])
-        end = start + (int(nxt[0]) if len(nxt) else n - start)
+    for start, end in out_of_view_segments(fused):  # the runtime tracker's hand-off rule
         tokens = min((end - start) // STEP, max_tokens)
         if tokens < min_tokens:
             skipped["too_short"] = skipped.get("too_short", 0) + 1
@@ -142,7 +138,7 @@ def broad_windows(
     so these windows exercise real wrist motion and real IMU noise, not head motion."""
     from types import SimpleNamespace
 
-    from hoov_edge.fusion.broad import Q_ENU_TO_YUP, read_broad
+    from hoov_edge.fusion.broad import read_broad
 
     skipped: dict[str, int] = {}
     windows: list[Window] = []
@@ -156,7 +152,7 @@ def broad_windows(
         # nearest earlier optical sample (no interpolation across gaps), y-up world
         j = np.clip(np.searchsorted(t0, t, side="right") - 1, 0, len(t0) - 1)
         ok = fin[j]
-        pos = g.quat_rotate(Q_ENU_TO_YUP, np.where(fin[:, None], pos_enu, 0.0))[j]
+        pos = g.quat_rotate(g.Q_ZUP_TO_YUP, np.where(fin[:, None], pos_enu, 0.0))[j]
         quat = np.where(ok[:, None], np.nan_to_num(q0)[j], np.array([1.0, 0.0, 0.0, 0.0]))
         phase = np.mod(t, tracked_s + out_of_view_s) < tracked_s
         tracked = phase & ok
