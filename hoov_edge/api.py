@@ -22,16 +22,13 @@ def export_checkpoint(
 
     Needs the ``export`` extra (torch, onnx). Raises ``hoov_edge.export.report.ExportFailed`` when the
     profile's acceptance thresholds are missed (the files are then in ``out.failed``)."""
-    from pathlib import Path
-
     from hoov_edge import models
     from hoov_edge.export.profiles import resolve_profile
     from hoov_edge.export.report import run_export
 
-    ckpt = Path(checkpoint)
-    if not ckpt.is_file():
-        ckpt = models.checkpoint(str(checkpoint))
-    return run_export(ckpt, resolve_profile(target), out, quiet=quiet, latency=latency)
+    return run_export(
+        models.resolve_checkpoint(checkpoint), resolve_profile(target), out, quiet=quiet, latency=latency
+    )
 
 
 def simulate(seed: int = 0, duration: float = 60.0, **options: Any) -> Session:

@@ -334,3 +334,21 @@ def test_rmt_export_and_missed_thresholds_leave_no_valid_looking_output(work: di
     assert md["hoov.variant"] == "rmt" and md["hoov.step_impl"] == "fused-onegraph-convgemm"
     assert md["hoov.window_tokens"] == str(net.cfg.rmt_memory + net.cfg.rmt_segment)
     assert "p" in [e["name"] for e in json.loads(md["hoov.state"])]
+
+
+def test_checkpoint_argument_takes_a_path_or_a_shipped_name(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    from hoov_edge import models
+
+    for name in models.names():
+        p = models.resolve_checkpoint(name)
+        assert p.is_file() and p.stem == name
+        assert models.resolve_checkpoint(p) == p  # an existing path is taken as it is
+    with pytest.raises(FileNotFoundError, match="not a shipped checkpoint"):
+        models.resolve_checkpoint(tmp_path / "missing.safetensors")
+    rc = main(["export", "--checkpoint", "no-such-net", "--target", "cpu-int8", "--out", str(tmp_path / "o")])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert "no-such-net" in err and "hoov-reference" in err
+    assert not (tmp_path / "o").exists()  # nothing written for a bad argument

@@ -17,7 +17,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "PyTorch, accuracy in cm, latency, and write DIR/report.json. Exit 0: thresholds met; 1: "
         "thresholds missed (files in DIR.failed); 2: bad input.",
     )
-    p.add_argument("--checkpoint", help="checkpoint (.safetensors) from hoov-edge train")
+    p.add_argument(
+        "--checkpoint",
+        help="checkpoint (.safetensors) from hoov-edge train, or a shipped name (hoov-reference, hoov-rmt)",
+    )
     p.add_argument("--target", help="profile name or path to a .toml profile")
     p.add_argument("--out", help="output directory (replaced atomically)")
     p.add_argument("--list-targets", action="store_true", help="list the available target profiles")
@@ -85,17 +88,18 @@ def export_one(
     from hoov_edge.export.quantize import CalibrationError
     from hoov_edge.export.report import ExportFailed, run_export
     from hoov_edge.model.checkpoint import CheckpointError
+    from hoov_edge.models import resolve_checkpoint
 
     try:
         rep = run_export(
-            checkpoint,
+            resolve_checkpoint(checkpoint),
             profile,  # type: ignore[arg-type]
             out,
             latency=latency,
             quiet=quiet,
             enforce_latency=enforce_latency,
         )
-    except CheckpointError as exc:
+    except (CheckpointError, FileNotFoundError) as exc:
         print(f"hoov-edge export: bad checkpoint: {exc}", file=sys.stderr)
         return 2
     except (CalibrationError, ExportError) as exc:

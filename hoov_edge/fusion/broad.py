@@ -2,9 +2,9 @@
 
 BROAD's ``.npz`` (see ``data/broad/README.md``): ``imu_gyr`` (rad/s), ``imu_acc`` (m/s^2), ``opt_quat``
 (w, x, y, z, IMU -> ENU world, **z up**, NaN where occluded), ``movement`` (bool), ``sampling_rate``.
-Internally everything is converted to the project's **y-up** world: ``q_yup = Q_ENU_TO_YUP * q_enu`` with
-``Q_ENU_TO_YUP`` the -90 deg rotation about x (east stays x, up becomes +y, north becomes -z). The sensor
-frame is untouched, so the IMU data are used as recorded.
+Internally everything is converted to the project's **y-up** world: ``q_yup = Q_ZUP_TO_YUP * q_enu`` with
+``hoov_edge.geometry.Q_ZUP_TO_YUP`` the -90 deg rotation about x (east stays x, up becomes +y, north
+becomes -z). The sensor frame is untouched, so the IMU data are used as recorded.
 
 Error measures (BROAD's): error quaternion in the world frame ``e = q_gt * conj(q_est)`` split into the
 heading part (twist about up) and the inclination part: inclination = ``2 acos(sqrt(w^2 + y^2))``,
@@ -25,8 +25,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hoov_edge import geometry as g
-
-Q_ENU_TO_YUP = np.array([np.sqrt(0.5), -np.sqrt(0.5), 0.0, 0.0])
 
 # A reader returns (t (N,), gyro (N, 3) rad/s, acc (N, 3) m/s^2, gt_quat (N, 4) y-up sensor->world with NaN
 # where unknown, mask (N,) bool of samples that count).
@@ -53,12 +51,12 @@ def read_broad(path: str | Path) -> tuple[NDArray, NDArray, NDArray, NDArray, ND
     t = np.arange(n) / fs
     fin = np.all(np.isfinite(q), axis=1)
     gt = np.full((n, 4), np.nan)
-    gt[fin] = g.quat_mul(Q_ENU_TO_YUP, g.quat_normalize(q[fin]))
+    gt[fin] = g.quat_mul(g.Q_ZUP_TO_YUP, g.quat_normalize(q[fin]))
     return t, gyr, acc, gt, mov
 
 
 def yup_to_enu(q_yup: NDArray) -> NDArray:
-    return g.quat_mul(g.quat_conj(Q_ENU_TO_YUP), q_yup)
+    return g.quat_mul(g.quat_conj(g.Q_ZUP_TO_YUP), q_yup)
 
 
 def read_session_file(path: str | Path) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:

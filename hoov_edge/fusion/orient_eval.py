@@ -63,7 +63,7 @@ def run_filter(
             q[i] = a.get_quaternion()
     else:
         raise ValueError(f"unknown filter {name!r} (choose from {', '.join(FILTERS)})")
-    return g.quat_mul(broad.Q_ENU_TO_YUP, q)  # both estimate in a z-up earth frame
+    return g.quat_mul(g.Q_ZUP_TO_YUP, q)  # both estimate in a z-up earth frame
 
 
 def _ekf_with_updates(

@@ -251,6 +251,7 @@ def _train(args: argparse.Namespace) -> int:
     from hoov_edge.data.dataset import DatasetError, training_windows
     from hoov_edge.model.checkpoint import CheckpointError
     from hoov_edge.model.train import TrainConfig, train
+    from hoov_edge.models import resolve_checkpoint
 
     try:
         if (args.steps is not None and args.steps < 1) or (args.minutes is not None and args.minutes <= 0):
@@ -328,8 +329,8 @@ def _train(args: argparse.Namespace) -> int:
             tr,
             va,
             args.out,
-            init_from=args.init_from,
-            distill=args.distill,
+            init_from=str(resolve_checkpoint(args.init_from)) if args.init_from else None,
+            distill=str(resolve_checkpoint(args.distill)) if args.distill else None,
             resume=args.resume,
             provenance=prov,
             ddp=True if args.ddp else None,
@@ -513,8 +514,10 @@ def _evaluate(args: argparse.Namespace) -> int:
 
             if args.threads:
                 torch.set_num_threads(args.threads)
+            from hoov_edge.models import resolve_checkpoint
+
             for c in args.checkpoint:
-                net, meta = load_checkpoint(c)
+                net, meta = load_checkpoint(resolve_checkpoint(c))
                 name = f"{Path(c).stem} ({meta['variant']})"
                 predictors[name] = TorchPredictor(net.to(args.device), name=name, device=args.device)
         elif args.onnx:

@@ -11,6 +11,7 @@ runtime commands use when no ``--model`` is given.
 
 from __future__ import annotations
 
+import os
 from importlib import resources
 from pathlib import Path
 
@@ -37,6 +38,20 @@ def checkpoint(name: str = DEFAULT) -> Path:
     if not path.is_file():
         raise FileNotFoundError(f"no shipped checkpoint {name!r}; shipped: {', '.join(names()) or 'none'}")
     return path
+
+
+def resolve_checkpoint(spec: str | os.PathLike[str]) -> Path:
+    """A ``--checkpoint`` argument -> checkpoint file: an existing file path as it is, else the name of a
+    shipped checkpoint (``hoov-reference``, ``hoov-rmt``)."""
+    p = Path(spec)
+    if p.is_file():
+        return p
+    try:
+        return checkpoint(str(spec))
+    except FileNotFoundError:
+        raise FileNotFoundError(
+            f"checkpoint {str(spec)!r}: no such file and not a shipped checkpoint ({', '.join(names())})"
+        ) from None
 
 
 def export_dir(name: str = DEFAULT, target: str = DEFAULT_TARGET) -> Path:

@@ -139,12 +139,12 @@ def vqf_errors(s: Session) -> dict[str, float] | None:
         from vqf import VQF
 
         from hoov_edge import geometry as geo
-        from hoov_edge.fusion.broad import Q_ENU_TO_YUP, orientation_errors
+        from hoov_edge.fusion.broad import orientation_errors
     except ImportError:
         return None
     t, g, a, q, m = orientation_eval_arrays(s)
     out = VQF(float(np.median(np.diff(t)))).updateBatch(np.ascontiguousarray(g), np.ascontiguousarray(a))
-    q_est = geo.quat_mul(Q_ENU_TO_YUP, out["quat6D"])  # VQF's reference frame is z up
+    q_est = geo.quat_mul(geo.Q_ZUP_TO_YUP, out["quat6D"])  # VQF's reference frame is z up
     return orientation_errors(q_est, q, m).to_dict()
 
 
