@@ -109,3 +109,40 @@ def test_coreml_profile_writes_an_ml_program_with_the_step_contract(tmp_path: Pa
     assert c["ops"].get("conv", 0) >= 1 and c["ops"].get("softmax", 0) >= 1
     assert "need macOS" in c["numbers"]
     assert (out / "step.mlpackage").is_dir() and rep["passed"]
+
+
+def test_calibration_keeps_only_the_picked_feeds() -> None:
+    """Full-INT8 calibration samples its step feeds before running the windows and copies only those (each
+    feed holds the whole step state): the first 3 steps of each window plus a seeded sample of the rest."""
+    from hoov_edge.export.litert import calibration_feeds
+
+    class Stepper:  # a stand-in for TfliteStepper's feed/step contract: the state counts the steps
+        copies = 0
+
+        def reset(self, s: np.ndarray) -> None:
+            self.c = float(s)
+
+        def feed(self, x8: np.ndarray) -> dict[str, np.ndarray]:
+            Stepper.copies += 1
+            return {"args_0": np.array([self.c, float(x8.sum())])}
+
+        def step(self, x8: np.ndarray) -> None:
+            self.c += 1.0
+
+    class W:
+        def __init__(self, tokens: int, s: float) -> None:
+            self.tokens, self.s = tokens, np.float64(s)
+            self.x = np.random.default_rng(tokens).normal(size=(8 * tokens, 2))
+
+    ws = [W(n, 100.0 * i) for i, n in enumerate([1, 2, 5, 40, 3, 17, 0, 60])]
+    n_early = sum(min(3, w.tokens) for w in ws)
+    feeds = calibration_feeds(Stepper(), ws, 30, seed=7)
+    assert len(feeds) == 30 and Stepper.copies == 30  # nothing else was recorded
+    states = [f["args_0"][0] for f in feeds]
+    starts = {w.s + k for w in ws for k in range(min(3, w.tokens))}
+    assert set(states[:n_early]) == starts  # every window's first steps
+    rest = states[n_early:]
+    assert len(set(rest)) == len(rest) and not set(rest) & starts  # distinct later steps
+    again = calibration_feeds(Stepper(), ws, 30, seed=7)
+    assert all(np.array_equal(a["args_0"], b["args_0"]) for a, b in zip(feeds, again, strict=True))
+    assert len(calibration_feeds(Stepper(), ws, 1000, seed=7)) == sum(w.tokens for w in ws)

@@ -32,7 +32,7 @@ import os
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import torch
@@ -206,25 +206,45 @@ class TfliteStepper:
         return np.stack([self.step(w.x[8 * k : 8 * k + 8]) for k in range(w.tokens)])
 
 
+class StepFeeder(Protocol):
+    """What calibration needs of a closed-loop stepper (:class:`TfliteStepper`)."""
+
+    def reset(self, s: np.ndarray) -> None: ...
+    def feed(self, x8: np.ndarray) -> dict[str, np.ndarray]: ...
+    def step(self, x8: np.ndarray) -> object: ...
+
+
 def calibration_feeds(
-    stepper: TfliteStepper, windows: Sequence[Any], steps: int, seed: int
+    stepper: StepFeeder, windows: Sequence[Any], steps: int, seed: int
 ) -> list[dict[str, np.ndarray]]:
     """Closed-loop fp32 step feeds over ``windows``: the first 3 steps of every window plus a random
-    sample of the rest (the states a deployed step sees, caches full), ``steps`` in all."""
+    sample of the rest (the states a deployed step sees, caches full), ``steps`` in all.
+
+    The sample is drawn before the loop and only the picked feeds are copied: each feed holds the whole
+    step state (the caches, megabytes), so keeping every step of a few minutes of motion would need tens
+    of GB."""
     rng = np.random.default_rng(seed)
+    n_early = sum(min(3, w.tokens) for w in windows)
+    n_rest_all = sum(max(0, w.tokens - 3) for w in windows)
+    n_rest = max(0, steps - n_early)
+    pick: set[int] = (
+        set(rng.choice(n_rest_all, size=min(n_rest, n_rest_all), replace=False).tolist())
+        if n_rest_all
+        else set()
+    )
     early: list[dict[str, np.ndarray]] = []
-    rest: list[dict[str, np.ndarray]] = []
+    rest: list[dict[str, np.ndarray]] = []  # in the order of the rest's indices, as picked
+    i_rest = 0
     for w in windows:
         stepper.reset(w.s)
         for k in range(w.tokens):
-            f = stepper.feed(w.x[8 * k : 8 * k + 8])
-            (early if k < 3 else rest).append({n: a.copy() for n, a in f.items()})
+            if k < 3 or i_rest in pick:
+                f = stepper.feed(w.x[8 * k : 8 * k + 8])
+                (early if k < 3 else rest).append({n: a.copy() for n, a in f.items()})
+            if k >= 3:
+                i_rest += 1
             stepper.step(w.x[8 * k : 8 * k + 8])
-    n_rest = max(0, steps - len(early))
-    pick: list[int] = (
-        sorted(rng.choice(len(rest), size=min(n_rest, len(rest)), replace=False).tolist()) if rest else []
-    )
-    return (early + [rest[i] for i in pick])[: max(steps, 1)]
+    return (early + rest)[: max(steps, 1)]
 
 
 def file_mb(path: Path) -> float:
