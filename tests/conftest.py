@@ -37,6 +37,7 @@ SLOW_FILES = frozenset(
         "test_export_htp_precision.py",
         "test_export_paper.py",
         "test_export_inplace.py",
+        "test_export_cpufuse.py",
         "test_evaluate_onnx.py",
         "test_firmware_fuzz.py",
         "test_firmware_host.py",
