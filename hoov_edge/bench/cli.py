@@ -62,6 +62,20 @@ def register(subparsers: Any) -> None:
         action="store_true",
         help="also time the prototype's recipe (the model's own step, unfused; INT8 on every MatMul)",
     )
+    p.add_argument(
+        "--side-by-side",
+        type=int,
+        default=0,
+        metavar="ROUNDS",
+        help="also time every step graph and the floors' MatMul chains round robin (ROUNDS rounds of 60 "
+        "runs each) and print their ratios round by round",
+    )
+    p.add_argument(
+        "--fused",
+        action="store_true",
+        help="with --side-by-side: also the cpu-* steps with onnxruntime's fused CPU operators "
+        "(MultiHeadAttention, SkipLayerNormalization; hoov_edge.export.cpufuse) next to the profile's",
+    )
     p.add_argument("--json", help="also write the figures to this JSON file")
     p.set_defaults(func=_export)
 

@@ -8,9 +8,13 @@ import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from hoov_edge.bench.floors import SideBySide
+    from hoov_edge.export.profiles import Profile
 
 
 def save_untrained(path: str | os.PathLike[str], tiny: bool = False, seed: int = 0) -> Path:
@@ -88,6 +92,10 @@ def run_bench_export(args: argparse.Namespace) -> int:
     with tempfile.TemporaryDirectory(prefix="hoov-bench-") as tmpd:
         tmp = Path(tmpd)
         exported: dict[str, dict[str, Path]] = {}
+        sbs_steps: dict[str, tuple[Path, Path]] = {}  # --side-by-side: label -> (init, step)
+        sbs_pairs: list[tuple[str, str]] = []
+        # the first and last mark, side by side too (the profile's steps; a fused variant streams only)
+        sbs_marks = tuple(sorted({min(marks), max(marks)})) if marks else ()
         for prof in profiles:
             split = prof.split_for(net.variant)
             kwargs = prof.export_kwargs(net.variant)
@@ -114,6 +122,16 @@ def run_bench_export(args: argparse.Namespace) -> int:
                 convert_precision(prof, paths["step"], step, feeds)
                 if split:
                     convert_precision(prof, paths["segment"], conv_dir / "segment.onnx", feeds)
+            if getattr(args, "side_by_side", 0):
+                floor = "floor_int8" if prof.precision == "int8-dynamic" else "floor_fp32"
+                sbs_steps[prof.name] = (paths["init"], step)
+                if prof.precision in ("fp32", "int8-dynamic"):
+                    sbs_pairs.append((prof.name, floor))
+                if len(sbs_marks) == 2:
+                    sbs_pairs.append((f"{prof.name}@{sbs_marks[1]:g}s", f"{prof.name}@{sbs_marks[0]:g}s"))
+                if getattr(args, "fused", False) and prof.precision in ("fp32", "int8-dynamic"):
+                    sbs_steps[f"{prof.name}+fused"] = (paths["init"], _fused_step(prof, paths, tmp, split))
+                    sbs_pairs.append((f"{prof.name}+fused", prof.name))
             with pinned():
                 _, by = time_step(
                     paths["init"], step, w0.s, w0.x, marks_s=marks, passes=args.passes, warmup=30
@@ -170,6 +188,19 @@ def run_bench_export(args: argparse.Namespace) -> int:
             with pinned():
                 floors = measure_floors(next(iter(exported.values()))["step"])
             print("  measured the weight floors", flush=True)
+        sbs: SideBySide | None = None
+        if sbs_steps:
+            from hoov_edge.bench.floors import side_by_side
+
+            with pinned():
+                sbs = side_by_side(
+                    sbs_steps,
+                    next(iter(exported.values()))["step"],
+                    rounds=args.side_by_side,
+                    marks_s=sbs_marks,
+                    marked=tuple(p.name for p in profiles),
+                )
+            print("  measured the graphs side by side", flush=True)
         full_rows: dict[str, Any] = {}
         if full_marks and net.variant != "reference":
             print("  (full graph timed for the reference only: the RMT's full graph has a static length)")
@@ -185,10 +216,49 @@ def run_bench_export(args: argparse.Namespace) -> int:
     print(format_bench(rows, full_rows, marks, label))
     if floors is not None:
         print(format_floors(floors))
+    if sbs is not None:
+        from hoov_edge.bench.floors import format_side_by_side
+
+        print(format_side_by_side(sbs, sbs_pairs))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
-            json.dump({"label": label, "steps": rows, "full": full_rows, "floors": floors}, f, indent=2)
+            json.dump(
+                {
+                    "label": label,
+                    "steps": rows,
+                    "full": full_rows,
+                    "floors": floors,
+                    "side_by_side": sbs.to_dict() if sbs is not None else None,
+                },
+                f,
+                indent=2,
+            )
     return 0
+
+
+def _fused_step(prof: Profile, paths: dict[str, Path], tmp: Path, split: bool) -> Path:
+    """The profile's step with onnxruntime's fused CPU operators (``export.cpufuse``) written in before the
+    precision conversion, next to a copy of the segment graph (split RMT) in a folder of its own."""
+    import shutil
+
+    from hoov_edge.export.cpufuse import fuse_step_file
+    from hoov_edge.export.quantize import convert_precision
+
+    d = tmp / f"{prof.name}-fused"
+    d.mkdir()
+    fused32 = d / ("step.onnx" if prof.precision == "fp32" else "step_fp32.onnx")
+    fuse_step_file(paths["step"], fused32)
+    step = fused32
+    if prof.precision != "fp32":
+        step = d / "step.onnx"
+        convert_precision(prof, fused32, step, [])
+    if split:
+        seg = d / "segment.onnx"
+        if prof.precision != "fp32":
+            convert_precision(prof, paths["segment"], seg, [])
+        else:
+            shutil.copy2(paths["segment"], seg)
+    return step
 
 
 def format_bench(rows: list[dict[str, Any]], full: dict[str, Any], marks: list[float], label: str) -> str:

@@ -17,11 +17,14 @@ from __future__ import annotations
 import os
 import tempfile
 import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import onnx
+import onnxruntime as ort
 from onnx import TensorProto, helper, numpy_helper
 
 from hoov_edge.export.quantize import cpu_session, quantize_int8_dynamic
@@ -111,3 +114,119 @@ def format_floors(f: dict[str, Any]) -> str:
         f"({f['stream_gb_s']:.1f} GB/s); onnxruntime MatMul chain fp32 {f['ort_fp32_ms']:.3f} ms, "
         f"INT8 dynamic {f['ort_int8_ms']:.3f} ms (the rest of a step comes on top)"
     )
+
+
+def _block_ms(fn: Callable[[], object], block: int) -> float:
+    ts = []
+    for _ in range(block):
+        t0 = time.perf_counter_ns()
+        fn()
+        ts.append((time.perf_counter_ns() - t0) / 1e6)
+    return float(np.median(ts))
+
+
+@dataclass
+class SideBySide:
+    """Per-round block medians (ms) of every timed graph, by label (``side_by_side``)."""
+
+    rounds: int
+    block: int
+    ms: dict[str, list[float]] = field(default_factory=dict)
+
+    def median(self, label: str) -> float:
+        return float(np.median(self.ms[label]))
+
+    def ratio(self, a: str, b: str) -> tuple[float, float, float]:
+        """Median (p25, p75) over the rounds of ``a``'s block median / ``b``'s in the same round."""
+        r = np.asarray(self.ms[a]) / np.asarray(self.ms[b])
+        return float(np.median(r)), float(np.percentile(r, 25)), float(np.percentile(r, 75))
+
+    def to_dict(self) -> dict[str, object]:
+        return {"rounds": self.rounds, "block": self.block, "ms": self.ms}
+
+
+def side_by_side(
+    steps: dict[str, tuple[Path, Path]],
+    floor_step: str | os.PathLike[str],
+    rounds: int = 20,
+    block: int = 60,
+    seed: int = 0,
+    marks_s: tuple[float, ...] = (),
+    marked: tuple[str, ...] | None = None,
+) -> SideBySide:
+    """Step graphs (label -> (init, step)) and the onnxruntime fp32 / INT8 weight chains of ``floor_step``
+    (an fp32 step), timed round robin: each round runs ``block`` closed-loop steps of every graph (the
+    order reversed every other round) and keeps the block's median. The ratios between two graphs are taken
+    round by round, so the machine's load drifts out of them; returns the per-round medians (ms) by label
+    (``floor_fp32``, ``floor_int8`` and the step labels) as a :class:`SideBySide`.
+
+    The step engines stream on from round to round (past the cache's fill after a few rounds). For every
+    mark in ``marks_s`` each step of ``marked`` (``None``: all) also gets a ``LABEL@Ms`` timer of its own
+    engine, reset every round and timed over the ``block`` steps before the mark (``time_step``'s mark
+    window)."""
+    from hoov_edge.export.timing import TOKEN_RATE
+    from hoov_edge.runtime.engine import StepEngine
+
+    rng = np.random.default_rng(seed)
+    s = rng.normal(size=(1, 5, 18)).astype(np.float32)
+    n_x = 4096
+    xs = rng.normal(size=(n_x, 8, 21)).astype(np.float32)
+    timers: dict[str, Callable[[], float]] = {}
+    for label, (init, step) in steps.items():
+        eng = StepEngine(init, step)
+        eng.reset(s)
+        pos = [0]
+
+        def run_step(eng: StepEngine = eng, pos: list[int] = pos) -> None:
+            eng.step(xs[pos[0] % n_x])
+            pos[0] += 1
+
+        def time_block(f: Callable[[], None] = run_step) -> float:
+            return _block_ms(f, block)
+
+        timers[label] = time_block
+        for m in marks_s if marked is None or label in marked else ():
+            eng_m = StepEngine(init, step)
+            n_mark = max(1, round(m * TOKEN_RATE))
+
+            def run_mark(eng: StepEngine = eng_m, n: int = n_mark) -> float:
+                eng.reset(s)
+                timed = min(block, n)
+                for i in range(n - timed):
+                    eng.step(xs[i % n_x])
+                it = iter(range(n - timed, n))
+                return _block_ms(lambda: eng.step(xs[next(it) % n_x]), timed)
+
+            timers[f"{label}@{m:g}s"] = run_mark
+    shapes = weight_shapes(floor_step)
+    feeds = {f"x{i}": rng.normal(size=(1, a)).astype(np.float32) for i, (a, _) in enumerate(shapes)}
+    with tempfile.TemporaryDirectory(prefix="hoov-floors-") as td:
+        f32, i8 = Path(td) / "chain.onnx", Path(td) / "chain_int8.onnx"
+        onnx.save(_chain_model(shapes), str(f32))
+        quantize_int8_dynamic(f32, i8, quantize_pe_table=False)
+        for key, path in (("floor_fp32", f32), ("floor_int8", i8)):
+            sess = cpu_session(path)
+
+            def time_chain(sess: ort.InferenceSession = sess) -> float:
+                return _block_ms(lambda: sess.run(None, feeds), block)
+
+            timers[key] = time_chain
+        for fn in timers.values():  # warm-up round (and the steps past their first tokens)
+            fn()
+        per: dict[str, list[float]] = {k: [] for k in timers}
+        for r in range(rounds):
+            order = list(timers) if r % 2 == 0 else list(timers)[::-1]
+            for k in order:
+                per[k].append(timers[k]())
+    return SideBySide(rounds, block, per)
+
+
+def format_side_by_side(sbs: SideBySide, pairs: list[tuple[str, str]]) -> str:
+    lines = [
+        f"side by side ({sbs.rounds} rounds x {sbs.block} runs of each graph, interleaved, 1 thread): "
+        + ", ".join(f"{k} {sbs.median(k):.3f} ms" for k in sbs.ms)
+    ]
+    for a, b in pairs:
+        m, lo, hi = sbs.ratio(a, b)
+        lines.append(f"  {a} / {b}: {m:.2f}x (rounds p25-p75 {lo:.2f}-{hi:.2f})")
+    return "\n".join(lines)
