@@ -102,3 +102,16 @@ def test_side_by_side_times_every_graph_and_floor_per_round(scatter: Path, tmp_p
     m, lo, hi = sbs.ratio("fused", "plain")
     assert 0 < lo <= m <= hi
     assert "fused / plain" in format_side_by_side(sbs, [("fused", "plain")])
+
+
+def test_optimized_ops_count_the_graph_onnxruntime_runs(scatter: Path, tmp_path: Path) -> None:
+    from hoov_edge.bench.floors import format_ops, optimized_ops, weight_shapes
+
+    q = tmp_path / "q.onnx"
+    quantize_int8_dynamic(scatter / "step.onnx", q)
+    ops = optimized_ops(q)
+    # onnxruntime's own fusion: every DynamicQuantizeLinear + MatMulInteger (+ scale, bias) -> one op
+    assert ops["DynamicQuantizeMatMul"] == len(weight_shapes(scatter / "step.onnx"))
+    assert "MatMulInteger" not in ops and "DynamicQuantizeLinear" not in ops
+    assert sum(ops.values()) < len(onnx.load(str(q)).graph.node)
+    assert format_ops("int8", ops).startswith(f"  int8: {sum(ops.values())} nodes")

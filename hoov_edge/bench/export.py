@@ -189,8 +189,9 @@ def run_bench_export(args: argparse.Namespace) -> int:
                 floors = measure_floors(next(iter(exported.values()))["step"])
             print("  measured the weight floors", flush=True)
         sbs: SideBySide | None = None
+        sbs_ops: dict[str, dict[str, int]] = {}
         if sbs_steps:
-            from hoov_edge.bench.floors import side_by_side
+            from hoov_edge.bench.floors import optimized_ops, side_by_side
 
             with pinned():
                 sbs = side_by_side(
@@ -201,6 +202,7 @@ def run_bench_export(args: argparse.Namespace) -> int:
                     marked=tuple(p.name for p in profiles),
                 )
             print("  measured the graphs side by side", flush=True)
+            sbs_ops = {k: optimized_ops(v[1]) for k, v in sbs_steps.items() if "@" not in k}
         full_rows: dict[str, Any] = {}
         if full_marks and net.variant != "reference":
             print("  (full graph timed for the reference only: the RMT's full graph has a static length)")
@@ -217,9 +219,12 @@ def run_bench_export(args: argparse.Namespace) -> int:
     if floors is not None:
         print(format_floors(floors))
     if sbs is not None:
-        from hoov_edge.bench.floors import format_side_by_side
+        from hoov_edge.bench.floors import format_ops, format_side_by_side
 
         print(format_side_by_side(sbs, sbs_pairs))
+        print("the graphs onnxruntime runs (ORT_ENABLE_ALL, after its own fusions):")
+        for lbl, line in sbs_ops.items():
+            print(format_ops(lbl, line))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
             json.dump(
@@ -229,6 +234,7 @@ def run_bench_export(args: argparse.Namespace) -> int:
                     "full": full_rows,
                     "floors": floors,
                     "side_by_side": sbs.to_dict() if sbs is not None else None,
+                    "optimized_ops": sbs_ops,
                 },
                 f,
                 indent=2,

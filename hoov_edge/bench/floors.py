@@ -221,6 +221,25 @@ def side_by_side(
     return SideBySide(rounds, block, per)
 
 
+def optimized_ops(path: str | os.PathLike[str]) -> dict[str, int]:
+    """Op counts of the graph onnxruntime runs for ``path`` (the CPU session's optimisation level,
+    ``session_options``: ORT_ENABLE_ALL), most frequent first."""
+    from collections import Counter
+
+    from hoov_edge.runtime.engine import session_options
+
+    with tempfile.TemporaryDirectory(prefix="hoov-opt-") as td:
+        out = Path(td) / "optimized.onnx"
+        ort.InferenceSession(str(path), session_options(1, str(out)), providers=["CPUExecutionProvider"])
+        m = onnx.load(str(out), load_external_data=False)
+    return dict(Counter(n.op_type for n in m.graph.node).most_common())
+
+
+def format_ops(label: str, ops: dict[str, int], top: int = 6) -> str:
+    rest = ", ".join(f"{n} {k}" for k, n in list(ops.items())[:top])
+    return f"  {label}: {sum(ops.values())} nodes ({rest}, ...)"
+
+
 def format_side_by_side(sbs: SideBySide, pairs: list[tuple[str, str]]) -> str:
     lines = [
         f"side by side ({sbs.rounds} rounds x {sbs.block} runs of each graph, interleaved, 1 thread): "
