@@ -289,6 +289,12 @@ def format_bench(rows: list[dict[str, Any]], full: dict[str, Any], marks: list[f
     for r in rows:
         if r.get("split"):
             t = r["marks"][f"{marks[-1]:g}"]
+            if t["segment_median_ms"] is None:  # the stream ended before the first segment boundary
+                lines.append(
+                    f"step {r['target']}: token step above; no segment boundary within the marks (one "
+                    f"every {r['segment_tokens']} steps)"
+                )
+                continue
             lines.append(
                 f"step {r['target']}: token step above; the segment graph "
                 f"({r['segment_macs'] / 1e6:.2f} M MACs) "
