@@ -115,3 +115,29 @@ def test_optimized_ops_count_the_graph_onnxruntime_runs(scatter: Path, tmp_path:
     assert "MatMulInteger" not in ops and "DynamicQuantizeLinear" not in ops
     assert sum(ops.values()) < len(onnx.load(str(q)).graph.node)
     assert format_ops("int8", ops).startswith(f"  int8: {sum(ops.values())} nodes")
+
+
+def test_fused_rmt_token_step_equals_the_profile_step(tmp_path: Path) -> None:
+    """The split RMT's token step (cpu-int8's export settings): whatever the rewrites match there computes
+    the same poses, across a segment boundary (the segment graph next to each step)."""
+    import shutil
+
+    from hoov_edge.export.profiles import resolve_profile
+    from hoov_edge.model.rmt import HoovRMT
+
+    torch.manual_seed(13)
+    net = HoovRMT(HoovConfig.tiny(variant="rmt")).eval()
+    kwargs = resolve_profile("cpu-int8").export_kwargs("rmt")
+    assert kwargs["split_segment"]
+    plain, fused = tmp_path / "plain", tmp_path / "fused"
+    plain.mkdir()
+    fused.mkdir()
+    for g in ("init", "step", "segment"):
+        export_graph(net, g, plain / f"{g}.onnx", **kwargs)
+    counts = fuse_step_file(plain / "step.onnx", fused / "step.onnx")
+    assert sum(counts.values()) > 0
+    shutil.copy2(plain / "segment.onnx", fused / "segment.onnx")
+    init = plain / "init.onnx"
+    ref, got = _poses(init, plain / "step.onnx"), _poses(init, fused / "step.onnx")
+    assert StepEngine(init, fused / "step.onnx").segment_tokens < 40  # the 40 steps cross a boundary
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-5)
