@@ -1,4 +1,4 @@
-"""onnxruntime's fused CPU operators in the step (``hoov_edge.export.cpufuse``): the rewrites find every
+"""onnxruntime's fused CPU operators in the step (``hoov_edge.bench.cpufuse``): the rewrites find every
 attention block and residual norm of the fused reference step, and the rewritten graph computes what the
 profile's graph computes (fp32 and INT8 dynamic). Measured side by side by ``bench export --fused``."""
 
@@ -12,7 +12,7 @@ import onnx
 import pytest
 import torch
 
-from hoov_edge.export.cpufuse import MS_DOMAIN, fuse_step, fuse_step_file
+from hoov_edge.bench.cpufuse import MS_DOMAIN, fuse_step, fuse_step_file
 from hoov_edge.export.onnx_export import export_graph, inplace_states, read_metadata
 from hoov_edge.export.quantize import quantize_int8_dynamic
 from hoov_edge.model import HoovConfig, HoovReference

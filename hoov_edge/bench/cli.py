@@ -74,7 +74,7 @@ def register(subparsers: Any) -> None:
         "--fused",
         action="store_true",
         help="with --side-by-side: also the cpu-* steps with onnxruntime's fused CPU operators "
-        "(MultiHeadAttention, SkipLayerNormalization; hoov_edge.export.cpufuse) next to the profile's",
+        "(MultiHeadAttention, SkipLayerNormalization; hoov_edge.bench.cpufuse) next to the profile's",
     )
     p.add_argument("--json", help="also write the figures to this JSON file")
     p.set_defaults(func=_export)

@@ -243,11 +243,11 @@ def run_bench_export(args: argparse.Namespace) -> int:
 
 
 def _fused_step(prof: Profile, paths: dict[str, Path], tmp: Path, split: bool) -> Path:
-    """The profile's step with onnxruntime's fused CPU operators (``export.cpufuse``) written in before the
+    """The profile's step with onnxruntime's fused CPU operators (``bench.cpufuse``) written in before the
     precision conversion, next to a copy of the segment graph (split RMT) in a folder of its own."""
     import shutil
 
-    from hoov_edge.export.cpufuse import fuse_step_file
+    from hoov_edge.bench.cpufuse import fuse_step_file
     from hoov_edge.export.quantize import convert_precision
 
     d = tmp / f"{prof.name}-fused"

@@ -1,4 +1,5 @@
-"""onnxruntime's fused CPU operators in a step graph (``cpu-*`` profiles only; NPU profiles keep ONNX ops).
+"""onnxruntime's fused CPU operators in a step graph, for measurement (``hoov-edge bench export --fused``):
+no profile uses them, since they gained 1-2 % of the step (docs/export.md).
 
 ``onnxruntime.transformers``' optimizer fuses nothing in the fused step (its patterns are BERT's), so this
 module rewrites the two patterns the step has, exactly, with ``com.microsoft`` operators that onnxruntime's
