@@ -95,6 +95,35 @@ def convert_module(module: torch.nn.Module, args: tuple[torch.Tensor, ...], dst:
     return dst
 
 
+# Ops that full INT8 leaves in float: the step's only SQRT / MAXIMUM / DIV are the two vector
+# normalisations of the 6D rotation output (a / max(|a|, eps)); with int8 activations the divisor of a short
+# vector quantises to the zero point and the interpreter refuses the division ("div.cc data[i] !=
+# zero_point"), seen on real BROAD windows with the shipped reference.
+FLOAT_OPS_IN_FULL_INT8 = ("SQRT", "MAXIMUM", "DIV")
+
+
+def _static_int8_recipe() -> object:
+    """ai-edge-quantizer's ``static_wi8_ai8`` (int8 weights and activations, per-channel weights) with
+    :data:`FLOAT_OPS_IN_FULL_INT8` kept in float."""
+    from ai_edge_quantizer import algorithm_manager, qtyping, recipe_manager
+
+    rm = recipe_manager.RecipeManager()
+    rm.add_static_config(
+        regex=".*",
+        operation_name=qtyping.TFLOperationName.ALL_SUPPORTED,
+        activation_num_bits=8,
+        weight_num_bits=8,
+        algorithm_key=algorithm_manager.AlgorithmName.MIN_MAX_UNIFORM_QUANT,
+    )
+    for op in FLOAT_OPS_IN_FULL_INT8:
+        rm.add_quantization_config(
+            regex=".*",
+            operation_name=qtyping.TFLOperationName(op),
+            algorithm_key=algorithm_manager.AlgorithmName.NO_QUANTIZE,
+        )
+    return rm.get_quantization_recipe()
+
+
 def quantize_tflite(
     src: Path, dst: Path, precision: str, calibration: Sequence[dict[str, np.ndarray]] = ()
 ) -> Path:
@@ -108,7 +137,7 @@ def quantize_tflite(
     elif precision == "int8":
         if not calibration:
             raise ExportError("full INT8 LiteRT needs calibration feeds (none were given)")
-        rec = recipe.static_wi8_ai8()
+        rec = _static_int8_recipe()
     else:
         raise ValueError(f"no LiteRT quantisation for precision {precision!r}")
     try:
