@@ -42,13 +42,15 @@ from __future__ import annotations
 
 import math
 import operator
+from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, fields
-from typing import Any
+from types import ModuleType
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
+from hoov_edge._types import Lane
 from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.lanes import SCALAR, Ops
 
@@ -97,7 +99,7 @@ class EKFConfig:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> EKFConfig:
+    def from_dict(cls, d: dict[str, float]) -> EKFConfig:
         names = {f.name for f in fields(cls)}
         unknown = set(d) - names
         if unknown:
@@ -135,21 +137,21 @@ class EKFState:
         self.b: tuple = (0.0, 0.0, 0.0)
         self.p: tuple = tuple([0.0] * 36)  # row-major 6x6, at time t_upd
         self.sa: tuple = tuple([0.0] * 9)  # accumulated -R dt since t_upd (Phi = [[I, sa], [0, I]])
-        self.qa: Any = 0.0  # accumulated attitude process noise since t_upd (rad^2)
-        self.sdt: Any = 0.0  # time since t_upd
+        self.qa: float = 0.0  # accumulated attitude process noise since t_upd (rad^2)
+        self.sdt: float = 0.0  # time since t_upd
         self.glp: tuple = (0.0, 0.0, 0.0)  # rest detector: low-passed gyro (sensor frame)
         self.alp: tuple = (0.0, GRAVITY, 0.0)  # rest detector: low-passed accel (sensor frame)
         self.awl: tuple = (0.0, GRAVITY, 0.0)  # low-passed specific force in the world frame
         self.r: tuple = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)  # R(q), row-major
-        self.dlp: Any = 0.0  # low-passed | |a| - g | (m/s^2, clipped samples count as the full scale)
-        self.wlp: Any = 0.0  # low-passed |w - b| (rad/s)
-        self.clp: Any = 0.0  # low-passed share of clipped accelerometer samples
-        self.t_clip: Any = -1e9  # time of the last clipped accelerometer sample
-        self.t: Any = 0.0
-        self.t_upd: Any = 0.0
-        self.init: Any = False
-        self.rest_t: Any = 0.0
-        self.stats: dict[str, Any] = dict.fromkeys(STAT_NAMES, 0)
+        self.dlp: float = 0.0  # low-passed | |a| - g | (m/s^2, clipped samples count as the full scale)
+        self.wlp: float = 0.0  # low-passed |w - b| (rad/s)
+        self.clp: float = 0.0  # low-passed share of clipped accelerometer samples
+        self.t_clip: float = -1e9  # time of the last clipped accelerometer sample
+        self.t: float = 0.0
+        self.t_upd: float = 0.0
+        self.init: bool = False
+        self.rest_t: float = 0.0
+        self.stats: dict[str, int] = dict.fromkeys(STAT_NAMES, 0)
 
     def copy(self) -> EKFState:
         s = EKFState.__new__(EKFState)
@@ -189,7 +191,7 @@ def native_config(cfg: EKFConfig) -> tuple[float, ...]:
     return (*vals, math.cos(0.5 * cfg.reset_angle))
 
 
-def _init_p(cfg: EKFConfig, z: Any) -> tuple:
+def _init_p(cfg: EKFConfig, z: Lane) -> tuple:
     tv = cfg.init_tilt_sigma * cfg.init_tilt_sigma + z
     yv = cfg.init_yaw_sigma * cfg.init_yaw_sigma + z
     bv = cfg.bias_init_sigma * cfg.bias_init_sigma + z
@@ -203,7 +205,7 @@ def _init_p(cfg: EKFConfig, z: Any) -> tuple:
     )  # fmt: skip
 
 
-def _tilt_quat(ops: Ops, ax: Any, ay: Any, az: Any) -> tuple:
+def _tilt_quat(ops: Ops, ax: Lane, ay: Lane, az: Lane) -> tuple:
     """Sensor->world rotation taking the measured up direction onto +y (yaw 0)."""
     n = ops.maximum(ops.sqrt(ax * ax + ay * ay + az * az), 1e-9)
     ux, uy, uz = ax / n, ay / n, az / n
@@ -472,7 +474,7 @@ def _measure(s: EKFState, cfg: EKFConfig) -> None:
     s.t_upd = s.t
 
 
-def _rot_small(v: tuple, dx: Any) -> tuple:
+def _rot_small(v: tuple, dx: Sequence[float]) -> tuple:
     """Rotate a world vector by the injected attitude correction exp(dtheta) (dtheta = dx[0:3])."""
     return g.lm_apply(g.lq_matrix(g.lq_from_rotvec_small(dx[0], dx[1], dx[2])), v)
 
@@ -492,7 +494,7 @@ def _inv3(m: tuple) -> tuple:
     return (c00 / det, c01 / det, c02 / det, c10 / det, c11 / det, c12 / det, c20 / det, c21 / det, c22 / det)
 
 
-def _update3(p: Any, o: int, res: tuple, var: Any, ops: Ops) -> tuple[tuple, tuple]:
+def _update3(p: Sequence[float], o: int, res: tuple, var: Lane, ops: Ops) -> tuple[tuple, tuple]:
     """Kalman update with H selecting the 3 states at offset ``o``: returns (P, dx)."""
     d = o * 6 + o
     sm = (
@@ -580,13 +582,13 @@ class OrientationEKF(_native.CompiledBacked):
         self._state = EKFState()
         self._attach_default(native)
 
-    def attach(self, mod: Any) -> None:
+    def attach(self, mod: ModuleType) -> None:
         """Continue on the compiled kernels of ``mod`` (the current state carries over)."""
         c = mod.Ekf(native_config(self.config))
         c.load(*self._state.to_native())
         self._c = c
 
-    def _python_state(self) -> dict[str, Any]:
+    def _python_state(self) -> dict[str, object]:
         return {"_state": self.state}
 
     @property
@@ -600,10 +602,10 @@ class OrientationEKF(_native.CompiledBacked):
         else:
             self._c.load(*s.to_native())
 
-    def step(self, t: float, gyro: ArrayLike, acc: ArrayLike) -> NDArray[np.float64]:
+    def step(self, t: float, gyro: Iterable[float], acc: Iterable[float]) -> NDArray[np.float64]:
         """One sample: host time ``t`` (s), ``gyro`` (rad/s), ``acc`` (m/s^2), sensor frame -> q (4,)."""
-        gx, gy, gz = (float(v) for v in gyro)  # type: ignore[union-attr]
-        ax, ay, az = (float(v) for v in acc)  # type: ignore[union-attr]
+        gx, gy, gz = (float(v) for v in gyro)
+        ax, ay, az = (float(v) for v in acc)
         return np.array(self.step_lanes(float(t), (gx, gy, gz), (ax, ay, az)))
 
     def step_lanes(self, t: float, gyro: tuple, acc: tuple) -> tuple:

@@ -21,12 +21,14 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, replace
-from typing import Any
+from types import ModuleType
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hoov_edge._types import Lane, Mask
 from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.lanes import VECTOR, Ops
 
@@ -53,18 +55,18 @@ class PinchState:
     __slots__ = ("armed", "c", "clp", "init", "lp_hp", "m_prev", "t", "t_event", "x_prev")
 
     def __init__(self) -> None:
-        self.c: Any = 0.0
-        self.clp: Any = 0.0  # slow low-pass of the score (adaptive threshold, gated mode)
-        self.m_prev: Any = 0.0
-        self.x_prev: Any = 0.0
-        self.lp_hp: Any = GRAVITY
-        self.t: Any = 0.0
-        self.t_event: Any = -1e9
-        self.armed: Any = True
-        self.init: Any = False
+        self.c: Lane = 0.0
+        self.clp: Lane = 0.0  # slow low-pass of the score (adaptive threshold, gated mode)
+        self.m_prev: Lane = 0.0
+        self.x_prev: Lane = 0.0
+        self.lp_hp: Lane = GRAVITY
+        self.t: Lane = 0.0
+        self.t_event: Lane = -1e9
+        self.armed: Mask = True
+        self.init: Mask = False
 
 
-def _pinch_step(s: PinchState, t: Any, m: Any, cfg: PinchConfig, ops: Ops) -> tuple[PinchState, Any, Any]:
+def _pinch_step(s: PinchState, t: Lane, m: Lane, cfg: PinchConfig, ops: Ops) -> tuple[PinchState, Lane, Mask]:
     """One sample of ``|a|`` (m/s^2) at time ``t``: returns (state, score, event). Vector lanes."""
     if not ops.vector:
         c, ev = _pinch_scalar(s, t, m, cfg)
@@ -150,7 +152,7 @@ def _lp_tau(fc: float) -> float:
     return 1.0 / (2.0 * math.pi * fc)
 
 
-def _leak(decay: float, dt: Any) -> Any:
+def _leak(decay: float, dt: Lane) -> Lane:
     """``(1/D) ** (PAPER_RATE * dt) = exp(-x)``, by the Taylor series of exp(-x/16) squared four times:
     only + and *, so float and array evaluation agree bit for bit (relative error < 1e-11 for dt <= 0.1 s)."""
     x = _leak_rate(decay) * dt
@@ -170,7 +172,7 @@ def _leak(decay: float, dt: Any) -> Any:
     return e
 
 
-def _alpha(fc: float, dt: Any) -> Any:
+def _alpha(fc: float, dt: Lane) -> Lane:
     """First-order low-pass coefficient for cut-off ``fc`` Hz: dt / (tau + dt)."""
     tau = _lp_tau(fc)
     return dt / (tau + dt)
@@ -211,14 +213,14 @@ class PinchDetector(_native.CompiledBacked):
         self._events = 0
         self._attach_default(native)
 
-    def attach(self, mod: Any) -> None:
+    def attach(self, mod: ModuleType) -> None:
         """Continue on the compiled kernel of ``mod`` (state and event count carry over)."""
         c = mod.Pinch(native_config(self.config))
         c.load(*(getattr(self._state, k) for k in _NATIVE_FIELDS))
         c.events = self._events
         self._c = c
 
-    def _python_state(self) -> dict[str, Any]:
+    def _python_state(self) -> dict[str, object]:
         return {"_state": self.state, "_events": self.events}
 
     @property
@@ -241,8 +243,8 @@ class PinchDetector(_native.CompiledBacked):
     def events(self) -> int:
         return self._events if self._c is None else int(self._c.events)
 
-    def push(self, t: float, acc: ArrayLike) -> tuple[float, bool]:
-        ax, ay, az = (float(v) for v in acc)  # type: ignore[union-attr]
+    def push(self, t: float, acc: Iterable[float]) -> tuple[float, bool]:
+        ax, ay, az = (float(v) for v in acc)
         return self.push_acc(float(t), (ax, ay, az))
 
     def push_acc(self, t: float, acc: tuple) -> tuple[float, bool]:

@@ -25,12 +25,13 @@ from __future__ import annotations
 import bisect
 import math
 from dataclasses import dataclass
-from typing import Any
+from types import ModuleType
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
+from hoov_edge._types import Lane, Mask
 from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.lanes import SCALAR, VECTOR, Ops
 
@@ -51,7 +52,7 @@ FLAG_NONE = 3  # no frame visible at all (identity pose, zeros)
 
 
 def _hermite_coeffs(
-    ops: Ops, h: Any, dm: Any, d2: Any, has_m: Any, has_2: Any, a: Any, b: Any, am: Any, b2: Any
+    ops: Ops, h: Lane, dm: Lane, d2: Lane, has_m: Mask, has_2: Mask, a: Lane, b: Lane, am: Lane, b2: Lane
 ) -> tuple:
     """Cubic Hermite on [tk, tk1] with Catmull-Rom tangents as a polynomial in s = (tau - tk) / h:
     returns (c0, c1, c2, c3) with value ((c3 s + c2) s + c1) s + c0. ``dm`` / ``d2``: the tangents'
@@ -68,7 +69,7 @@ def _align(ops: Ops, ref: tuple, q: tuple) -> tuple:
 
 
 def _segment(
-    ops: Ops, tk: Any, tk1: Any, tkm: Any, tk2: Any, has_m: Any, has_2: Any,
+    ops: Ops, tk: Lane, tk1: Lane, tkm: Lane, tk2: Lane, has_m: Mask, has_2: Mask,
     pk: tuple, pk1: tuple, pkm: tuple, pk2: tuple, qk: tuple, qk1: tuple, qkm: tuple, qk2: tuple,
 ) -> tuple:  # fmt: skip
     """Polynomial coefficients of the 3 position and 4 quaternion components on one segment."""
@@ -87,7 +88,7 @@ def _segment(
     return tk, h, cs
 
 
-def _eval_segment(tau: Any, seg: tuple) -> tuple[tuple, tuple]:
+def _eval_segment(tau: Lane, seg: tuple) -> tuple[tuple, tuple]:
     tk, h, cs = seg
     s = (tau - tk) / h
     p0, p1, p2, q0, q1, q2, q3 = [((c[3] * s + c[2]) * s + c[1]) * s + c[0] for c in cs]
@@ -95,7 +96,7 @@ def _eval_segment(tau: Any, seg: tuple) -> tuple[tuple, tuple]:
 
 
 def _extrap_lanes(
-    ops: Ops, tau: Any, tk: Any, tk1: Any, pk: tuple, pk1: tuple, qk: tuple, qk1: tuple
+    ops: Ops, tau: Lane, tk: Lane, tk1: Lane, pk: tuple, pk1: tuple, qk: tuple, qk1: tuple
 ) -> tuple[tuple, tuple]:
     """Linear continuation of the last segment beyond ``tk1`` (positions and quaternion components)."""
     s = (tau - tk) / (tk1 - tk)
@@ -123,10 +124,10 @@ class CausalHeadResampler(_native.CompiledBacked):
 
     _transient = ("query",)  # the compiled spline's bound query (frames travel in the lists)
 
-    def _can_attach(self, mod: Any) -> bool:
+    def _can_attach(self, mod: ModuleType) -> bool:
         return self.config.buffer <= mod.HEAD_MAX
 
-    def attach(self, mod: Any) -> None:
+    def attach(self, mod: ModuleType) -> None:
         """Answer queries with the compiled spline of ``mod`` from now on (the frames carry over)."""
         c = mod.HeadSpline(self.config.max_gap, self.config.max_extrapolation, self.config.buffer)
         for t, p, q in zip(self.t, self.p, self.q, strict=True):
