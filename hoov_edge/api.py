@@ -16,7 +16,7 @@ def export_checkpoint(
     *,
     latency: bool = False,
     quiet: bool = True,
-) -> dict[str, Any]:
+) -> dict[str, object]:
     """Export a checkpoint (a path, or a shipped name such as ``hoov-reference``) for a target profile
     (``hoov-edge export --list-targets``) into ``out``; returns the report (``out/report.json``).
 

@@ -37,7 +37,7 @@ FRAME_HZ = 72.0
 
 
 # ------------------------------------------------------------------------------------ the client roles
-def _role_headset(url: str, seconds: float) -> dict[str, Any]:
+def _role_headset(url: str, seconds: float) -> dict[str, object]:
     from websockets.sync.client import connect
 
     from hoov_edge.headset.protocol import Frame, Hello, encode, encode_frame_binary, make_pose
@@ -110,7 +110,7 @@ def _open_raw(host: str, port: int, token: str) -> socket.socket | str:
     return s
 
 
-def _role_flood(host: str, port: int, token: str, rate: float, seconds: float) -> dict[str, Any]:
+def _role_flood(host: str, port: int, token: str, rate: float, seconds: float) -> dict[str, object]:
     """Binary frames at ``rate`` a second; reconnects whenever the server closes it (a persistent flood)."""
     from websockets.frames import Frame as WsFrame
     from websockets.frames import Opcode
@@ -184,7 +184,7 @@ async def _one_run(
     limits: bool,
     wristband: str,
     session_path: str | None,
-) -> dict[str, Any]:
+) -> dict[str, object]:
     from hoov_edge.headset.server import HeadsetServer, RateLimit
     from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
     from hoov_edge.transport.serial import SerialTransport
@@ -251,7 +251,7 @@ async def _one_run(
             out_f, _ = await asyncio.to_thread(fl.communicate, timeout=seconds + 60)
         dev1 = dict(pipe.stats.device_status)
         cpu = (time.process_time() - cpu0) / max(time.monotonic() - wall0, 1e-9)
-        res: dict[str, Any] = {
+        res: dict[str, object] = {
             "runtime_cpu_share": cpu,
             "run": name,
             "headset": json.loads(out_h.decode() or "{}"),
@@ -280,7 +280,7 @@ async def _one_run(
                 os.close(fd)
 
 
-def run_bench(seconds: float, rate: float, wristband: str, model: str | None) -> list[dict[str, Any]]:
+def run_bench(seconds: float, rate: float, wristband: str, model: str | None) -> list[dict[str, object]]:
     from hoov_edge.runtime.engine import StepEngine
 
     seconds = min(float(seconds), 180.0)  # three runs: at most ~10 minutes in all

@@ -72,7 +72,7 @@ def _median_ms(fn: Any, runs: int, warmup: int = 20) -> float:
     return float(np.median(ts))
 
 
-def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[str, Any]:
+def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[str, float]:
     """The three floors for the weight shapes of ``step_path`` (see the module docstring)."""
     shapes = weight_shapes(step_path)
     if not shapes:
@@ -86,7 +86,7 @@ def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[s
         for w, x in zip(ws, xs, strict=True):
             w @ x
 
-    out: dict[str, Any] = {
+    out: dict[str, float] = {
         "matrices": len(shapes),
         "weights_mb_fp32": n_bytes / 1e6,
         "macs": int(sum(a * b for a, b in shapes)),
@@ -104,7 +104,7 @@ def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[s
     return out
 
 
-def format_floors(f: dict[str, Any]) -> str:
+def format_floors(f: dict[str, float]) -> str:
     return (
         f"weight floors of the step ({f['matrices']} weight matrices, {f['macs'] / 1e6:.2f} M MACs, "
         f"{f['weights_mb_fp32']:.1f} MB fp32), 1 thread: numpy fp32 matrix-vector {f['gemv_fp32_ms']:.3f} ms "

@@ -33,9 +33,9 @@ def _signals(n: int, seed: int = 0) -> tuple[list, list, list]:
     return t.tolist(), [tuple(v) for v in gyro.tolist()], [tuple(v) for v in acc.tolist()]
 
 
-def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -> dict[str, Any]:
+def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -> dict[str, object]:
     t, gyro, acc = _signals(samples)
-    out: dict[str, Any] = {"cpu_count": os.cpu_count() or 0, "load_avg_1min": float(os.getloadavg()[0])}
+    out: dict[str, object] = {"cpu_count": os.cpu_count() or 0, "load_avg_1min": float(os.getloadavg()[0])}
     out["kernels"] = native.status()
     # the streaming (per-sample) kernels: compiled where available (the default), and the Python forms
     for prefix, nat in (("stream", True), ("python_stream", False)):
@@ -151,7 +151,7 @@ def synthetic_head(
     return pose, tf, p, q
 
 
-def resample_study(imu_rate: float = 427.0, seed: int = 0) -> list[dict[str, Any]]:
+def resample_study(imu_rate: float = 427.0, seed: int = 0) -> list[dict[str, object]]:
     """Causal head resampling: fixed delay vs extrapolation, errors against the true head pose."""
     from hoov_edge.fusion.resample import FLAG_HELD, FLAG_OK, ResampleConfig, resample_causal
 

@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from hoov_edge.data.importers.core import Block
 
 FORMAT_HELP = """formats:
   csv DIR        the documented layout: DIR/imu.csv [gt.csv head.csv hand.csv] (docs/session-format.md)
@@ -133,8 +137,8 @@ def _import(args: argparse.Namespace) -> int:
         src = Path(args.input)
         if not src.exists():
             raise ImportFailed(f"{src}: no such file or folder")
-        streams: dict[str, Any]
-        meta: dict[str, Any] = {}
+        streams: dict[str, Iterator[Block]]
+        meta: dict[str, object] = {}
         world, unit, mount, align = args.world, args.length_unit, args.mount, args.align
         if args.format == "csv":
             from hoov_edge.data.importers.csvlayout import csv_streams

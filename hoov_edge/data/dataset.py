@@ -71,7 +71,7 @@ class Window:
     frame: F.HandoffFrame | None = None
     t_tok: NDArray[np.float32] | None = None
     events: tuple[tuple[int, str], ...] = ()
-    meta: dict[str, Any] = field(default_factory=dict)
+    meta: dict[str, object] = field(default_factory=dict)
     seed: int | None = None
     start: int | None = None
 
@@ -185,7 +185,7 @@ class WindowSet:
         )
 
     # --- (de)serialisation -------------------------------------------------------------------------
-    def save(self, path: str | os.PathLike[str], key: dict[str, Any] | None = None) -> None:
+    def save(self, path: str | os.PathLike[str], key: dict[str, object] | None = None) -> None:
         """Write an uncompressed ``.npz`` (atomic); ``key`` (JSON) is stored to validate cache hits."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -214,7 +214,7 @@ class WindowSet:
         os.replace(tmp, path)
 
     @staticmethod
-    def load(path: str | os.PathLike[str], key: dict[str, Any] | None = None) -> WindowSet:
+    def load(path: str | os.PathLike[str], key: dict[str, object] | None = None) -> WindowSet:
         """Read a file written by :meth:`save`; ``DatasetError`` if damaged, of another version, or
         (with ``key``) made from other inputs."""
         path = Path(path)
@@ -537,7 +537,7 @@ class SimSource:
 
         return simulate_session(self.seed, SimConfig(**dict(self.config)))
 
-    def key(self) -> dict[str, Any]:
+    def key(self) -> dict[str, object]:
         from hoov_edge.sim.generator import SIM_VERSION
 
         return {"sim": self.seed, "config": dict(self.config), "sim_version": SIM_VERSION}
@@ -561,7 +561,7 @@ class FileSource:
         except (SessionFormatError, OSError) as exc:
             raise DatasetError(f"{self.path}: cannot read session ({exc})") from exc
 
-    def key(self) -> dict[str, Any]:
+    def key(self) -> dict[str, object]:
         st = Path(self.path).stat()
         return {"file": str(Path(self.path).resolve()), "size": st.st_size, "mtime_ns": st.st_mtime_ns}
 
@@ -603,7 +603,9 @@ def source_split(src: Source, fractions: Sequence[float] | None = None) -> str:
     cfg = dict(src.config)
     body_seed = cfg.get("body_seed")
     body = sample_body(int(src.seed if body_seed is None else body_seed))
-    return split_for_body(body.to_meta()["id"], fr)
+    body_id = body.to_meta()["id"]
+    assert isinstance(body_id, (str, int))
+    return split_for_body(body_id, fr)
 
 
 def sim_sources(n: int, seed: int = 0, sessions_per_body: int = 2, **config: Any) -> list[SimSource]:
@@ -660,7 +662,7 @@ def _has_angles(src: FileSource) -> bool:
 
 
 # -------------------------------------------------------------------------------------------- cache
-def _cache_key(src: Source, fov: str | None, fusion: FusionConfig) -> dict[str, Any]:
+def _cache_key(src: Source, fov: str | None, fusion: FusionConfig) -> dict[str, object]:
     return {
         "source": src.key(),
         "fov": fov,
@@ -670,7 +672,7 @@ def _cache_key(src: Source, fov: str | None, fusion: FusionConfig) -> dict[str, 
     }
 
 
-def _cache_path(cache_dir: Path, src: Source, key: dict[str, Any]) -> Path:
+def _cache_path(cache_dir: Path, src: Source, key: dict[str, object]) -> Path:
     digest = hashlib.sha256(json.dumps(key, sort_keys=True, default=_json_default).encode()).hexdigest()[:16]
     stem = "".join(c if c.isalnum() or c in "-_" else "_" for c in src.name.removesuffix(".mcap"))
     return cache_dir / f"{stem}_{key['fov'] or 'asis'}_{digest}.npz"
@@ -900,7 +902,7 @@ def training_windows(
     return ws.subset(~is_val), ws.subset(is_val)
 
 
-def load_window_dir(cache_dir: str | os.PathLike[str]) -> tuple[WindowSet, dict[str, Any]]:
+def load_window_dir(cache_dir: str | os.PathLike[str]) -> tuple[WindowSet, dict[str, object]]:
     """Every window file (``*.npz``) of a cache folder, whatever fusion config made it, in name order, and
     a summary (files, unreadable files, the distinct fusion configs by SHA-256 of their JSON).
 
@@ -913,7 +915,7 @@ def load_window_dir(cache_dir: str | os.PathLike[str]) -> tuple[WindowSet, dict[
         raise DatasetError(f"{d}: no window files (*.npz)")
     sets: list[WindowSet] = []
     bad = 0
-    configs: dict[str, Any] = {}
+    configs: dict[str, object] = {}
     for f in files:
         try:
             ws = WindowSet.load(f)

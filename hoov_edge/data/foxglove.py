@@ -44,7 +44,7 @@ def schema_text(name: str) -> str:
     return (SCHEMA_DIR / f"{name}.json").read_text(encoding="utf-8")
 
 
-def schema(name: str) -> dict[str, Any]:
+def schema(name: str) -> dict[str, object]:
     return dict(json.loads(schema_text(name)))
 
 
@@ -53,7 +53,7 @@ def _stamp(t: float) -> dict[str, int]:
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
-def frame_transform(t: float, parent: str, child: str, pos: Any, quat: Any) -> dict[str, Any]:
+def frame_transform(t: float, parent: str, child: str, pos: Any, quat: Any) -> dict[str, object]:
     """A ``foxglove.FrameTransform`` message (quat w, x, y, z -> Foxglove's x, y, z, w)."""
     p = [float(v) for v in pos]
     q = [float(v) for v in quat]
@@ -66,7 +66,7 @@ def frame_transform(t: float, parent: str, child: str, pos: Any, quat: Any) -> d
     }
 
 
-def pose_in_frame(t: float, frame: str, pos: Any, quat: Any) -> dict[str, Any]:
+def pose_in_frame(t: float, frame: str, pos: Any, quat: Any) -> dict[str, object]:
     p = [float(v) for v in pos]
     q = [float(v) for v in quat]
     return {

@@ -146,9 +146,9 @@ class Label:
     kind: str
     t0: float
     t1: float
-    data: dict[str, Any] = field(default_factory=dict)
+    data: dict[str, object] = field(default_factory=dict)
 
-    def to_json(self) -> dict[str, Any]:
+    def to_json(self) -> dict[str, object]:
         return {"kind": self.kind, "t0": float(self.t0), "t1": float(self.t1), "data": self.data}
 
     @staticmethod
@@ -723,7 +723,7 @@ def read_session(path: str | os.PathLike[str]) -> Session:
     if len(data) < len(MAGIC) or data[: len(MAGIC)] != MAGIC:
         raise SessionFormatError(f"{path}: not an MCAP session file (bad magic)")
     mv = memoryview(data)
-    meta: dict[str, Any] = {}
+    meta: dict[str, object] = {}
     have_meta = False
     schemas: dict[int, tuple[str, str, bytes]] = {}
     channels: dict[int, tuple[str, str, np.dtype | None]] = {}
@@ -859,7 +859,7 @@ def _col(rec: np.ndarray, name: str, dtype: Any = np.float64) -> np.ndarray | No
     return np.ascontiguousarray(rec[name], dtype=dtype)
 
 
-def _assemble(parts: Mapping[str, list[np.ndarray]], labels: list[Label], meta: dict[str, Any]) -> Session:
+def _assemble(parts: Mapping[str, list[np.ndarray]], labels: list[Label], meta: dict[str, object]) -> Session:
     imu = _cat(parts, "/imu")
     if imu is None:
         imu_s = ImuStream(np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3)))
@@ -914,7 +914,7 @@ def _assemble(parts: Mapping[str, list[np.ndarray]], labels: list[Label], meta: 
     return Session(imu=imu_s, head=head_s, hand=hand_s, gt=gt_s, labels=labels, meta=meta)
 
 
-def read_meta(path: str | os.PathLike[str]) -> dict[str, Any]:
+def read_meta(path: str | os.PathLike[str]) -> dict[str, object]:
     """Only the session metadata (initial record), reading just the start of the file."""
     path = Path(path)
     with open(path, "rb") as f:

@@ -11,7 +11,6 @@ import hashlib
 import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any
 
 SPLITS = ("train", "val", "test")
 DEFAULT_FRACTIONS = (0.8, 0.1, 0.1)
@@ -37,7 +36,7 @@ def split_for_body(
     return "test"
 
 
-def body_id_of(meta: dict[str, Any]) -> str:
+def body_id_of(meta: dict[str, object]) -> str:
     """The id that decides the split: ``meta['body']['id']`` (simulation) or ``meta['user']``."""
     body = meta.get("body")
     if isinstance(body, dict) and "id" in body:

@@ -98,5 +98,5 @@ class DoubleIntegration:
         return out
 
 
-def all_baselines() -> dict[str, Any]:
+def all_baselines() -> dict[str, object]:
     return {b.name: b for b in (HoldLast(), Kinematic(), DoubleIntegration())}

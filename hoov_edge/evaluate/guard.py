@@ -20,7 +20,7 @@ for choosing parameters on simulated sessions only (never on the real-motion set
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
@@ -103,14 +103,20 @@ def _mean_cm(ws: WindowSet, preds: Sequence[NDArray[Any]]) -> float:
     return float(100.0 * err.mean())
 
 
-def sweep(inner: Callable[..., Any], ws: WindowSet, tolerance: float = 0.05) -> dict[str, Any]:
+class _GuardRow(TypedDict):
+    guard: str
+    pos_mean_cm: float
+    mean_weight: float
+
+
+def sweep(inner: Callable[..., Any], ws: WindowSet, tolerance: float = 0.05) -> dict[str, object]:
     """Every guard of the grids on ``ws``: mean position error (cm), and the chosen guard = the most
     conservative (smallest allowed departure) whose error is within ``tolerance`` of the unguarded one."""
     from hoov_edge.evaluate.runner import predict_all
 
     raw = predict_all(inner, ws)
     base = _mean_cm(ws, raw)
-    rows: list[dict[str, Any]] = []
+    rows: list[_GuardRow] = []
     specs = [f"clamp:{g:g},{f:g}" for g, f in CLAMP_GRID] + [f"energy:{e:g}" for e in ENERGY_GRID]
     for spec in specs:
         gd = HandoffGuard(inner, spec)

@@ -106,7 +106,7 @@ def _cm(v: float) -> float:
 
 def summarize(e: TokenErrors) -> dict[str, Any]:
     """The table row (cm / deg) of one predictor on one window set (strict JSON; NaN-free: empty -> None)."""
-    out: dict[str, Any] = {"windows": e.n_windows, "tokens": int(e.pos.size)}
+    out: dict[str, object] = {"windows": e.n_windows, "tokens": int(e.pos.size)}
     if e.pos.size == 0:
         out.update(pos_mean_cm=None, pos_median_cm=None, pos_within_user_std_cm=None, rot_mean_deg=None)
         return out
@@ -151,7 +151,7 @@ def summarize(e: TokenErrors) -> dict[str, Any]:
     return out
 
 
-def error_curve(e: TokenErrors, bin_s: float = 0.25, t_max: float | None = None) -> dict[str, Any]:
+def error_curve(e: TokenErrors, bin_s: float = 0.25, t_max: float | None = None) -> dict[str, object]:
     """Position error (cm) vs time since hand-off in bins of ``bin_s``: mean, median, 5th and 95th
     percentile, token count per bin; plus the histogram of interval durations (windows per bin)."""
     if bin_s <= 0:

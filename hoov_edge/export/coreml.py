@@ -43,7 +43,7 @@ def _dir_mb(path: Path) -> float:
     return sum(f.stat().st_size for f in path.rglob("*") if f.is_file()) / 1e6
 
 
-def coreml_export(net: Any, profile: Any, out: Path) -> dict[str, Any]:
+def coreml_export(net: Any, profile: Any, out: Path) -> dict[str, object]:
     """Convert the step to ``out/step.mlpackage`` and check its program (format, ops, I/O)."""
     try:
         import coremltools as ct

@@ -14,7 +14,6 @@ import re
 import subprocess
 import sys
 from dataclasses import asdict, dataclass, field
-from typing import Any
 
 from hoov_edge.export.onnx_export import ExportError
 
@@ -38,7 +37,7 @@ class EpVerdict:
     nodes: int
     unsupported_ops: list[str] = field(default_factory=list)
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, object]:
         return asdict(self)
 
 

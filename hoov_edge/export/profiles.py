@@ -220,7 +220,7 @@ class Profile:
         i = self.graphs.index("step") + 1
         return (*self.graphs[:i], "segment", *self.graphs[i:])
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, object]:
         return dataclasses.asdict(self)
 
 
@@ -293,7 +293,7 @@ def _section(where: str, name: str, raw: Any, cls: type) -> Any:
     return cls(**kw)
 
 
-def parse_profile(data: dict[str, Any], where: str = "profile") -> Profile:
+def parse_profile(data: dict[str, object], where: str = "profile") -> Profile:
     unknown = sorted(set(data) - _TOP)
     if unknown:
         raise ProfileError(f"{where}: unknown top-level keys {unknown} (known: {sorted(_TOP)})")

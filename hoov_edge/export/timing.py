@@ -20,7 +20,6 @@ import time
 from collections.abc import Iterator, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -65,7 +64,7 @@ class Timing:
     def spread(self) -> tuple[float, float]:
         return (min(self.pass_medians_ms), max(self.pass_medians_ms)) if self.pass_medians_ms else (0.0, 0.0)
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, object]:
         d = asdict(self)
         d["spread_ms"] = list(self.spread)
         return d

@@ -408,7 +408,7 @@ def flash_uf2(
     search: list[Path] | None = None,
     wait_drive_s: float = 30.0,
     wait_reboot_s: float = 15.0,
-) -> dict[str, Any]:
+) -> dict[str, object]:
     """Copy a UF2 image to a board in its UF2 bootloader (double-tap reset): check the image, find the drive
     (or take ``drive``), copy, flush, and wait for the bootloader to take it (it resets the board, and the
     drive goes away). Returns what was done; FirmwareToolError on any failure."""

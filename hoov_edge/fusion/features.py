@@ -108,11 +108,11 @@ class HandoffFrame:
         """Free vectors (velocity, acceleration): rotation only."""
         return g.quat_rotate(g.quat_conj(self.q), _vec(v, 3, "v"))
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, object]:
         return {"origin": [float(v) for v in self.origin], "q": [float(v) for v in self.q]}
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> HandoffFrame:
+    def from_dict(cls, d: dict[str, object]) -> HandoffFrame:
         try:
             return cls(origin=np.asarray(d["origin"], float), q=np.asarray(d["q"], float))
         except (KeyError, TypeError) as exc:

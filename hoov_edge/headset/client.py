@@ -40,12 +40,12 @@ from hoov_edge.headset.protocol import (
 class Received:
     """Everything the server sent, in arrival order per type, with local (monotonic) receive times."""
 
-    poses: list[dict[str, Any]] = field(default_factory=list)
-    pinches: list[dict[str, Any]] = field(default_factory=list)
-    statuses: list[dict[str, Any]] = field(default_factory=list)
-    errors: list[dict[str, Any]] = field(default_factory=list)
-    truths: list[dict[str, Any]] = field(default_factory=list)
-    heads: list[dict[str, Any]] = field(default_factory=list)
+    poses: list[dict[str, object]] = field(default_factory=list)
+    pinches: list[dict[str, object]] = field(default_factory=list)
+    statuses: list[dict[str, object]] = field(default_factory=list)
+    errors: list[dict[str, object]] = field(default_factory=list)
+    truths: list[dict[str, object]] = field(default_factory=list)
+    heads: list[dict[str, object]] = field(default_factory=list)
     recv_times: dict[str, list[float]] = field(default_factory=dict)
     bad: int = 0  # server messages this client could not parse
 
@@ -76,7 +76,7 @@ class HeadsetClient:
         self.received = Received()
         self._ws: ClientConnection | None = None
         self._reader: asyncio.Task[None] | None = None
-        self._listeners: list[Callable[[dict[str, Any]], None]] = []
+        self._listeners: list[Callable[[dict[str, object]], None]] = []
 
     async def __aenter__(self) -> HeadsetClient:
         await self.connect()
@@ -104,7 +104,7 @@ class HeadsetClient:
         self._ws = None
         self._reader = None
 
-    def add_listener(self, fn: Callable[[dict[str, Any]], None]) -> None:
+    def add_listener(self, fn: Callable[[dict[str, object]], None]) -> None:
         self._listeners.append(fn)
 
     async def send(self, msg: Inbound) -> None:
@@ -183,6 +183,7 @@ class HeadsetClient:
                     self.received.bad += 1
                     continue
                 kind = obj["type"]
+                assert isinstance(kind, str)  # parse_outbound checked it
                 self.counts[kind] = self.counts.get(kind, 0) + 1
                 if not self.keep:
                     continue

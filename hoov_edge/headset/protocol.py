@@ -75,7 +75,7 @@ class Pose:
     p: tuple[float, float, float]
     q: tuple[float, float, float, float]
 
-    def to_json(self) -> dict[str, Any]:
+    def to_json(self) -> dict[str, object]:
         """Exact, as headset frames go out (the server's pose messages, rounded, are ``encode_pose``'s)."""
         return {"p": [float(v) for v in self.p], "q": [float(v) for v in self.q]}
 
@@ -231,7 +231,7 @@ def _time(t: float) -> float:
     return t
 
 
-def _num(obj: dict[str, Any], key: str, where: str) -> float:
+def _num(obj: dict[str, object], key: str, where: str) -> float:
     if key not in obj:
         raise ProtocolError(f"{where}: missing '{key}'")
     v = obj[key]
@@ -247,7 +247,7 @@ def _num(obj: dict[str, Any], key: str, where: str) -> float:
     return fv
 
 
-def _vec(obj: dict[str, Any], key: str, n: int, where: str) -> tuple[float, ...]:
+def _vec(obj: dict[str, object], key: str, n: int, where: str) -> tuple[float, ...]:
     if key not in obj:
         raise ProtocolError(f"{where}: missing '{key}'")
     v = obj[key]
@@ -419,7 +419,7 @@ def encode_pose_binary(
     return _POSE_BIN.pack(BINARY_POSE, code, flags, *nums, since)
 
 
-def _parse_binary_pose(data: bytes | bytearray | memoryview) -> dict[str, Any]:
+def _parse_binary_pose(data: bytes | bytearray | memoryview) -> dict[str, object]:
     if len(data) != _POSE_BIN.size:
         raise ProtocolError(f"binary pose: {len(data)} bytes, want {_POSE_BIN.size}")
     v = _POSE_BIN.unpack_from(data)
@@ -467,12 +467,12 @@ def encode_pose(
 
 def encode(msg: Inbound | Outbound) -> str:
     """Serialise any protocol message to its JSON text."""
-    out: dict[str, Any] = {"v": PROTOCOL_VERSION, "type": msg.type}
+    out: dict[str, object] = {"v": PROTOCOL_VERSION, "type": msg.type}
     if isinstance(msg, Frame):
         out["t"] = float(msg.t)
         if msg.head is not None:
             out["head"] = msg.head.to_json()
-        hand: dict[str, Any] = {"tracked": bool(msg.hand_tracked)}
+        hand: dict[str, object] = {"tracked": bool(msg.hand_tracked)}
         if msg.hand_tracked and msg.hand is not None:
             hand.update(msg.hand.to_json())
         out["hand"] = hand
@@ -524,7 +524,7 @@ def encode(msg: Inbound | Outbound) -> str:
     return json.dumps(out, separators=(",", ":"), allow_nan=False)
 
 
-def parse_outbound(data: str | bytes) -> dict[str, Any]:
+def parse_outbound(data: str | bytes) -> dict[str, object]:
     """Client side: decode a server message to a dict (checked for version and type); a binary ``pose``
     gives the same keys as its JSON form."""
     if isinstance(data, (bytes, bytearray, memoryview)) and len(data) and data[0] == BINARY_POSE:

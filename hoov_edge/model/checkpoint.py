@@ -68,9 +68,9 @@ def save_checkpoint(
     path: str | os.PathLike[str],
     net: torch.nn.Module,
     *,
-    provenance: dict[str, Any],
-    scores: dict[str, Any],
-) -> dict[str, Any]:
+    provenance: dict[str, object],
+    scores: dict[str, object],
+) -> dict[str, object]:
     """Write ``net`` (a HoovReference / HoovRMT) to ``path`` (.safetensors); returns the header written."""
     from safetensors.torch import save_file
 
@@ -83,7 +83,7 @@ def save_checkpoint(
     for name, t in tensors.items():
         if t.is_floating_point() and not torch.isfinite(t).all():
             raise ValueError(f"tensor {name} has non-finite values; refusing to save")
-    header: dict[str, Any] = {
+    header: dict[str, object] = {
         "format": FORMAT_NAME,
         "format_version": FORMAT_VERSION,
         "hoov_edge_version": __version__,
@@ -106,7 +106,7 @@ def save_checkpoint(
     return header
 
 
-def _read_safetensors_header(path: Path) -> dict[str, Any]:
+def _read_safetensors_header(path: Path) -> dict[str, object]:
     """Parse the safetensors JSON header by hand (8-byte little-endian length + JSON), with checks."""
     try:
         size = path.stat().st_size
@@ -168,7 +168,7 @@ def read_checkpoint_meta(path: str | os.PathLike[str]) -> dict[str, Any]:
     return meta
 
 
-def load_checkpoint(path: str | os.PathLike[str]) -> tuple[torch.nn.Module, dict[str, Any]]:
+def load_checkpoint(path: str | os.PathLike[str]) -> tuple[torch.nn.Module, dict[str, object]]:
     """Load a checkpoint -> (network in eval mode, header dict). Raises CheckpointError on any problem."""
     from safetensors import SafetensorError
     from safetensors.torch import load_file

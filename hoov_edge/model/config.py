@@ -59,7 +59,7 @@ class HoovConfig:
     kinematic_prior: bool = False
     forearm_m: float = 0.26
     # free-form notes (not used by the network)
-    notes: dict[str, Any] = field(default_factory=dict, compare=False, hash=False)
+    notes: dict[str, object] = field(default_factory=dict, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "conv_channels", tuple(int(c) for c in self.conv_channels))
@@ -122,7 +122,7 @@ class HoovConfig:
         return self.sample_rate / STEP_SAMPLES
 
     # --- (de)serialisation -------------------------------------------------------------------------
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, object]:
         d = dataclasses.asdict(self)
         d["conv_channels"] = list(self.conv_channels)
         return d

@@ -30,7 +30,7 @@ class ReplayResult:
     client: Received
     wall_s: float
     frames_sent: int
-    extra: dict[str, Any] = field(default_factory=dict)
+    extra: dict[str, object] = field(default_factory=dict)
 
 
 async def replay_through_runtime(
@@ -118,7 +118,7 @@ class ReplayScore:
     ws_poses_received: int
     ws_pinches_received: int
 
-    def as_dict(self) -> dict[str, Any]:
+    def as_dict(self) -> dict[str, object]:
         return dict(self.__dict__)
 
 

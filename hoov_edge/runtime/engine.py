@@ -78,7 +78,7 @@ class ModelInfo:
     window_tokens: int | None = None
     checkpoint_sha256: str = ""
     version: str = ""
-    config: dict[str, Any] = field(default_factory=dict)
+    config: dict[str, object] = field(default_factory=dict)
     path: str = ""
 
     @classmethod
@@ -279,7 +279,7 @@ class StepEngine:
         self,
         sess: ort.InferenceSession,
         inplace: frozenset[str],
-        inplace_out: dict[str, Any] | None = None,
+        inplace_out: dict[str, object] | None = None,
         step_io: bool = True,
     ) -> list[Any]:
         """Two bindings of ``sess``: state in set k -> out set 1-k; an ``inplace`` state is read from set 0

@@ -21,8 +21,8 @@ NAN4 = (math.nan, math.nan, math.nan, math.nan)
 
 
 class Recorder:
-    def __init__(self, path: str | os.PathLike[str], meta: dict[str, Any] | None = None) -> None:
-        m = {"source": "hoov-edge record", "kind": "live"}
+    def __init__(self, path: str | os.PathLike[str], meta: dict[str, object] | None = None) -> None:
+        m: dict[str, object] = {"source": "hoov-edge record", "kind": "live"}
         m.update(meta or {})
         self.writer = SessionWriter(path, m)
         self.imu_rows = 0

@@ -9,7 +9,6 @@ trochanter) height 0.530 H. Each segment gets an independent +-5 % jitter per bo
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any
 
 import numpy as np
 
@@ -49,7 +48,7 @@ class Body:
         """Sternoclavicular joint -> shoulder joint centre (model: SC 2 cm lateral of the midline)."""
         return self.shoulder_half_width - 0.02
 
-    def to_meta(self) -> dict[str, Any]:
+    def to_meta(self) -> dict[str, object]:
         d = asdict(self)
         d["arm_length"] = self.arm_length
         d["tpose_neck_wrist"] = self.tpose_neck_wrist

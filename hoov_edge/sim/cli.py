@@ -128,7 +128,7 @@ def _simulate(args: argparse.Namespace) -> int:
         print(f"error: --out {out} exists and is not a directory", file=sys.stderr)
         return 2
     out.mkdir(parents=True, exist_ok=True)
-    index: list[dict[str, Any]] = []
+    index: list[dict[str, object]] = []
     bar = _progress(args.sessions, args.no_progress)
     try:
         for i in range(args.sessions):
@@ -149,7 +149,9 @@ def _simulate(args: argparse.Namespace) -> int:
             s = simulate_session(seed, cfg)
             s.meta["run"] = {"seed": args.seed, "index": i, "sessions_per_body": args.sessions_per_body}
             write_session(path, s)
-            body_id = s.meta["body"]["id"]
+            body = s.meta["body"]
+            assert isinstance(body, dict)
+            body_id = body["id"]
             index.append(
                 {
                     "file": path.name,

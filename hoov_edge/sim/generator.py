@@ -87,7 +87,7 @@ class SimConfig:
         if not 20.0 <= self.headset.rate <= 240.0:
             raise ValueError(f"headset rate must be within [20, 240] Hz, got {self.headset.rate}")
 
-    def to_meta(self) -> dict[str, Any]:
+    def to_meta(self) -> dict[str, object]:
         d = asdict(self)
         d["tasks"] = list(self.tasks)
         if d.get("motion") == "tasks":  # the default: meta of task sessions unchanged
@@ -208,7 +208,7 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
     hand = headset.make_hand_stream(
         rng, f_rep, cap.forearm.p, geo.matrix_to_quat(cap.forearm.R), az, el, dist, spec, hp, cfg.ideal
     )
-    meta: dict[str, Any] = {
+    meta: dict[str, object] = {
         "format": "hoov-session",
         "format_version": FORMAT_VERSION,
         "source": "sim",

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,7 +41,7 @@ class FovSpec:
     reacquire_s: float = 0.08
     min_dist_m: float = 0.12
 
-    def to_meta(self) -> dict[str, Any]:
+    def to_meta(self) -> dict[str, object]:
         return {
             "horizontal_deg": self.horizontal_deg,
             "up_deg": self.up_deg,

@@ -22,7 +22,6 @@ noise density 3.8 mdps/sqrt(Hz), zero-rate level +-1 dps, acceleration noise den
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -63,7 +62,7 @@ class ImuDevice:
     ts_jitter: float = 20e-6
     ideal: bool = False
 
-    def to_meta(self) -> dict[str, Any]:
+    def to_meta(self) -> dict[str, object]:
         return {
             "model": "LSM6DSOX-like (simulated)",
             "odr_nominal_hz": ODR_NOMINAL,

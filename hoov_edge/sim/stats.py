@@ -281,7 +281,9 @@ def physics_check(seed: int = 5, duration: float = 12.0) -> dict[str, float]:
         rv = 0.5 * (w[k] + w[k + 1]) * dt + np.cross(w[k], w[k + 1]) * dt * dt / 12.0
         q = geo.quat_mul(q, geo.quat_from_rotvec(rv))
     gyro_err = float(np.degrees(geo.quat_angle(q, s.gt.imu_quat[n])))
-    r = np.array(s.meta["device"]["mount_offset_forearm_m"])
+    device = s.meta["device"]
+    assert isinstance(device, dict)
+    r = np.array(device["mount_offset_forearm_m"])
     worst = 0.0
     for t0 in np.arange(0.5, duration - 1.5, 1.0):
         i0, i1 = int(np.searchsorted(t, t0)), int(np.searchsorted(t, t0 + 1.0))

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -223,7 +222,7 @@ def simulate_stress(seed: int, config: StressConfig | None = None) -> Session:
     gt = GroundTruth(t=t_true, wrist_pos=p, wrist_quat=q, imu_pos=p, imu_quat=q)
     clip_a = 0 if raw_a is None else int(np.sum(np.any(np.abs(raw_a.astype(np.int32)) >= 32767, axis=1)))
     clip_g = 0 if raw_g is None else int(np.sum(np.any(np.abs(raw_g.astype(np.int32)) >= 32767, axis=1)))
-    meta: dict[str, Any] = {
+    meta: dict[str, object] = {
         "format": "hoov-session",
         "format_version": FORMAT_VERSION,
         "source": "sim-stress",

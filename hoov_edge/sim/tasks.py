@@ -14,7 +14,6 @@ a via-point that keeps velocity. Labels record tasks, reaches, holds, pinches an
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -217,7 +216,7 @@ class Planner:
             self.plan.body_warp.append(wp)
             self.plan.wrist_targets.append(self.wrist.copy())
         self.t = t0 + T
-        data: dict[str, Any] = {"to": kind, "distance": dist, "fast": is_fast}
+        data: dict[str, object] = {"to": kind, "distance": dist, "fast": is_fast}
         self.plan.labels.append(Label("reach", t0, t0 + T, data))
         if is_fast:
             self.plan.labels.append(Label("negative", t0, t0 + T, {"type": "fast_reach"}))

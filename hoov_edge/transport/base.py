@@ -19,7 +19,6 @@ import time
 from abc import ABC, abstractmethod
 from collections.abc import AsyncIterator, Awaitable, Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 from hoov_edge.transport.codec import Message
 
@@ -62,7 +61,7 @@ class TransportStats:
     def count_error(self, reason: str) -> None:
         self.decode_errors[reason] = self.decode_errors.get(reason, 0) + 1
 
-    def as_dict(self) -> dict[str, Any]:
+    def as_dict(self) -> dict[str, object]:
         return {
             "connected": self.connected,
             "connects": self.connects,

@@ -21,16 +21,16 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from hoov_edge.data.importers.core import Block, ImportFailed
 
 KEYS = ("imu_acc", "imu_gyr", "opt_quat", "opt_pos", "movement", "sampling_rate")
 
 
-def load_broad(path: str | Path) -> dict[str, Any]:
+def load_broad(path: str | Path) -> dict[str, NDArray[np.generic]]:
     p = Path(path)
     if p.suffix == ".npz":
         try:
@@ -61,7 +61,7 @@ def load_broad(path: str | Path) -> dict[str, Any]:
 
 def broad_streams(
     path: str | Path, block_rows: int = 1 << 16
-) -> tuple[dict[str, Iterator[Block]], dict[str, Any]]:
+) -> tuple[dict[str, Iterator[Block]], dict[str, object]]:
     d = load_broad(path)
     acc = np.asarray(d["imu_acc"], np.float64).reshape(-1, 3)
     gyr = np.asarray(d["imu_gyr"], np.float64).reshape(-1, 3)
@@ -83,5 +83,7 @@ def broad_streams(
             yield t[i : i + block_rows], v[i : i + block_rows]
 
     info = str(np.asarray(d.get("info", "")).reshape(-1)[0]) if "info" in d else ""
-    meta = {"recording": {"format": "broad", "file": Path(path).name, "rate_hz": fs, "info": info[:400]}}
+    meta: dict[str, object] = {
+        "recording": {"format": "broad", "file": Path(path).name, "rate_hz": fs, "info": info[:400]}
+    }
     return {"imu": blocks(imu_v), "gt": blocks(gt_v)}, meta

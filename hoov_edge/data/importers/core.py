@@ -38,7 +38,6 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -83,7 +82,7 @@ class ImportOptions:
     schedule_out_s: tuple[float, float] = (1.0, 5.0)
     schedule_in_s: tuple[float, float] = (2.0, 4.0)
     foxglove_rate: float = 30.0  # Hz of the Foxglove pose channels (0: none)
-    extra_meta: dict[str, Any] = field(default_factory=dict)
+    extra_meta: dict[str, object] = field(default_factory=dict)
 
 
 @dataclass
@@ -93,12 +92,12 @@ class ImportReport:
     skipped: dict[str, dict[str, int]] = field(default_factory=dict)
     imu_rate_in_hz: float | None = None
     imu_samples_out: int = 0
-    clock: dict[str, Any] = field(default_factory=dict)
+    clock: dict[str, object] = field(default_factory=dict)
     headset: str = "none"
     out_of_view_intervals: int = 0
     stopped: str | None = None
 
-    def to_json(self) -> dict[str, Any]:
+    def to_json(self) -> dict[str, object]:
         return {
             "rows_in": self.rows_in,
             "skipped": self.skipped,
@@ -328,7 +327,7 @@ class SyntheticHeadset:
         q_pitch = g.quat_from_axis_angle(np.array([1.0, 0.0, 0.0]), pitch)
         return g.quat_mul(q_yaw, q_pitch)
 
-    def meta(self) -> dict[str, Any]:
+    def meta(self) -> dict[str, object]:
         return {
             "kind": "synthetic",
             "head_pos": self.head_pos.tolist(),
@@ -380,7 +379,7 @@ def _wrist_and_sensor(q: F64, mount: F64 | None, gt_frame: str) -> tuple[F64, F6
 def write_recording(
     streams: dict[str, Iterator[Block]],
     opts: ImportOptions,
-    meta: dict[str, Any],
+    meta: dict[str, object],
     block_rows: int = 1 << 16,
 ) -> ImportReport:
     """Write one session file from importer streams (see the module docstring); returns the report."""
@@ -482,7 +481,9 @@ def write_recording(
         **meta,
     }
     if mount is not None:
-        session_meta["device"]["mount_quat_wrist"] = mount.tolist()
+        device = session_meta["device"]
+        assert isinstance(device, dict)
+        device["mount_quat_wrist"] = mount.tolist()
     if synth is not None:
         session_meta["headset"] = synth.meta()
     resampler = ImuResampler(opts.rate, opts.imu_max_gap_s)

@@ -32,7 +32,7 @@ MOTIVE_UNITS = {"meters": "m", "millimeters": "mm", "centimeters": "cm"}
 # ----------------------------------------------------------------------------------------------- Motive
 def motive_stream(
     path: str | Path, rigid_body: str, block_rows: int = 1 << 16
-) -> tuple[Iterator[Block], dict[str, Any]]:
+) -> tuple[Iterator[Block], dict[str, object]]:
     p = Path(path)
     with open(p, encoding="utf-8", errors="replace") as f:
         head: list[list[str]] = []
@@ -80,7 +80,7 @@ def motive_stream(
         for a in cs.blocks():
             yield a[:, 0], a[:, 1:]
 
-    meta = {
+    meta: dict[str, object] = {
         "format": "motive-csv",
         "file": p.name,
         "rigid_body": rigid_body,
@@ -193,7 +193,7 @@ def _c3d_params(body: bytes) -> dict[tuple[str, str], Any]:
 
 def c3d_stream(
     path: str | Path, markers: tuple[str, str, str], block_frames: int = 4096
-) -> tuple[Iterator[Block], dict[str, Any]]:
+) -> tuple[Iterator[Block], dict[str, object]]:
     c = C3dFile(path)
     idx = []
     for m in markers:
