@@ -16,10 +16,8 @@ token's last sample (``8j + 7``) and take the rotation from the EKF wrist orient
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
 from hoov_edge.fusion.features import S_LEN, S_SLICES, X_DIM, X_SLICES
@@ -27,7 +25,7 @@ from hoov_edge.fusion.features import S_LEN, S_SLICES, X_DIM, X_SLICES
 STEP = 8
 
 
-def _check(x: NDArray[Any], s: NDArray[Any]) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
+def _check(x: ArrayLike, s: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
     x = np.asarray(x, np.float64)
     s = np.asarray(s, np.float64)
     if x.ndim != 2 or x.shape[1] != X_DIM:
@@ -45,7 +43,7 @@ def _emit(k: int) -> NDArray[np.int64]:
 class HoldLast:
     name = "hold-last"
 
-    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    def __call__(self, x: ArrayLike, s: ArrayLike) -> NDArray[np.float64]:
         x, s, k = _check(x, s)
         out = np.empty((k, 9))
         out[:, :3] = s[-1, S_SLICES["wrist_pos"]]
@@ -61,7 +59,7 @@ class Kinematic:
             raise ValueError(f"forearm length {forearm} m is not plausible (0.05..0.6)")
         self.forearm = float(forearm)
 
-    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    def __call__(self, x: ArrayLike, s: ArrayLike) -> NDArray[np.float64]:
         x, s, k = _check(x, s)
         out = np.empty((k, 9))
         if k == 0:
@@ -84,7 +82,7 @@ class DoubleIntegration:
         self.dt = 1.0 / float(sample_rate)
         self.headset_rate = float(headset_rate)
 
-    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    def __call__(self, x: ArrayLike, s: ArrayLike) -> NDArray[np.float64]:
         x, s, k = _check(x, s)
         p0 = s[-1, S_SLICES["wrist_pos"]]
         v0 = (p0 - s[-2, S_SLICES["wrist_pos"]]) * self.headset_rate

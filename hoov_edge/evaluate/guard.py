@@ -19,15 +19,19 @@ for choosing parameters on simulated sessions only (never on the real-motion set
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from typing import Any, TypedDict
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
 
+from hoov_edge._types import F32, F64
 from hoov_edge.data.dataset import WindowSet
 from hoov_edge.evaluate.baselines import STEP, DoubleIntegration, HoldLast
 from hoov_edge.fusion.features import X_SLICES
+
+if TYPE_CHECKING:
+    from hoov_edge.evaluate.runner import Predictor
 
 CLAMP_GRID: tuple[tuple[float, float], ...] = tuple(
     (g, f) for g in (0.5, 1.0, 2.0, 4.0, 8.0) for f in (0.0, 0.02, 0.05, 0.1)
@@ -49,7 +53,7 @@ def parse_guard(text: str) -> tuple[str, tuple[float, ...]]:
 
 
 class HandoffGuard:
-    def __init__(self, inner: Callable[..., Any], spec: str, name: str | None = None) -> None:
+    def __init__(self, inner: Predictor, spec: str, name: str | None = None) -> None:
         self.inner = inner
         self.kind, self.params = parse_guard(spec)
         self.spec = spec
@@ -57,7 +61,7 @@ class HandoffGuard:
         self._hold = HoldLast()
         self._di = DoubleIntegration()
 
-    def weights(self, x: NDArray[Any], s: NDArray[Any], disp: NDArray[np.float64]) -> NDArray[np.float64]:
+    def weights(self, x: F32, s: F32, disp: NDArray[np.float64]) -> NDArray[np.float64]:
         k = disp.shape[0]
         if self.kind == "clamp":
             gain, floor = self.params
@@ -70,7 +74,7 @@ class HandoffGuard:
         rms = np.sqrt(np.cumsum(a2) / np.arange(1, len(a2) + 1))[STEP - 1 :: STEP]
         return np.minimum(1.0, rms / e0)
 
-    def apply(self, x: NDArray[Any], s: NDArray[Any], pred: NDArray[Any]) -> NDArray[np.float64]:
+    def apply(self, x: F32, s: F32, pred: F64) -> F64:
         pred = np.asarray(pred, np.float64).copy()
         if pred.shape[0] == 0:
             return pred
@@ -79,7 +83,7 @@ class HandoffGuard:
         pred[:, :3] = hold + self.weights(x, s, disp)[:, None] * disp
         return pred
 
-    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    def __call__(self, x: F32, s: F32) -> NDArray[np.float64]:
         return self.apply(x, s, self.inner(x, s))
 
     def predict_many(self, ws: WindowSet) -> list[NDArray[np.float64]]:
@@ -93,7 +97,7 @@ def _xs(ws: WindowSet, i: int) -> tuple[NDArray[np.float32], NDArray[np.float32]
     return ws.x[int(ws.x_off[i]) : int(ws.x_off[i + 1])], ws.s[i]
 
 
-def _mean_cm(ws: WindowSet, preds: Sequence[NDArray[Any]]) -> float:
+def _mean_cm(ws: WindowSet, preds: Sequence[NDArray[np.float64]]) -> float:
     err = np.concatenate(
         [
             np.linalg.norm(p[:, :3] - ws.y[int(ws.y_off[i]) : int(ws.y_off[i + 1]), :3], axis=1)
@@ -109,7 +113,7 @@ class _GuardRow(TypedDict):
     mean_weight: float
 
 
-def sweep(inner: Callable[..., Any], ws: WindowSet, tolerance: float = 0.05) -> dict[str, object]:
+def sweep(inner: Predictor, ws: WindowSet, tolerance: float = 0.05) -> dict[str, object]:
     """Every guard of the grids on ``ws``: mean position error (cm), and the chosen guard = the most
     conservative (smallest allowed departure) whose error is within ``tolerance`` of the unguarded one."""
     from hoov_edge.evaluate.runner import predict_all

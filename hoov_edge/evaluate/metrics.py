@@ -52,7 +52,7 @@ class TokenErrors:
     n_windows: int
 
 
-def token_errors(ws: WindowSet, preds: Sequence[NDArray[Any]]) -> TokenErrors:
+def token_errors(ws: WindowSet, preds: Sequence[NDArray[np.float64]]) -> TokenErrors:
     """Errors of ``preds`` (one (T/8, 9) array per window of ``ws``) against the window targets."""
     if len(preds) != len(ws):
         raise ValueError(f"{len(preds)} predictions for {len(ws)} windows")
@@ -171,7 +171,11 @@ def error_curve(e: TokenErrors, bin_s: float = 0.25, t_max: float | None = None)
     nb = max(1, int(np.ceil(top / bin_s + 1e-9)))
     idx = np.minimum((e.t_since / bin_s).astype(np.int64), nb - 1)
     keep = e.t_since <= top + 1e-9
-    mean, med, p5, p95, n = [], [], [], [], []
+    mean: list[float | None] = []
+    med: list[float | None] = []
+    p5: list[float | None] = []
+    p95: list[float | None] = []
+    n: list[int] = []
     for b in range(nb):
         v = e.pos[(idx == b) & keep] * 100.0
         n.append(int(v.size))

@@ -20,20 +20,24 @@ import math
 import os
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
+from hoov_edge._types import F32, F64
 from hoov_edge.data.dataset import STEP, WindowSet
 from hoov_edge.evaluate import metrics as M
 
+if TYPE_CHECKING:
+    import torch
+
 
 class Predictor(Protocol):
-    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[Any]: ...
+    def __call__(self, x: F32, s: F32) -> F64: ...
 
 
-def predict_all(pred: Callable[..., Any], ws: WindowSet) -> list[NDArray[np.float64]]:
+def predict_all(pred: Predictor, ws: WindowSet) -> list[NDArray[np.float64]]:
     """One (T_i/8, 9) array per window (``predict_many`` when the predictor has it)."""
     many = getattr(pred, "predict_many", None)
     if many is not None:
@@ -53,7 +57,11 @@ class TorchPredictor:
     at the end (exact: both networks are causal)."""
 
     def __init__(
-        self, net: Any, name: str | None = None, device: str | None = None, max_batch_tokens: int = 8192
+        self,
+        net: torch.nn.Module,
+        name: str | None = None,
+        device: str | None = None,
+        max_batch_tokens: int = 8192,
     ):
         import torch
 
@@ -62,7 +70,7 @@ class TorchPredictor:
         self.device = torch.device(device) if device else next(net.parameters()).device
         self.max_batch_tokens = int(max_batch_tokens)
 
-    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    def __call__(self, x: ArrayLike, s: ArrayLike) -> NDArray[np.float64]:
         import torch
 
         k = np.asarray(x).shape[0] // STEP
@@ -121,7 +129,7 @@ class OnnxFullPredictor:
         self.name = name or f"onnx-full:{self.path.parent.name}"
         self.truncated = 0
 
-    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    def __call__(self, x: ArrayLike, s: ArrayLike) -> NDArray[np.float64]:
         x = np.asarray(x, np.float32)
         k = x.shape[0] // STEP
         if k == 0:
@@ -151,7 +159,7 @@ class OnnxStepPredictor:
         self.engine = StepEngine.from_dir(model_dir, threads)
         self.name = name or f"onnx-step:{Path(model_dir).name}"
 
-    def __call__(self, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+    def __call__(self, x: ArrayLike, s: ArrayLike) -> NDArray[np.float64]:
         from hoov_edge.runtime.engine import offline_step_poses
 
         return offline_step_poses(self.engine, np.asarray(x, np.float32), np.asarray(s, np.float32))
@@ -159,7 +167,7 @@ class OnnxStepPredictor:
 
 # ------------------------------------------------------------------------------------- evaluation
 def evaluate(
-    predictors: Mapping[str, Callable[..., Any]],
+    predictors: Mapping[str, Predictor],
     sets: Mapping[str, WindowSet],
     *,
     curve_bin_s: float = 0.25,
@@ -245,7 +253,7 @@ def best_baseline(results: Mapping[str, Any], baselines: Sequence[str]) -> tuple
     return min(vals, key=lambda v: v[1]) if vals else None
 
 
-def _f(v: Any, nd: int = 2) -> str:
+def _f(v: float | None, nd: int = 2) -> str:
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "-"
     return f"{v:.{nd}f}"
@@ -290,7 +298,8 @@ def format_table(report: Mapping[str, Any], baselines: Sequence[str] = ()) -> st
                 f"| paper (HOOV, real data) | {_f(paper)} | {_f(med)} | - | {_f(rot)} | "
                 "- | - | - | - | - | - | - |"
             )
-        n_ev = next(iter(res.values()), {}).get("events_n", {}) if res else {}
+        first = next(iter(res.values()), None) if res else None
+        n_ev = first.get("events_n", {}) if first else {}
         bb = best_baseline(res, baselines)
         lines.append("")
         if n_ev:
