@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
@@ -101,6 +102,29 @@ def evaluate_file(
     return broad.orientation_errors(q, gt, mask, t), q
 
 
+class StressRow(TypedDict):
+    """One simulated stress session's inclination errors (deg) from :func:`stress_eval`."""
+
+    kind: str
+    seed: int
+    finite: bool
+    p99_motion_deg: float
+    max_after_deg: float
+    acc_floor_deg: float
+    max_deg: float
+    last_10s_mean_deg: float
+    clipped_acc: int
+    clipped_gyro: int
+
+
+class LooResult(TypedDict):
+    """:func:`leave_one_out`'s result: the grid, the in-sample choice and one row per held-out trial."""
+
+    grid: dict[str, list[float]]
+    in_sample_choice: dict[str, float]
+    trials: list[dict[str, object]]
+
+
 def stress_eval(
     seeds: list[int],
     kinds: tuple[str, ...],
@@ -108,14 +132,14 @@ def stress_eval(
     filt: str = "ekf",
     config: EKFConfig | None = None,
     settle: float = 2.0,
-) -> list[dict[str, float | int | str]]:
+) -> list[StressRow]:
     """Inclination error of a filter on simulated stress sessions (``hoov_edge.sim.stress``), per session:
     p99 during the bouts, the largest error at rest from ``settle`` s after a bout, and the
     accelerometer floor there (median angle between the measured specific force, offset included, and
     the true up direction: what any accelerometer-based tilt estimate is limited to at rest)."""
     from hoov_edge.sim.stress import StressConfig, motion_masks, simulate_stress
 
-    rows: list[dict[str, float | int | str]] = []
+    rows: list[StressRow] = []
     for kind in kinds:
         for seed in seeds:
             s = simulate_stress(seed, StressConfig(kind=kind, duration=duration))
@@ -154,7 +178,7 @@ def leave_one_out(
     grid: dict[str, tuple[float, ...]] | None = None,
     stress_seeds: tuple[int, ...] = (100, 101),
     stress_weight: float = 0.1,
-) -> dict[str, object]:
+) -> LooResult:
     """Leave-one-trial-out choice of EKF defaults over ``grid`` (every combination, other fields at their
     defaults). Criterion on the training trials: mean inclination + mean heading RMS (deg), plus
     ``stress_weight`` x the mean p99 inclination error in motion on the simulated stress ``stress_seeds``
@@ -189,7 +213,7 @@ def leave_one_out(
     def cfg_dict(c: int) -> dict[str, float]:
         return {k: float(getattr(configs[c], k)) for k in keys}
 
-    rows_out = []
+    rows_out: list[dict[str, object]] = []
     for k, f in enumerate(files):
         c = pick([i for i in range(len(files)) if i != k])
         rows_out.append(

@@ -32,7 +32,7 @@ def reference_taps(t: NDArray, acc: NDArray) -> NDArray:
     # local maxima above the threshold
     mid = hp[1:-1]
     pk = np.flatnonzero((mid > TAP_MIN_PEAK) & (mid >= hp[:-2]) & (mid > hp[2:])) + 1
-    taps: list[int] = []
+    taps: list[int | np.intp] = []
     for p in pk:
         if taps and t[p] - t[taps[-1]] < TAP_MERGE_S:
             if hp[p] > hp[taps[-1]]:

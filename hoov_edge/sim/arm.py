@@ -101,6 +101,8 @@ class Track:
         t0, t1 = self.t[k], self.t[k + 1]
         h = (t1 - t0)[:, None]
         s = np.clip((t - t0) / (t1 - t0), 0.0, 1.0)[:, None]
+        ws: F64 | float
+        wss: F64 | float
         if self.warp is not None:
             kw = self.warp[k][:, None]
             sm = s * (1 - s)

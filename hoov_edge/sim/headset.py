@@ -136,7 +136,9 @@ def correlated_uniform(rng: np.random.Generator, n: int, tau_frames: float = 8.0
     for i in range(1, n):  # n ~ 72 per second: cheap
         z[i] = a * z[i - 1] + e[i]
     erf = np.frompyfunc(math.erf, 1, 1)
-    return 0.5 * (1.0 + erf(z / math.sqrt(2.0)).astype(np.float64))
+    u = erf(z / math.sqrt(2.0))
+    assert isinstance(u, np.ndarray)  # an array in, an object array out
+    return 0.5 * (1.0 + u.astype(np.float64))
 
 
 @dataclass

@@ -76,7 +76,7 @@ def build_test_model(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     w = _weights(seed)
-    state = [
+    state: list[dict[str, object]] = [
         {"name": "h", "shape": [1, HIDDEN], "dtype": "float32"},
         {"name": "buf", "shape": [1, BUF, 21], "dtype": "float32"},
         {"name": "count", "shape": [1], "dtype": "int32"},
