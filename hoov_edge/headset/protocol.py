@@ -540,7 +540,10 @@ def parse_outbound(data: str | bytes) -> dict[str, object]:
 def make_pose(p: ArrayLike, q: ArrayLike) -> Pose:
     pa = np.asarray(p, dtype=np.float64).reshape(3)
     qa = np.asarray(q, dtype=np.float64).reshape(4)
-    return Pose(p=(float(pa[0]), float(pa[1]), float(pa[2])), q=tuple(float(v) for v in qa))  # type: ignore[arg-type]
+    return Pose(
+        p=(float(pa[0]), float(pa[1]), float(pa[2])),
+        q=(float(qa[0]), float(qa[1]), float(qa[2]), float(qa[3])),
+    )
 
 
 # ------------------------------------------------------------------------------ Unity conversion

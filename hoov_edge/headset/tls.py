@@ -63,13 +63,13 @@ def _make_openssl(cert: Path, key: Path, names: list[str], days: int) -> None:
 
 def _make_cryptography(cert: Path, key: Path, names: list[str], days: int) -> None:
     try:
-        from cryptography import x509  # type: ignore[import-not-found, unused-ignore]
-        from cryptography.hazmat.primitives import (  # type: ignore[import-not-found, unused-ignore]
+        from cryptography import x509
+        from cryptography.hazmat.primitives import (
             hashes,
             serialization,
         )
-        from cryptography.hazmat.primitives.asymmetric import ec  # type: ignore[import-not-found, unused-ignore]
-        from cryptography.x509.oid import NameOID  # type: ignore[import-not-found, unused-ignore]
+        from cryptography.hazmat.primitives.asymmetric import ec
+        from cryptography.x509.oid import NameOID
     except ImportError as exc:
         raise TlsError(
             "no openssl on the PATH and no 'cryptography' package: install one, or pass --tls-cert/--tls-key"

@@ -133,7 +133,8 @@ class FirmwareSimulator:
                 self.proc.wait(timeout=3.0)
         for f in (self.proc.stdout, self.proc.stderr):
             with contextlib.suppress(Exception):
-                f.close()  # type: ignore[union-attr]
+                assert f is not None  # piped; an AssertionError is suppressed as AttributeError was
+                f.close()
         rc = self.proc.returncode
         self.proc = None
         return rc
