@@ -30,7 +30,7 @@ import io
 import logging
 import os
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -40,9 +40,17 @@ import torch
 from hoov_edge.export.onnx_export import ExportError
 
 if TYPE_CHECKING:
+    from ai_edge_litert.interpreter import Interpreter, SignatureRunner
+
+    from hoov_edge.data.dataset import Window
     from hoov_edge.export.graphs import FusedReferenceStep, FusedRMTStep
+    from hoov_edge.export.profiles import Profile
+    from hoov_edge.model.layers import HoovBase
 
 SIGNATURE = "serving_default"
+
+# (scale, zero point, dtype) of an int8 / uint8 quantised signature tensor
+_QParams = tuple[float, int, "np.dtype[np.int8] | np.dtype[np.uint8]"]
 
 
 class LitertUnavailable(ExportError):
@@ -70,7 +78,7 @@ def _require() -> None:
 
 
 @contextlib.contextmanager
-def _quiet() -> Any:
+def _quiet() -> Iterator[None]:
     """litert-torch prints a progress tree and TensorFlow-style logs; keep them out of the export's."""
     buf = io.StringIO()
     os.environ["TQDM_DISABLE"] = "1"  # ai-edge-quantizer's progress bars
@@ -123,12 +131,12 @@ def quantize_tflite(
     return dst
 
 
-def _interpreter(path: Path, xnnpack: bool = True) -> Any:
+def _interpreter(path: Path, xnnpack: bool = True) -> tuple[Interpreter, SignatureRunner]:
     """Interpreter + signature runner, 1 thread; ``xnnpack=False``: the builtin kernels only (the init
     graph: XNNPACK's delegate fails to prepare one of its nodes)."""
     from ai_edge_litert.interpreter import Interpreter, OpResolverType
 
-    kw: dict[str, Any] = {}
+    kw: dict[str, object] = {}
     if not xnnpack:
         kw["experimental_op_resolver_type"] = OpResolverType.BUILTIN_WITHOUT_DEFAULT_DELEGATES
     it = Interpreter(model_path=str(path), num_threads=1, **kw)
@@ -144,7 +152,7 @@ def tflite_ops(path: Path) -> dict[str, int]:
     return dict(sorted(counts.items()))
 
 
-def _qparams(detail: dict[str, Any]) -> tuple[float, int, Any] | None:
+def _qparams(detail: dict[str, Any]) -> _QParams | None:
     """(scale, zero point, dtype) of an int8 signature tensor, else None."""
     dt = np.dtype(detail["dtype"])
     if dt not in (np.int8, np.uint8):
@@ -156,7 +164,7 @@ def _qparams(detail: dict[str, Any]) -> tuple[float, int, Any] | None:
     return float(scales[0]), int(zps[0]), dt
 
 
-def _quantise(v: np.ndarray, qp: tuple[float, int, Any] | None) -> np.ndarray:
+def _quantise(v: np.ndarray, qp: _QParams | None) -> np.ndarray:
     if qp is None or not np.issubdtype(np.asarray(v).dtype, np.floating):
         return v
     scale, zp, dt = qp
@@ -164,7 +172,7 @@ def _quantise(v: np.ndarray, qp: tuple[float, int, Any] | None) -> np.ndarray:
     return np.clip(np.rint(v / scale) + zp, info.min, info.max).astype(dt)
 
 
-def _dequantise(v: np.ndarray, qp: tuple[float, int, Any] | None) -> np.ndarray:
+def _dequantise(v: np.ndarray, qp: _QParams | None) -> np.ndarray:
     if qp is None:
         return v
     scale, zp, _ = qp
@@ -201,13 +209,13 @@ class TfliteStepper:
         self.state = [out[f"output_{i + 1}"] for i in range(len(self.names))]
         return np.asarray(out["output_0"], np.float64).reshape(9)
 
-    def poses(self, w: Any) -> np.ndarray:
+    def poses(self, w: Window) -> np.ndarray:
         self.reset(w.s)
         return np.stack([self.step(w.x[8 * k : 8 * k + 8]) for k in range(w.tokens)])
 
 
 def calibration_feeds(
-    stepper: TfliteStepper, windows: Sequence[Any], steps: int, seed: int
+    stepper: TfliteStepper, windows: Sequence[Window], steps: int, seed: int
 ) -> list[dict[str, np.ndarray]]:
     """Closed-loop fp32 step feeds over ``windows``: the first 3 steps of every window plus a random
     sample of the rest (the states a deployed step sees, caches full), ``steps`` in all."""
@@ -232,15 +240,17 @@ def file_mb(path: Path) -> float:
 
 
 def step_module(
-    net: Any, kwargs: dict[str, Any]
+    net: HoovBase, kwargs: dict[str, Any]
 ) -> tuple[FusedReferenceStep | FusedRMTStep, tuple[torch.Tensor, ...]]:
     """The fused torch step module of the ONNX export's settings and its example inputs."""
     from hoov_edge.export.graphs import FusedReferenceInit, FusedReferenceStep, FusedRMTStep
     from hoov_edge.model.config import STEP_SAMPLES
+    from hoov_edge.model.reference import HoovReference
 
     cfg = net.cfg
     step: FusedReferenceStep | FusedRMTStep
     if net.variant == "reference":
+        assert isinstance(net, HoovReference)  # the class that carries variant "reference"
         step = FusedReferenceStep(
             net, kwargs["cache"], kwargs["conv_gemm"], kwargs["attention"], kwargs["mobile"]
         )
@@ -255,7 +265,7 @@ def step_module(
     return step.eval(), (torch.zeros(1, STEP_SAMPLES, cfg.x_dim), *st)
 
 
-def time_tflite_step(stepper: TfliteStepper, w: Any, steps: int = 200, warmup: int = 20) -> float:
+def time_tflite_step(stepper: TfliteStepper, w: Window, steps: int = 200, warmup: int = 20) -> float:
     """Median ms of one closed-loop .tflite step here (1 thread, x86): not a device figure."""
     import time
 
@@ -271,17 +281,17 @@ def time_tflite_step(stepper: TfliteStepper, w: Any, steps: int = 200, warmup: i
 
 
 def litert_export(
-    net: Any,
-    profile: Any,
+    net: HoovBase,
+    profile: Profile,
     out: Path,
     init_onnx: Path,
     step_onnx: Path,
-    eval_windows: Sequence[Any],
-    calib_windows: Sequence[Any],
-    real_eval_windows: Sequence[Any],
-    torch_poses: Any,
-    note: Any = print,
-    sim_calib_windows: Sequence[Any] = (),
+    eval_windows: Sequence[Window],
+    calib_windows: Sequence[Window],
+    real_eval_windows: Sequence[Window],
+    torch_poses: Callable[[Window], np.ndarray],
+    note: Callable[[str], None] = print,
+    sim_calib_windows: Sequence[Window] = (),
 ) -> dict[str, Any]:
     """Write ``out/step_<precision>.tflite`` for the profile's ``[litert] precisions`` and check each:
     parity against the fp32 ONNX step (closed loop, max abs pose difference), accuracy in cm on the

@@ -23,7 +23,7 @@ import tempfile
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO, TypedDict
 
 import numpy as np
 import torch
@@ -102,7 +102,7 @@ def check_output_folder(out: Path) -> None:
 class Progress:
     """One line per stage on stderr, with elapsed time."""
 
-    def __init__(self, total: int, stream: Any = None, quiet: bool = False) -> None:
+    def __init__(self, total: int, stream: TextIO | None = None, quiet: bool = False) -> None:
         self.total, self.i, self.t0 = total, 0, time.monotonic()
         self.stream = stream or sys.stderr
         self.quiet = quiet
@@ -149,14 +149,27 @@ def torch_poses(net: torch.nn.Module, w: Window, window: int | None) -> np.ndarr
 
 
 # --------------------------------------------------------------------------------------------- thresholds
-def _check(name: str, value: float | None, limit: float | None, cmp: str = "<=") -> dict[str, Any] | None:
+class _CheckFields(TypedDict):
+    name: str
+    value: float | str | None  # a measured number, or a verdict (the mobile usability check)
+    limit: float | str
+    passed: bool
+
+
+class ThresholdCheck(_CheckFields, total=False):
+    """One threshold of the report; ``gate``: whether it decides ``passed`` (set by :func:`run_export`)."""
+
+    gate: bool
+
+
+def _check(name: str, value: float | None, limit: float | None, cmp: str = "<=") -> ThresholdCheck | None:
     if limit is None:
         return None
     ok = value is not None and math.isfinite(value) and (value <= limit if cmp == "<=" else value >= limit)
     return {"name": name, "value": value, "limit": limit, "passed": bool(ok)}
 
 
-def _clean(o: Any) -> Any:
+def _clean(o: object) -> object:
     """Strict JSON: NaN/inf -> None, numpy -> python."""
     if isinstance(o, dict):
         return {str(k): _clean(v) for k, v in o.items()}
@@ -187,7 +200,7 @@ def run_export(
     windows: WindowSet | None = None,
     calib_windows: WindowSet | None = None,
     latency: bool = True,
-    progress_stream: Any = None,
+    progress_stream: TextIO | None = None,
     enforce_latency: bool | None = None,
     real_windows: tuple[WindowSet, WindowSet] | None = None,
 ) -> dict[str, Any]:
@@ -580,11 +593,11 @@ def latency_report(final: dict[str, Path], w: Window, p: Profile) -> dict[str, A
     return res
 
 
-def evaluate_thresholds(report: dict[str, Any], p: Profile) -> list[dict[str, Any]]:
+def evaluate_thresholds(report: dict[str, Any], p: Profile) -> list[ThresholdCheck]:
     th = p.thresholds
     par = report.get("parity_fp32", {})
     acc = report.get("accuracy", {})
-    checks = []
+    checks: list[ThresholdCheck | None] = []
     for key in ("init_vs_torch", "step_vs_torch", "full_vs_torch"):
         if key in par:
             checks.append(_check(f"fp32 parity {key} (max abs)", par[key], th.parity_max_abs))

@@ -33,7 +33,7 @@ import os
 import platform
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -42,10 +42,12 @@ import numpy as np
 import torch
 from torch import Tensor
 
+from hoov_edge._types import JSONValue
 from hoov_edge.data.dataset import STEP, WindowSet, normalisation_stats
 from hoov_edge.model import build_network, count_parameters, rmt_from_reference
 from hoov_edge.model.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from hoov_edge.model.config import HoovConfig
+from hoov_edge.model.layers import HoovBase
 
 TRAINSTATE_VERSION = 1
 
@@ -101,7 +103,7 @@ class TrainConfig:
     device: str = "cpu"
     threads: int | None = None
     progress: bool = True
-    notes: dict[str, Any] = field(default_factory=dict)
+    notes: dict[str, object] = field(default_factory=dict)
 
     def validate(self) -> None:
         if (self.steps is None) == (self.minutes is None):
@@ -179,11 +181,11 @@ def pose_l1(pred: Tensor, target: Tensor, mask: Tensor, rot_weight: float) -> tu
 # ---------------------------------------------------------------------------------------- the loop
 @dataclass
 class TrainResult:
-    net: Any
+    net: HoovBase
     steps: int
     seconds: float
-    history: list[dict[str, Any]]
-    header: dict[str, Any] | None
+    history: list[dict[str, object]]
+    header: dict[str, object] | None
 
 
 class _Dist:
@@ -229,8 +231,8 @@ def _lr_at(cfg: TrainConfig, step: int, frac: float) -> float:
     return cfg.lr * warm * cos
 
 
-def _hardware() -> dict[str, Any]:
-    info: dict[str, Any] = {
+def _hardware() -> dict[str, object]:
+    info: dict[str, object] = {
         "machine": platform.machine(),
         "processor": platform.processor() or platform.machine(),
         "cpu_count": os.cpu_count(),
@@ -243,7 +245,7 @@ def _hardware() -> dict[str, Any]:
     return info
 
 
-def build_net(cfg: TrainConfig, train: WindowSet) -> tuple[Any, dict[str, Any]]:
+def build_net(cfg: TrainConfig, train: WindowSet) -> tuple[HoovBase, dict[str, object]]:
     """Fresh network with normalisation from the training windows, or initialised from ``init_from``."""
     base = model_config(cfg.model, cfg.variant).replace(**cfg.rmt_changes())
     if cfg.dropout is not None:
@@ -255,7 +257,7 @@ def build_net(cfg: TrainConfig, train: WindowSet) -> tuple[Any, dict[str, Any]]:
     return net, {"normalisation_from": f"{len(train)} training windows"}
 
 
-def residual_stats(net: Any, ws: WindowSet) -> tuple[np.ndarray, np.ndarray]:
+def residual_stats(net: HoovBase, ws: WindowSet) -> tuple[np.ndarray, np.ndarray]:
     """Mean / std over every token of ``ws`` of the residual target ``y - prior`` of ``net``'s kinematic
     prior (the prior computed from the raw X / S exactly as the network does, float64)."""
     from hoov_edge.model.layers import X_WRIST_ROT, kinematic_elbow, kinematic_prior_poses
@@ -277,7 +279,9 @@ def residual_stats(net: Any, ws: WindowSet) -> tuple[np.ndarray, np.ndarray]:
     return m.astype(np.float32), sd.astype(np.float32)
 
 
-def enable_kinematic_prior(net: Any, ws: WindowSet, forearm_m: float) -> tuple[Any, dict[str, Any]]:
+def enable_kinematic_prior(
+    net: HoovBase, ws: WindowSet, forearm_m: float
+) -> tuple[HoovBase, dict[str, object]]:
     """A copy of ``net`` with ``cfg.kinematic_prior`` on that outputs exactly the prior: every weight copied,
     the last Linear of both heads zeroed (weights; bias ``-y_mean / y_std``, so the residual is 0) and
     ``y_mean`` / ``y_std`` recomputed for the residual targets of ``ws``."""
@@ -291,7 +295,7 @@ def enable_kinematic_prior(net: Any, ws: WindowSet, forearm_m: float) -> tuple[A
             last = head.linears[-1]
             last.weight.zero_()
             last.bias.copy_(-new.y_mean[sl] / new.y_std[sl])
-    info = {
+    info: dict[str, object] = {
         "kinematic_prior": f"enabled here: forearm {forearm_m} m, last head layers zeroed, "
         f"y_mean/y_std of the residual targets over {len(ws)} training windows"
     }
@@ -300,7 +304,7 @@ def enable_kinematic_prior(net: Any, ws: WindowSet, forearm_m: float) -> tuple[A
 
 def net_from_init(
     path: str, variant: str, dropout: float | None, rmt: dict[str, int] | None = None
-) -> tuple[Any, dict[str, Any]]:
+) -> tuple[HoovBase, dict[str, object]]:
     """The network to start from: the checkpoint's own, or (variant rmt from a reference checkpoint) an
     RMT with its shared weights, sized by ``rmt`` (``rmt_segment`` / ``rmt_memory``) where given."""
     src, meta = load_checkpoint(path)
@@ -331,7 +335,7 @@ def net_from_init(
 
 
 def validate(
-    net: Any, ws: WindowSet, device: torch.device, max_windows: int, max_tokens: int = 2048
+    net: torch.nn.Module, ws: WindowSet, device: torch.device, max_windows: int, max_tokens: int = 2048
 ) -> dict[str, float]:
     """Mean position error (cm), rotation error (deg) and loss on (up to) ``max_windows`` windows."""
     from hoov_edge.evaluate.metrics import summarize, token_errors
@@ -357,7 +361,7 @@ def train(
     init_from: str | None = None,
     distill: str | None = None,
     resume: bool = False,
-    provenance: dict[str, Any] | None = None,
+    provenance: dict[str, object] | None = None,
     ddp: bool | None = None,
     log: Callable[[str], None] | None = None,
     pause_after: int | None = None,
@@ -387,7 +391,7 @@ def train(
 
     torch.manual_seed(cfg.seed)
     start_step, elapsed0, history = 0, 0.0, []
-    init_info: dict[str, Any] = {}
+    init_info: dict[str, object] = {}
     saved: dict[str, Any] | None = None
     if resume:
         if out_p is None or state_p is None or not out_p.is_file() or not state_p.is_file():
@@ -425,7 +429,7 @@ def train(
         init_info["distill_sha256"] = tmeta["weights_sha256"]
     net = net.to(device).train()
     # the weights that are validated, saved and returned: the average with ``ema``, else the raw ones
-    shipped: Any = net
+    shipped: HoovBase = net
     if cfg.ema is not None:
         shipped = copy.deepcopy(net).eval()
         for p in shipped.parameters():
@@ -440,7 +444,7 @@ def train(
     # (averaged, raw) parameter lists, and the buffers (normalisation), which are copied, not averaged
     ema_pairs = (list(shipped.parameters()), list(net.parameters())) if cfg.ema is not None else None
     ema_buffers = list(zip(shipped.buffers(), net.buffers(), strict=True)) if cfg.ema is not None else []
-    model: Any = net
+    model: torch.nn.Module = net
     if dctx.enabled:
         from torch.nn.parallel import DistributedDataParallel as DDP
 
@@ -494,7 +498,7 @@ def train(
             return step / cfg.steps
         return elapsed() / (60.0 * float(cfg.minutes))  # type: ignore[arg-type]
 
-    def save(final: bool) -> dict[str, Any] | None:
+    def save(final: bool) -> dict[str, object] | None:
         if out_p is None or not dctx.main:
             return None
         prov = dict(provenance or {})
@@ -541,7 +545,7 @@ def train(
         if "val_pos_cm" in rec0 and rec0["val_pos_cm"] is not None:
             best["val_pos_cm"] = min(best["val_pos_cm"], float(rec0["val_pos_cm"]))
 
-    def keep_if_best(rec: dict[str, Any]) -> None:
+    def keep_if_best(rec: Mapping[str, float]) -> None:
         if not (cfg.keep_best and best_p is not None and out_p is not None and dctx.main):
             return
         v = rec.get("val_pos_cm")
@@ -655,7 +659,7 @@ def train(
     return TrainResult(net=shipped, steps=step, seconds=elapsed(), history=history, header=header)
 
 
-def _jsonable(o: Any) -> Any:
+def _jsonable(o: object) -> JSONValue:
     if isinstance(o, dict):
         return {str(k): _jsonable(v) for k, v in o.items()}
     if isinstance(o, list | tuple):
