@@ -34,7 +34,7 @@ import zipfile
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,6 +42,9 @@ from numpy.typing import NDArray
 from hoov_edge.data.segments import out_of_view_segments
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion.pipeline import FusionConfig, fuse_session, segment_features
+
+if TYPE_CHECKING:
+    from hoov_edge.data.session import Session
 
 DATASET_VERSION = 1
 STEP = 8  # IMU samples per token (the network's downsampling factor)
@@ -67,7 +70,7 @@ class Window:
 
     x: NDArray[np.float32]
     s: NDArray[np.float32]
-    target: NDArray[np.floating[Any]]
+    target: NDArray[np.float32] | NDArray[np.float64]
     frame: F.HandoffFrame | None = None
     t_tok: NDArray[np.float32] | None = None
     events: tuple[tuple[int, str], ...] = ()
@@ -263,7 +266,7 @@ class WindowSet:
             raise DatasetError("window set arrays are inconsistent (shapes / offsets)")
 
 
-def _json_default(o: Any) -> Any:
+def _json_default(o: object) -> object:
     if isinstance(o, np.generic):
         return o.item()
     if isinstance(o, np.ndarray):
@@ -309,7 +312,7 @@ def concat(sets: Sequence[WindowSet], stats: dict[str, int] | None = None) -> Wi
 
 
 # ----------------------------------------------------------------------------------- segmentation
-def _events_in(session: Any, t0: float, t1: float) -> list[tuple[float, str]]:
+def _events_in(session: Session, t0: float, t1: float) -> list[tuple[float, str]]:
     """Pinch events of GRAB / DROP / COMPOUND tasks in [t0, t1) (true time)."""
     tasks = [lab for lab in session.labels if lab.kind == "task" and lab.data.get("task") in EVENT_KINDS]
     out = []
@@ -352,7 +355,7 @@ def _imposed_seed(fov: str) -> int:
         raise ValueError(f"FOV {fov!r}: imposed schedules are 'imposed' or 'imposed:SEED'") from None
 
 
-def impose_schedule(session: Any, seed: int = 0) -> Any:
+def impose_schedule(session: Session, seed: int = 0) -> Session:
     """A copy of ``session`` whose hand stream is also untracked inside an imposed schedule of out-of-view
     intervals (U(1, 5) s out after U(2, 4) s tracked, starting only at tracked frames; seeded): the
     recorded hand poses stay, the flags drop (consumers honour ``tracked``)."""
@@ -367,7 +370,7 @@ def impose_schedule(session: Any, seed: int = 0) -> Any:
     return replace(session, hand=replace(session.hand, tracked=new), meta=meta)
 
 
-def imu_rate(session: Any) -> float:
+def imu_rate(session: Session) -> float:
     """The IMU's sample rate (Hz) from the median sample interval (nan with fewer than 2 samples)."""
     t = np.asarray(session.imu.t, np.float64)
     if len(t) < 2:
@@ -375,7 +378,7 @@ def imu_rate(session: Any) -> float:
     return float(1.0 / np.median(np.diff(t)))
 
 
-def resample_session(session: Any, rate: float = MODEL_RATE) -> Any:
+def resample_session(session: Session, rate: float = MODEL_RATE) -> Session:
     """``session`` with the IMU on a uniform ``rate`` grid (the runtime's resampler) and the ground truth
     interpolated at the new samples (linear position, slerp rotation)."""
     from dataclasses import replace
@@ -395,7 +398,7 @@ def resample_session(session: Any, rate: float = MODEL_RATE) -> Any:
 
 
 def session_windows(
-    session: Any,
+    session: Session,
     *,
     fov: float | str | None = None,
     fusion: FusionConfig | None = None,
@@ -445,6 +448,7 @@ def session_windows(
     else:
         fov_label = None
     gt = session.gt
+    assert gt is not None  # checked above; resampling and re-deriving the FOV keep it
     n_imu = len(session.imu)
     if len(gt) != n_imu:
         raise DatasetError(f"{source}: ground truth has {len(gt)} rows for {n_imu} IMU samples")
@@ -532,7 +536,7 @@ class SimSource:
     def name(self) -> str:
         return f"sim:{self.seed}"
 
-    def load(self) -> Any:
+    def load(self) -> Session:
         from hoov_edge.sim import SimConfig, simulate_session
 
         return simulate_session(self.seed, SimConfig(**dict(self.config)))
@@ -553,7 +557,7 @@ class FileSource:
     def name(self) -> str:
         return Path(self.path).name
 
-    def load(self) -> Any:
+    def load(self) -> Session:
         from hoov_edge.data.session import SessionFormatError, read_session
 
         try:
@@ -684,7 +688,7 @@ def windows_for(
     *,
     fusion: FusionConfig | None = None,
     cache_dir: str | os.PathLike[str] | None = None,
-    session: Any = None,
+    session: Session | None = None,
     rate_policy: str = "resample",
 ) -> WindowSet:
     """Windows of one (source, FOV), from the cache when present (a damaged cache file is rebuilt)."""

@@ -20,14 +20,20 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hoov_edge import geometry as g
+from hoov_edge._types import F64
+
+if TYPE_CHECKING:
+    from hoov_edge.data.session import Session, SessionWriter
+    from hoov_edge.evaluate.runner import Predictor
 
 SCHEMA_DIR = Path(__file__).parent / "schemas"
 FRAME_TRANSFORM = "foxglove.FrameTransform"
@@ -53,7 +59,9 @@ def _stamp(t: float) -> dict[str, int]:
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
-def frame_transform(t: float, parent: str, child: str, pos: Any, quat: Any) -> dict[str, object]:
+def frame_transform(
+    t: float, parent: str, child: str, pos: Iterable[float], quat: Iterable[float]
+) -> dict[str, object]:
     """A ``foxglove.FrameTransform`` message (quat w, x, y, z -> Foxglove's x, y, z, w)."""
     p = [float(v) for v in pos]
     q = [float(v) for v in quat]
@@ -66,7 +74,7 @@ def frame_transform(t: float, parent: str, child: str, pos: Any, quat: Any) -> d
     }
 
 
-def pose_in_frame(t: float, frame: str, pos: Any, quat: Any) -> dict[str, object]:
+def pose_in_frame(t: float, frame: str, pos: Iterable[float], quat: Iterable[float]) -> dict[str, object]:
     p = [float(v) for v in pos]
     q = [float(v) for v in quat]
     return {
@@ -92,7 +100,7 @@ def decimate(t: NDArray[np.float64], rate: float, start: float | None = None) ->
 class FoxgloveWriter:
     """Writes the Foxglove channels of one session through a :class:`~hoov_edge.data.SessionWriter`."""
 
-    def __init__(self, writer: Any, rate: float = 30.0) -> None:
+    def __init__(self, writer: SessionWriter, rate: float = 30.0) -> None:
         if not (math.isfinite(rate) and rate > 0):
             raise ValueError("foxglove rate must be > 0")
         self.w = writer
@@ -101,7 +109,7 @@ class FoxgloveWriter:
         self._root = False
         self.messages = 0
 
-    def poses(self, name: str, t: Any, pos: Any, quat: Any) -> None:
+    def poses(self, name: str, t: F64, pos: F64, quat: F64) -> None:
         """Poses of ``name`` (one of :data:`NAMES`) in the world; non-finite rows are skipped."""
         if name not in NAMES:
             raise ValueError(f"foxglove pose name {name!r} is not one of {NAMES}")
@@ -141,7 +149,7 @@ class FoxgloveWriter:
 
 
 def hoov_poses(
-    session: Any, predictor: Any
+    session: Session, predictor: Predictor
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """HOOV's predicted wrist poses (t, pos, quat in the world) over the session's out-of-view intervals
     as recorded (one per token, at the token's last IMU sample)."""
@@ -166,12 +174,14 @@ def hoov_poses(
     return np.concatenate(ts), np.concatenate(ps), np.concatenate(qs)
 
 
-def write_foxglove_copy(session: Any, out: str | Path, predictor: Any = None, rate: float = 30.0) -> int:
+def write_foxglove_copy(
+    session: Session, out: str | Path, predictor: Predictor | None = None, rate: float = 30.0
+) -> int:
     """Write ``session`` to ``out`` with the Foxglove channels (and HOOV's prediction with a predictor);
     returns the number of Foxglove messages."""
     from hoov_edge.data.session import write_session
 
-    extra: dict[str, tuple[Any, Any, Any]] = {}
+    extra: dict[str, tuple[F64, F64, F64]] = {}
     if len(session.head):
         extra["head"] = (session.head.t, session.head.pos, session.head.quat)
     if len(session.hand):

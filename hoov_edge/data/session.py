@@ -595,7 +595,7 @@ def write_session(
     session: Session,
     *,
     block_s: float = 5.0,
-    foxglove: Mapping[str, tuple[Any, Any, Any]] | None = None,
+    foxglove: Mapping[str, tuple[F64, F64, F64]] | None = None,
     foxglove_rate: float = 30.0,
 ) -> int:
     """Write a whole :class:`Session` (validated first) in blocks of ``block_s`` seconds of IMU data.

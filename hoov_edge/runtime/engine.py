@@ -19,11 +19,12 @@ import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import onnxruntime as ort
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
+
+from hoov_edge._types import F32, F64
 
 X_DIM = 21
 S_SHAPE = (5, 18)
@@ -186,7 +187,9 @@ def _open(path: Path, threads: int, exact: bool = False) -> ort.InferenceSession
         raise ModelError(f"{path}: onnxruntime cannot load it: {str(exc).splitlines()[0][:300]}") from exc
 
 
-def _io_types(sess: ort.InferenceSession, outputs: bool = False) -> dict[str, tuple[tuple[Any, ...], Any]]:
+def _io_types(
+    sess: ort.InferenceSession, outputs: bool = False
+) -> dict[str, tuple[tuple[int | str | None, ...], type[np.generic] | None]]:
     nodes = sess.get_outputs() if outputs else sess.get_inputs()
     return {n.name: (tuple(n.shape), _ORT_TYPES.get(n.type)) for n in nodes}
 
@@ -242,7 +245,7 @@ class StepEngine:
         # host (state_in of step k+1 is the memory that step k wrote its state_out into).
         self._x = np.zeros((1, self.info.step_samples, X_DIM), self._x_dtype)
         self._pose = np.zeros((1, POSE_DIM), np.float32)
-        self._bufs: list[dict[str, NDArray[Any]]] = [
+        self._bufs: list[dict[str, NDArray[np.generic]]] = [
             {sp.name: np.zeros(sp.shape, _DTYPES[sp.dtype]) for sp in self.info.state} for _ in range(2)
         ]
         x_val = ort.OrtValue.ortvalue_from_numpy(self._x)
@@ -266,11 +269,11 @@ class StepEngine:
         self.segments = 0
         self._pending = False
         self._segment: ort.InferenceSession | None = None
-        self._seg_bindings: list[Any] = []
+        self._seg_bindings: list[ort.IOBinding] = []
         self.segment_path: Path | None = None
         self.segment_tokens = 0
         self._counter = ""
-        self._seg_copy: tuple[tuple[NDArray[Any], NDArray[Any]], ...] = ()
+        self._seg_copy: tuple[tuple[NDArray[np.generic], NDArray[np.generic]], ...] = ()
         self._open_segment(step_meta, threads)
         if self._inplace_declared and self._inplace_ok(self._inplace_declared):
             self._use(self._inplace_declared)
@@ -281,7 +284,7 @@ class StepEngine:
         inplace: frozenset[str],
         inplace_out: dict[str, object] | None = None,
         step_io: bool = True,
-    ) -> list[Any]:
+    ) -> list[ort.IOBinding]:
         """Two bindings of ``sess``: state in set k -> out set 1-k; an ``inplace`` state is read from set 0
         and written to ``inplace_out[name]`` (default: set 0 itself, i.e. in place); ``step_io`` also binds
         the step's ``x`` and ``pose``."""
@@ -334,7 +337,7 @@ class StepEngine:
         (p0, s0), (p1, s1) = runs
         return bool(np.array_equal(p0, p1) and all(np.array_equal(s0[k], s1[k]) for k in s0))
 
-    def _gather(self, inplace: frozenset[str]) -> dict[str, NDArray[Any]]:
+    def _gather(self, inplace: frozenset[str]) -> dict[str, NDArray[np.generic]]:
         return {
             n: (self._bufs[0][n] if n in inplace else self._bufs[self._cur][n]).copy() for n in self._names
         }
@@ -415,7 +418,7 @@ class StepEngine:
     def ready(self) -> bool:
         return self._ready
 
-    def reset(self, s: NDArray[Any]) -> None:
+    def reset(self, s: ArrayLike) -> None:
         """Initial state from S (5, 18) (or (1, 5, 18)), via the init graph."""
         s_arr = np.ascontiguousarray(np.asarray(s).reshape(1, *S_SHAPE), dtype=self._s_dtype)
         if not np.all(np.isfinite(s_arr)):
@@ -434,7 +437,7 @@ class StepEngine:
         self._pending = False
         self.steps = 0
 
-    def step(self, x8: NDArray[Any]) -> NDArray[np.float64]:
+    def step(self, x8: ArrayLike) -> NDArray[np.float64]:
         """One model step on 8 raw feature rows (8, 21); returns pose (9,) float64 (pos 3 m, rot 6D)."""
         if not self._ready:
             raise RuntimeError("StepEngine.step before reset(S)")
@@ -470,7 +473,7 @@ class StepEngine:
             self.segments += 1
         self._pending = False
 
-    def state(self) -> dict[str, NDArray[Any]]:
+    def state(self) -> dict[str, NDArray[np.generic]]:
         """A copy of the current state (tests, debugging); a due segment boundary is applied first."""
         if not self._ready:
             return {}
@@ -478,7 +481,7 @@ class StepEngine:
         return self._gather(self.inplace)
 
 
-def offline_step_poses(engine: StepEngine, x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+def offline_step_poses(engine: StepEngine, x: F32, s: ArrayLike) -> NDArray[np.float64]:
     """Offline evaluation of the step graph: init on ``s``, one step per 8 rows of ``x`` (T, 21)."""
     x = np.asarray(x)
     k = engine.info.step_samples
@@ -487,7 +490,7 @@ def offline_step_poses(engine: StepEngine, x: NDArray[Any], s: NDArray[Any]) -> 
     return np.stack([engine.step(x[i : i + k]) for i in range(0, t, k)]) if t else np.zeros((0, POSE_DIM))
 
 
-def run_full_graph(path: str | os.PathLike[str], x: NDArray[Any], s: NDArray[Any]) -> NDArray[np.float64]:
+def run_full_graph(path: str | os.PathLike[str], x: F32 | F64, s: ArrayLike) -> NDArray[np.float64]:
     """Offline evaluation with the exporter's ``full`` graph: (T, 21), (5, 18) -> (T // 8, 9)."""
     sess = _open(Path(path), 1)
     k = STEP_SAMPLES
