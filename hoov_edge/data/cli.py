@@ -7,10 +7,11 @@ import json
 import sys
 from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from hoov_edge.data.importers.core import Block
+    from hoov_edge.evaluate.runner import Predictor
 
 FORMAT_HELP = """formats:
   csv DIR        the documented layout: DIR/imu.csv [gt.csv head.csv hand.csv] (docs/session-format.md)
@@ -30,7 +31,7 @@ def _floats(text: str, n: int) -> tuple[float, ...]:
     return v
 
 
-def register(subparsers: Any) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = subparsers.add_parser(
         "import",
         help="import a recording with its own ground truth (CSV, BROAD, Motive CSV, C3D) as a session",
@@ -111,7 +112,7 @@ def _foxglove(args: argparse.Namespace) -> int:
         if Path(args.out).resolve() == Path(args.session).resolve():
             raise ValueError("--out must differ from the input session")
         s = read_session(args.session)
-        pred: Any = None
+        pred: Predictor | None = None
         if args.checkpoint:
             from hoov_edge.evaluate.runner import TorchPredictor
             from hoov_edge.model.checkpoint import load_checkpoint

@@ -8,11 +8,20 @@ import json
 import signal
 import sys
 import time
+from collections.abc import Callable
 from contextlib import suppress
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hoov_edge.runtime import loop as event_loop
+
+if TYPE_CHECKING:
+    from hoov_edge.data.session import Session
+    from hoov_edge.headset.server import HeadsetServer
+    from hoov_edge.runtime.engine import StepEngine
+    from hoov_edge.runtime.pipeline import Pipeline
+    from hoov_edge.runtime.recorder import Recorder
+    from hoov_edge.transport.base import Transport
 
 MODEL_HELP = "export directory or shipped model name (default: the shipped hoov-reference cpu-int8)"
 
@@ -35,7 +44,7 @@ def _add_source(p: argparse.ArgumentParser, replay: bool = True) -> None:
     g.add_argument("--firmware-sim", action="store_true", help="the firmware host simulator on a pty")
 
 
-def register(subparsers: Any) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     run = subparsers.add_parser("run", help="run the live tracker: wristband + headset WebSocket")
     run.add_argument(
         "--model",
@@ -98,7 +107,7 @@ def _loopback(host: str) -> bool:
     return host in ("127.0.0.1", "::1", "localhost")
 
 
-def make_server(args: argparse.Namespace, say: Any = None) -> Any:
+def make_server(args: argparse.Namespace, say: Callable[[str], None] | None = None) -> HeadsetServer:
     """The headset server the CLI flags ask for: loopback plain http/ws, anything else TLS only."""
     from hoov_edge.headset.server import HeadsetServer, local_hostnames
     from hoov_edge.headset.tls import TlsError, ensure_certificate, fingerprint, server_context
@@ -128,7 +137,7 @@ def make_server(args: argparse.Namespace, say: Any = None) -> Any:
     return server
 
 
-def _print_urls(server: Any) -> None:
+def _print_urls(server: HeadsetServer) -> None:
     print(f"headset page / 3D viewer: {server.page_url}", file=sys.stderr)
     print(f"headset WebSocket (token in the URL): {server.url}", file=sys.stderr)
     if server.ssl_context is None:
@@ -139,7 +148,7 @@ def _print_urls(server: Any) -> None:
         )
 
 
-def load_engine(model: str | None, note: Any = None) -> Any:
+def load_engine(model: str | None, note: Callable[[str], None] | None = None) -> StepEngine:
     """``--model`` -> a ready engine (:func:`hoov_edge.runtime.live.load_engine`), or a clear exit."""
     from hoov_edge.runtime.engine import ModelError
     from hoov_edge.runtime.live import load_engine as load
@@ -154,7 +163,7 @@ def load_engine(model: str | None, note: Any = None) -> Any:
     return engine
 
 
-def _transport(args: argparse.Namespace) -> tuple[Any, Any, Any]:
+def _transport(args: argparse.Namespace) -> tuple[Transport, Session | None, Callable[[], object] | None]:
     """-> (transport, session for a built-in headset client or None, cleanup)."""
     from hoov_edge.transport.replay import ReplayTransport
 
@@ -183,7 +192,7 @@ def _transport(args: argparse.Namespace) -> tuple[Any, Any, Any]:
     return ReplayTransport(session, speed=speed), session, None
 
 
-def _status_line(p: Any) -> None:
+def _status_line(p: Pipeline) -> None:
     st = p.status()
     lat = p.stats.step_latency_s
     import numpy as np
@@ -197,7 +206,9 @@ def _status_line(p: Any) -> None:
     sys.stderr.flush()
 
 
-async def _run_live(args: argparse.Namespace, engine: Any, recorder: Any = None) -> int:
+async def _run_live(
+    args: argparse.Namespace, engine: StepEngine | None, recorder: Recorder | None = None
+) -> int:
     from hoov_edge.headset.client import HeadsetClient, frames_from_session
     from hoov_edge.runtime.engine import ModelMismatchError
     from hoov_edge.runtime.live import Runtime
@@ -307,7 +318,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     if args.view:  # real time, on a fixed port, the viewer page opened first
         speed = 1.0
 
-        async def on_server(server: Any) -> None:
+        async def on_server(server: HeadsetServer) -> None:
             say(f"      3D viewer: {server.page_url}")
             if not args.no_browser:
                 import webbrowser

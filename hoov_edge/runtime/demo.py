@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import asyncio
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,6 +21,10 @@ from hoov_edge.headset.client import HeadsetClient, Received, frames_from_sessio
 from hoov_edge.headset.server import HeadsetServer
 from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
 from hoov_edge.transport.replay import ReplayTransport
+
+if TYPE_CHECKING:
+    from hoov_edge.data.session import Session
+    from hoov_edge.runtime.engine import StepEngine
 
 
 @dataclass
@@ -34,15 +38,15 @@ class ReplayResult:
 
 
 async def replay_through_runtime(
-    session: Any,
-    engine: Any,
+    session: Session,
+    engine: StepEngine | None,
     speed: float | None = None,
     config: PipelineConfig | None = None,
     progress: Callable[[float], None] | None = None,
     host: str = "127.0.0.1",
     port: int = 0,
     binary: bool = False,
-    on_server: Callable[[HeadsetServer], Any] | None = None,
+    on_server: Callable[[HeadsetServer], object] | None = None,  # may return an awaitable
     truth: bool = False,
 ) -> ReplayResult:
     """Run ``session`` through transport, fusion, tracker, engine, pinch and WebSocket; see module doc.
@@ -122,12 +126,12 @@ class ReplayScore:
         return dict(self.__dict__)
 
 
-def _pct(a: Any, q: float) -> float:
+def _pct(a: Iterable[float], q: float) -> float:
     arr = np.asarray(list(a), dtype=np.float64)
     return float(np.percentile(arr, q)) if arr.size else float("nan")
 
 
-def score_replay(session: Any, res: ReplayResult, pinch_window_s: float = 0.15) -> ReplayScore:
+def score_replay(session: Session, res: ReplayResult, pinch_window_s: float = 0.15) -> ReplayScore:
     """Tracking error of the HOOV poses against ground truth; pinch precision/recall against labels."""
     p = res.pipeline
     t_imu = np.asarray(session.imu.t, np.float64)

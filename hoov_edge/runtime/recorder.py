@@ -10,11 +10,17 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from hoov_edge._types import F64
 from hoov_edge.data.session import SessionWriter
+
+if TYPE_CHECKING:
+    from hoov_edge.headset.protocol import Frame
+    from hoov_edge.transport.codec import DeviceHello
 
 NAN3 = (math.nan, math.nan, math.nan)
 NAN4 = (math.nan, math.nan, math.nan, math.nan)
@@ -29,7 +35,7 @@ class Recorder:
         self.frame_rows = 0
         self._device_written = False
 
-    def device(self, hello: Any) -> None:
+    def device(self, hello: DeviceHello | None) -> None:
         """Record the wristband's HELLO (scales) in the session meta once."""
         if self._device_written or hello is None:
             return
@@ -49,13 +55,13 @@ class Recorder:
         )
         self._device_written = True
 
-    def imu(self, t: Any, acc: Any, gyro: Any, raw: Any, recv_wall: float) -> None:
+    def imu(self, t: F64, acc: F64, gyro: F64, raw: ArrayLike, recv_wall: float) -> None:
         raw = np.asarray(raw)
         n = len(t)
         self.writer.write_imu(t, acc, gyro, raw[:, :3], raw[:, 3:], np.full(n, recv_wall))
         self.imu_rows += n
 
-    def frame(self, fr: Any) -> None:
+    def frame(self, fr: Frame) -> None:
         if fr.head is not None:
             self.writer.write_head([fr.t], [fr.head.p], [fr.head.q])
         if fr.hand_tracked and fr.hand is not None:

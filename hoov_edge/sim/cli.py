@@ -61,7 +61,7 @@ def _tasks(text: str) -> tuple[str, ...]:
     return names
 
 
-def register(subparsers: Any) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = subparsers.add_parser(
         "simulate",
         help="write synthetic sessions (MCAP session files with ground truth)",
