@@ -5,11 +5,13 @@ from __future__ import annotations
 import math
 import os
 import time
-from typing import Any
+from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hoov_edge import geometry as g
+from hoov_edge._types import F64
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion import native
 from hoov_edge.fusion.ekf import OrientationEKF, run_batch
@@ -120,14 +122,14 @@ def fuse_session_speed(seed: int = 11, duration: float = 20.0, repeats: int = 3)
 
 def synthetic_head(
     dur: float = 60.0, rate: float = 72.0, jitter: float = 0.002, drop: float = 0.02, seed: int = 0
-) -> tuple[Any, Any, Any, Any]:
+) -> tuple[Callable[[ArrayLike], tuple[F64, F64]], F64, F64, F64]:
     """Synthetic head motion (VR-like: yaw sweeps up to ~+-60 deg, pitch nods, cm-level sway) sampled by a
     jittery headset: returns (true-pose function, frame stamps, frame positions, frame quaternions)."""
     rng = np.random.default_rng(seed)
     fy = rng.uniform(0.15, 0.35, 3)
     ph = rng.uniform(0, 2 * np.pi, 8)
 
-    def pose(t: Any) -> tuple[Any, Any]:
+    def pose(t: ArrayLike) -> tuple[F64, F64]:
         t = np.asarray(t, np.float64)
         yaw = 0.7 * np.sin(2 * np.pi * fy[0] * t + ph[0]) + 0.3 * np.sin(2 * np.pi * 0.9 * t + ph[1])
         pitch = 0.25 * np.sin(2 * np.pi * fy[1] * t + ph[2]) + 0.1 * np.sin(2 * np.pi * 1.7 * t + ph[3])

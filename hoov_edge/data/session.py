@@ -43,7 +43,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike, DTypeLike, NDArray
 
 from hoov_edge import geometry as geo
 
@@ -257,7 +257,7 @@ _IMU_FIELDS = {"t": ("<f8", ()), "t_host": ("<f8", ()), "acc": ("<f8", (3,)), "g
 _RAW_FIELDS = {"raw_acc": ("<i2", (3,)), "raw_gyro": ("<i2", (3,))}
 
 
-def _as2d(name: str, a: ArrayLike, n: int, width: int, dtype: Any = np.float64) -> np.ndarray:
+def _as2d(name: str, a: ArrayLike, n: int, width: int, dtype: DTypeLike = np.float64) -> np.ndarray:
     arr = np.asarray(a, dtype=dtype)
     want = (n,) if width == 0 else (n, width)
     if arr.shape != want:
@@ -279,7 +279,7 @@ class SessionWriter:
     def __init__(
         self,
         path: str | os.PathLike[str],
-        meta: Mapping[str, Any] | None = None,
+        meta: Mapping[str, object] | None = None,
         *,
         flush_every_s: float = 0.5,
         max_buffer_rows: int = 8192,
@@ -416,7 +416,7 @@ class SessionWriter:
         self._append("/gt", np.dtype(spec), cols, n)
         self._maybe_flush()
 
-    def write_label(self, kind: str, t0: float, t1: float | None = None, **data: Any) -> None:
+    def write_label(self, kind: str, t0: float, t1: float | None = None, **data: object) -> None:
         """Append a label (``t1`` defaults to ``t0``: an event)."""
         lab = Label(str(kind), float(t0), float(t0 if t1 is None else t1), dict(data))
         if not (math.isfinite(lab.t0) and math.isfinite(lab.t1)) or lab.t1 < lab.t0:
@@ -427,7 +427,7 @@ class SessionWriter:
         self._rows["/labels"] += 1
 
     def write_json(
-        self, topic: str, schema_name: str, schema: str, t: float, message: Mapping[str, Any]
+        self, topic: str, schema_name: str, schema: str, t: float, message: Mapping[str, object]
     ) -> None:
         """Append one JSON message (log time ``t`` s) on a channel whose schema is a JSON Schema, e.g.
         Foxglove's ``foxglove.FrameTransform`` (:mod:`hoov_edge.data.foxglove`). Readers of this format
@@ -459,7 +459,7 @@ class SessionWriter:
         self._json_times[topic].append(_ns(float(t)))
         self._rows[topic] += 1
 
-    def update_meta(self, update: Mapping[str, Any]) -> None:
+    def update_meta(self, update: Mapping[str, object]) -> None:
         """Append a metadata update (merged over the initial meta on reading), e.g. the duration."""
         self._require_open()
         self.flush()
@@ -853,7 +853,7 @@ def _cat(parts: Mapping[str, list[np.ndarray]], topic: str) -> np.ndarray | None
     return np.concatenate(p)
 
 
-def _col(rec: np.ndarray, name: str, dtype: Any = np.float64) -> np.ndarray | None:
+def _col(rec: np.ndarray, name: str, dtype: DTypeLike = np.float64) -> np.ndarray | None:
     if rec.dtype.names is None or name not in rec.dtype.names:
         return None
     return np.ascontiguousarray(rec[name], dtype=dtype)

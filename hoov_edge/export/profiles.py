@@ -239,7 +239,7 @@ _SECTIONS: dict[str, type] = {
 _TOP = {"name", "description", "target", "precision", "graphs", "opset", *_SECTIONS}
 
 
-def _coerce(where: str, key: str, value: Any, default: Any, ftype: Any) -> Any:
+def _coerce(where: str, key: str, value: object, default: object, ftype: object) -> Any:
     t = str(ftype)
     if "tuple[float, float]" in t:
         if value is None:
@@ -276,7 +276,7 @@ def _coerce(where: str, key: str, value: Any, default: Any, ftype: Any) -> Any:
     return value
 
 
-def _section(where: str, name: str, raw: Any, cls: type) -> Any:
+def _section(where: str, name: str, raw: object, cls: type) -> Any:
     if raw is None:
         return cls()
     if not isinstance(raw, dict):

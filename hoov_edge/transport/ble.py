@@ -18,7 +18,7 @@ import contextlib
 import logging
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hoov_edge.transport.base import LinkEvent, Transport
 from hoov_edge.transport.codec import (
@@ -31,6 +31,11 @@ from hoov_edge.transport.codec import (
     encode,
     payload_decoder,
 )
+
+if TYPE_CHECKING:
+    from bleak import BleakClient, BleakScanner
+    from bleak.backends.device import BLEDevice
+    from bleak.backends.scanner import AdvertisementData
 
 log = logging.getLogger(__name__)
 DEFAULT_NAME = "HOOV"
@@ -45,8 +50,8 @@ class BleTransport(Transport):
         address: str | None = None,
         scan_timeout_s: float = 5.0,
         reconnect_s: float = 1.0,
-        scanner: Any = None,
-        client_factory: Callable[..., Any] | None = None,
+        scanner: type[BleakScanner] | None = None,
+        client_factory: Callable[..., BleakClient] | None = None,
         max_queue: int = 4096,
     ) -> None:
         super().__init__(max_queue=max_queue)
@@ -61,7 +66,7 @@ class BleTransport(Transport):
             client_factory = client_factory or BleakClient
         self._scanner = scanner
         self._client_factory = client_factory
-        self._client: Any = None
+        self._client: BleakClient | None = None
         self._task: asyncio.Task[None] | None = None
         self._disconnected = asyncio.Event()
         self.device_name: str | None = None
@@ -72,7 +77,7 @@ class BleTransport(Transport):
         return f"ble {self.device_name or self.want_name or self.address or '(scan)'}"
 
     # ----------------------------------------------------------------------------- scanning
-    def _matches(self, device: Any, adv: Any) -> bool:
+    def _matches(self, device: BLEDevice, adv: AdvertisementData) -> bool:
         if self.address is not None:
             return str(device.address).lower() == self.address.lower()
         name = (getattr(adv, "local_name", None) or getattr(device, "name", None) or "").strip()
@@ -81,10 +86,10 @@ class BleTransport(Transport):
         uuids = [u.lower() for u in (getattr(adv, "service_uuids", None) or [])]
         return BLE_SERVICE_UUID in uuids or name.startswith(DEFAULT_NAME)
 
-    async def _find(self) -> Any:
+    async def _find(self) -> BLEDevice | None:
         seen: dict[str, int] = {}
 
-        def filt(device: Any, adv: Any) -> bool:
+        def filt(device: BLEDevice, adv: AdvertisementData) -> bool:
             ok = self._matches(device, adv)
             if ok:
                 seen[str(device.address)] = int(getattr(adv, "rssi", 0) or 0)
@@ -112,10 +117,10 @@ class BleTransport(Transport):
                 await client.disconnect()
         await super().close()
 
-    def _on_disconnect(self, _client: Any) -> None:
+    def _on_disconnect(self, _client: BleakClient) -> None:
         self._disconnected.set()
 
-    def _on_notify(self, _sender: Any, data: bytearray) -> None:
+    def _on_notify(self, _sender: object, data: bytearray) -> None:
         now = time.monotonic()
         self.stats.bytes_in += len(data)
         try:
@@ -125,7 +130,7 @@ class BleTransport(Transport):
             return
         self._deliver(msg, now)
 
-    async def _session(self, device: Any) -> None:
+    async def _session(self, device: BLEDevice) -> None:
         self._disconnected.clear()
         client = self._client_factory(device, disconnected_callback=self._on_disconnect)
         await client.connect()
