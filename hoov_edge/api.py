@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hoov_edge.data.session import Session
 from hoov_edge.runtime.demo import ReplayScore
+
+if TYPE_CHECKING:
+    from hoov_edge.runtime.engine import StepEngine
 
 
 def export_checkpoint(
@@ -41,7 +44,9 @@ def simulate(seed: int = 0, duration: float = 60.0, **options: Any) -> Session:
     return simulate_session(seed, SimConfig(duration=duration, **options))
 
 
-def replay(session: Session, model: Any = None, *, speed: float | None = None) -> ReplayScore:
+def replay(
+    session: Session, model: StepEngine | str | None = None, *, speed: float | None = None
+) -> ReplayScore:
     """Run ``session`` through the whole runtime (transport, fusion, tracker, onnxruntime, WebSocket to the
     example headset client) as fast as possible (or at ``speed`` x real time) and score it against its
     ground truth, as ``hoov-edge demo`` does. ``model``: an engine, export directory or shipped name."""

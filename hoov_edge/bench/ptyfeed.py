@@ -13,14 +13,17 @@ from __future__ import annotations
 import argparse
 import os
 import time
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hoov_edge.transport.codec import frame_serial
 from hoov_edge.transport.replay import session_to_wire, wire_schedule
 
+if TYPE_CHECKING:
+    from hoov_edge.data.session import Session
+
 
 def serial_schedule(
-    session: Any, samples_per_frame: int = 4, hello_every_s: float = 5.0
+    session: Session, samples_per_frame: int = 4, hello_every_s: float = 5.0
 ) -> list[tuple[float, bytes]]:
     """(device s of the data's last sample, bytes to write) in order: the replay transport's schedule
     (``wire_schedule``), each message framed for the serial link; a HELLO leads and recurs."""

@@ -12,15 +12,18 @@ One home for the rule that the live tracker (``hoov_edge.runtime.tracker.Tracker
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge.fusion.resample import FLAG_NONE  # no head pose yet
 
+if TYPE_CHECKING:
+    from hoov_edge.fusion.pipeline import FusedStream
 
-def may_hand_off(n_hist: ArrayLike, head_flag: ArrayLike) -> Any:
+
+def may_hand_off(n_hist: ArrayLike, head_flag: ArrayLike) -> bool | NDArray[np.bool_]:
     """Whether a tracked -> untracked transition at a sample may start an out-of-view interval: a tracked
     hand frame in the history and a head pose at that sample. Scalars give a bool, arrays a bool array."""
     ok = (np.asarray(n_hist) > 0) & (np.asarray(head_flag) != FLAG_NONE)
@@ -48,7 +51,7 @@ def segments_from_flags(tracked: ArrayLike, head_flag: ArrayLike, n_hist: ArrayL
     return out
 
 
-def out_of_view_segments(fused: Any) -> list[tuple[int, int]]:
+def out_of_view_segments(fused: FusedStream) -> list[tuple[int, int]]:
     """:func:`segments_from_flags` of a ``hoov_edge.fusion.pipeline.FusedStream``."""
     return segments_from_flags(fused.hand_tracked, fused.head_flag, fused.n_hist)
 

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 
-def _arr(v: Sequence[Any]) -> np.ndarray:
+def _arr(v: Sequence[float | None]) -> np.ndarray:
     return np.array([np.nan if a is None else float(a) for a in v])
 
 

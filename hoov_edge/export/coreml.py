@@ -17,12 +17,16 @@ import logging
 import shutil
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
 
 from hoov_edge.export.onnx_export import ExportError
+
+if TYPE_CHECKING:
+    from hoov_edge.export.profiles import Profile
+    from hoov_edge.model.layers import HoovBase
 
 NOT_HERE = "latency and fp16 accuracy need macOS: coremltools cannot run a model on Linux"
 
@@ -43,7 +47,7 @@ def _dir_mb(path: Path) -> float:
     return sum(f.stat().st_size for f in path.rglob("*") if f.is_file()) / 1e6
 
 
-def coreml_export(net: Any, profile: Any, out: Path) -> dict[str, object]:
+def coreml_export(net: HoovBase, profile: Profile, out: Path) -> dict[str, object]:
     """Convert the step to ``out/step.mlpackage`` and check its program (format, ops, I/O)."""
     try:
         import coremltools as ct

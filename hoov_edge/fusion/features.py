@@ -30,12 +30,12 @@ floats, and both give bit-identical float32 rows.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
+from hoov_edge._types import Lane
 
 FEATURE_LAYOUT_VERSION = 1
 X_DIM = 21
@@ -127,7 +127,7 @@ def handoff_frame(head_pos: ArrayLike, head_quat: ArrayLike) -> HandoffFrame:
 
 
 # ------------------------------------------------------------------------------------------ lane kernels
-def _yaw_t(fr: tuple, v0: Any, v1: Any, v2: Any) -> tuple:
+def _yaw_t(fr: tuple, v0: Lane, v1: Lane, v2: Lane) -> tuple:
     """R_L^T v for the yaw-only frame rotation (c, s) = (cos, sin) of its yaw."""
     c, sn = fr[0], fr[1]
     return (c * v0 - sn * v2, v1, sn * v0 + c * v2)

@@ -18,11 +18,16 @@ import contextlib
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import ConnectionClosed
+
+if TYPE_CHECKING:
+    from ssl import SSLContext
+
+    from hoov_edge.data.session import Session
 
 from hoov_edge.headset.protocol import (
     End,
@@ -60,7 +65,7 @@ class HeadsetClient:
         clock: str = "headset",
         keep: bool = True,
         binary: bool = False,
-        ssl: Any = None,
+        ssl: SSLContext | None = None,
         origin: str | None = None,
         takeover: bool = False,
     ) -> None:
@@ -203,7 +208,7 @@ class HeadsetClient:
 
 
 # ---------------------------------------------------------------------------------------- sessions
-def frames_from_session(session: Any, t_end: float | None = None) -> list[Frame]:
+def frames_from_session(session: Session, t_end: float | None = None) -> list[Frame]:
     """The headset stream of a recorded/simulated session as protocol frames (session timeline).
 
     Head rows and hand rows with the same timestamp become one frame (the usual case: one row of each

@@ -259,7 +259,7 @@ def _vec(obj: dict[str, object], key: str, n: int, where: str) -> tuple[float, .
     return out  # type: ignore[return-value]
 
 
-def _pose(obj: Any, where: str) -> Pose:
+def _pose(obj: object, where: str) -> Pose:
     if type(obj) is not dict:
         raise ProtocolError(f"{where}: must be an object with 'p' and 'q'")
     p = _vec(obj, "p", 3, where)

@@ -8,7 +8,6 @@ import itertools
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -95,7 +94,7 @@ class PinchCounts:
 
 
 def pinch_counts(
-    s: Session, acc: Any = None, counts: PinchCounts | None = None, mode: str = "reference"
+    s: Session, acc: F64 | None = None, counts: PinchCounts | None = None, mode: str = "reference"
 ) -> PinchCounts:
     c = counts or PinchCounts()
     t = s.imu.t
