@@ -163,7 +163,7 @@ def run_bench_export(args: argparse.Namespace) -> int:
                     }
                 )
                 print(f"  measured baseline {prec}", flush=True)
-        floors: dict[str, Any] | None = None
+        floors: dict[str, float] | None = None
         if getattr(args, "floors", False) and exported:
             from hoov_edge.bench.floors import format_floors, measure_floors
 

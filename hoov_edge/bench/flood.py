@@ -29,9 +29,12 @@ import tempfile
 import threading
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from hoov_edge.runtime.engine import StepEngine
 
 FRAME_HZ = 72.0
 
@@ -178,7 +181,7 @@ def _role_flood(host: str, port: int, token: str, rate: float, seconds: float) -
 # -------------------------------------------------------------------------------------- one run
 async def _one_run(
     name: str,
-    engine: Any,
+    engine: StepEngine | None,
     seconds: float,
     rate: float,
     limits: bool,

@@ -17,8 +17,8 @@ from __future__ import annotations
 import os
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import onnx
@@ -61,7 +61,7 @@ def _chain_model(shapes: list[tuple[int, int]], seed: int = 0) -> onnx.ModelProt
     return helper.make_model(graph, opset_imports=[helper.make_opsetid("", 18)])
 
 
-def _median_ms(fn: Any, runs: int, warmup: int = 20) -> float:
+def _median_ms(fn: Callable[..., object], runs: int, warmup: int = 20) -> float:
     for _ in range(warmup):
         fn()
     ts = []

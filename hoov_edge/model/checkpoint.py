@@ -57,7 +57,7 @@ def weights_sha256(tensors: dict[str, Tensor]) -> str:
     return h.hexdigest()
 
 
-def _json_dumps(obj: Any, what: str) -> str:
+def _json_dumps(obj: object, what: str) -> str:
     try:
         return json.dumps(obj, sort_keys=True, allow_nan=False)
     except (TypeError, ValueError) as exc:

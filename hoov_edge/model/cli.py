@@ -7,7 +7,10 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Iterable
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from hoov_edge.fusion.pipeline import FusionConfig
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -379,7 +382,9 @@ def _user_of(src: Any) -> str | None:
         return None
 
 
-def _reasons(srcs: list, fov: str, fusion: Any, cache: str | None, rate_policy: str) -> list[str]:
+def _reasons(
+    srcs: list, fov: str, fusion: FusionConfig | None, cache: str | None, rate_policy: str
+) -> list[str]:
     """Why each source gave no window at ``fov`` (one line per file)."""
     from hoov_edge.data.dataset import build_windows
 
