@@ -27,13 +27,16 @@ import math
 import os
 import struct
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import torch
 from torch import Tensor
 
 from hoov_edge import __version__
 from hoov_edge.model.config import STEP_SAMPLES, HoovConfig
+
+if TYPE_CHECKING:
+    from hoov_edge.model.layers import HoovBase
 
 FORMAT_NAME = "hoov-edge-checkpoint"
 FORMAT_VERSION = 1
@@ -66,7 +69,7 @@ def _json_dumps(obj: object, what: str) -> str:
 
 def save_checkpoint(
     path: str | os.PathLike[str],
-    net: torch.nn.Module,
+    net: HoovBase,
     *,
     provenance: dict[str, object],
     scores: dict[str, object],
@@ -92,7 +95,7 @@ def save_checkpoint(
         "feature_layout": cfg.feature_layout,
         "sample_rate": cfg.sample_rate,
         "step_samples": STEP_SAMPLES,
-        "normalisation": net.normalisation(),  # type: ignore[operator]
+        "normalisation": net.normalisation(),
         "provenance": provenance,
         "scores": scores,
         "weights_sha256": weights_sha256(tensors),

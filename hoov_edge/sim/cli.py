@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Protocol
 
 SEED_STRIDE = 1_000_003  # session seeds of run seed S: S * SEED_STRIDE + i
 
@@ -93,7 +93,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     st.set_defaults(func=_stats)
 
 
-def _progress(n: int, disable: bool) -> Any:
+class _Progress(Protocol):
+    """What the simulate loop uses of a progress bar (tqdm's, or the plain counter below)."""
+
+    def update(self, n: int = 1, /) -> object: ...
+
+    def close(self) -> object: ...
+
+
+def _progress(n: int, disable: bool) -> _Progress:
     try:
         from tqdm import tqdm
     except ModuleNotFoundError:  # tqdm is optional: a plain counter on stderr
