@@ -44,7 +44,7 @@ if TYPE_CHECKING:
 
     from hoov_edge.data.dataset import Window
     from hoov_edge.export.graphs import FusedReferenceStep, FusedRMTStep
-    from hoov_edge.export.profiles import Profile
+    from hoov_edge.export.profiles import ExportKwargs, Profile
     from hoov_edge.model.layers import HoovBase
 
 SIGNATURE = "serving_default"
@@ -240,7 +240,7 @@ def file_mb(path: Path) -> float:
 
 
 def step_module(
-    net: HoovBase, kwargs: dict[str, Any]
+    net: HoovBase, kwargs: ExportKwargs
 ) -> tuple[FusedReferenceStep | FusedRMTStep, tuple[torch.Tensor, ...]]:
     """The fused torch step module of the ONNX export's settings and its example inputs."""
     from hoov_edge.export.graphs import FusedReferenceInit, FusedReferenceStep, FusedRMTStep

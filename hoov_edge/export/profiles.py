@@ -18,7 +18,7 @@ import sys
 from dataclasses import dataclass, field
 from importlib.resources.abc import Traversable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -45,6 +45,18 @@ QUANT_TYPES = ("u8", "s8", "u16", "s16")
 
 class ProfileError(ValueError):
     """A target profile that cannot be used (missing, bad TOML, unknown keys, impossible settings)."""
+
+
+class ExportKwargs(TypedDict):
+    """A profile's keyword arguments for ``onnx_export.export_graph`` (:meth:`Profile.export_kwargs`)."""
+
+    opset: int
+    fused: bool
+    cache: str
+    conv_gemm: bool
+    split_segment: bool
+    attention: str
+    mobile: bool
 
 
 @dataclass(frozen=True)
@@ -196,7 +208,7 @@ class Profile:
             ("segment",) if self.split_for(variant) and "step" in self.quantization.graphs else ()
         )
 
-    def export_kwargs(self, variant: str) -> dict[str, Any]:
+    def export_kwargs(self, variant: str) -> ExportKwargs:
         """The ``onnx_export.export_graph`` settings of this profile for a network of ``variant``."""
         e = self.export
         return {

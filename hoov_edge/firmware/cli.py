@@ -22,7 +22,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 REPO = Path(__file__).resolve().parents[2]
 FIRMWARE_DIR = REPO / "firmware"
@@ -307,9 +307,20 @@ def sim_check(
 
 # ---- flash --------------------------------------------------------------------------------------------
 
+
+class _BoardFields(TypedDict):
+    target: str  # west board target
+    method: str  # "pyocd" | "uf2"
+    image: str  # the build's image file name
+
+
+class Board(_BoardFields, total=False):
+    app_base: int  # UF2 boards: the lowest application address the bootloader takes
+
+
 #: Boards with an overlay in firmware/zephyr/boards: west board target, build directory under firmware/,
 #: how they are flashed, and (UF2 boards) the lowest application address their bootloader takes.
-BOARDS: dict[str, dict[str, Any]] = {
+BOARDS: dict[str, Board] = {
     "nrf52840dk": {"target": "nrf52840dk/nrf52840", "method": "pyocd", "image": "zephyr.hex"},
     "xiao_ble": {"target": "xiao_ble/nrf52840", "method": "uf2", "image": "zephyr.uf2", "app_base": 0x27000},
     "feather_nrf52840": {
