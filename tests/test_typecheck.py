@@ -16,9 +16,9 @@ else:
     import tomli as tomllib
 
 PKG = Path(__file__).resolve().parent.parent / "hoov_edge"
-MAX_IGNORED_MODULES = 20
-MAX_TYPE_IGNORES = 55
-MAX_ANY = 599
+MAX_IGNORED_MODULES = 11
+MAX_TYPE_IGNORES = 45
+MAX_ANY = 179
 
 
 def _sources() -> list[Path]:
