@@ -18,7 +18,7 @@ else:
 PKG = Path(__file__).resolve().parent.parent / "hoov_edge"
 MAX_IGNORED_MODULES = 11
 MAX_TYPE_IGNORES = 45
-MAX_ANY = 179
+MAX_ANY = 178
 
 
 def _sources() -> list[Path]:

@@ -46,7 +46,7 @@ from hoov_edge.runtime.engine import StepEngine
 class ExportFailed(RuntimeError):
     """The export ran but missed thresholds (``report`` holds the details)."""
 
-    def __init__(self, message: str, report: dict[str, Any]) -> None:
+    def __init__(self, message: str, report: dict[str, object]) -> None:
         super().__init__(message)
         self.report = report
 
