@@ -5,6 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hoov_edge.export.profiles import Profile
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -74,7 +78,7 @@ def _export(args: argparse.Namespace) -> int:
 
 def export_one(
     checkpoint: str,
-    profile: object,
+    profile: Profile,
     out: str,
     *,
     latency: bool = True,
@@ -89,7 +93,7 @@ def export_one(
     try:
         rep = run_export(
             checkpoint,
-            profile,  # type: ignore[arg-type]
+            profile,
             out,
             latency=latency,
             quiet=quiet,

@@ -9,6 +9,7 @@ replace: mean wrist position error (cm) and mean rotation error (deg) per token 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,6 +18,11 @@ from hoov_edge import geometry as g
 from hoov_edge.data.dataset import Window
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion.pipeline import fuse_session, segment_features
+
+if TYPE_CHECKING:
+    from types import SimpleNamespace
+
+    from hoov_edge.data.session import Session
 
 STEP = 8
 
@@ -36,9 +42,9 @@ class WindowSet:
 
 
 def windows_from_session(
-    session: object, seed: int, min_tokens: int, max_tokens: int, skipped: dict[str, int]
+    session: Session | SimpleNamespace, seed: int, min_tokens: int, max_tokens: int, skipped: dict[str, int]
 ) -> list[Window]:
-    imu, head, hand, gt = session.imu, session.head, session.hand, session.gt  # type: ignore[attr-defined]
+    imu, head, hand, gt = session.imu, session.head, session.hand, session.gt
     fused = fuse_session(
         imu.t, imu.acc, imu.gyro, head.t, head.pos, head.quat, hand.t, hand.pos, hand.quat, hand.tracked
     )
@@ -60,6 +66,7 @@ def windows_from_session(
             skipped["no_handoff_state"] = skipped.get("no_handoff_state", 0) + 1
             continue
         idx = start + STEP * np.arange(tokens) + (STEP - 1)  # pose of a token = its last sample
+        assert gt is not None  # windows need ground truth (both callers' sessions have it)
         target = F.encode_target(frame, gt.wrist_pos[idx], gt.wrist_quat[idx])
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(s)) and np.all(np.isfinite(target))):
             skipped["non_finite"] = skipped.get("non_finite", 0) + 1
