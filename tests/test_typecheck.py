@@ -17,7 +17,7 @@ else:
 
 PKG = Path(__file__).resolve().parent.parent / "hoov_edge"
 MAX_IGNORED_MODULES = 11
-MAX_TYPE_IGNORES = 43
+MAX_TYPE_IGNORES = 42
 MAX_ANY = 178
 
 

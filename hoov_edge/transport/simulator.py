@@ -99,7 +99,7 @@ class FirmwareSimulator:
 
     def start(self, timeout: float = 5.0) -> str:
         self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-        assert self.proc.stdout is not None
+        assert self.proc.stdout is not None and self.proc.stderr is not None  # both piped
         deadline = time.monotonic() + timeout
         line = b""
         while time.monotonic() < deadline:
@@ -110,7 +110,7 @@ class FirmwareSimulator:
                 break
         path = line.decode(errors="replace").strip()
         if not path.startswith("/dev/"):
-            err = self.proc.stderr.read().decode(errors="replace") if self.proc.poll() is not None else ""  # type: ignore[union-attr]
+            err = self.proc.stderr.read().decode(errors="replace") if self.proc.poll() is not None else ""
             self.stop()
             raise SimulatorError(f"hoov_sim did not print a pty path (got {path!r}) {err[-300:]}")
         self.port = path
