@@ -18,7 +18,7 @@ else:
 PKG = Path(__file__).resolve().parent.parent / "hoov_edge"
 MAX_IGNORED_MODULES = 11
 MAX_TYPE_IGNORES = 42
-MAX_ANY = 178
+MAX_ANY = 176
 
 
 def _sources() -> list[Path]:

@@ -292,7 +292,7 @@ def litert_export(
     torch_poses: Callable[[Window], np.ndarray],
     note: Callable[[str], None] = print,
     sim_calib_windows: Sequence[Window] = (),
-) -> dict[str, Any]:
+) -> dict[str, object]:
     """Write ``out/step_<precision>.tflite`` for the profile's ``[litert] precisions`` and check each:
     parity against the fp32 ONNX step (closed loop, max abs pose difference), accuracy in cm on the
     profile's evaluation windows and on real BROAD windows not used for calibration, op histogram, size,
@@ -348,7 +348,7 @@ def litert_export(
         stp = TfliteStepper(init_onnx, path, xnnpack=xnn)
         par = max(float(np.abs(stp.poses(w) - r).max()) for w, r in zip(par_ws, onnx_ref, strict=True))
         acc = accuracy([stp.poses(w) for w in eval_windows], list(eval_windows))
-        row: dict[str, Any] = {
+        row: dict[str, object] = {
             "file": path.name,
             "size_mb": round(file_mb(path), 3),
             "ops": tflite_ops(path),
