@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hoov_edge.data.session import Session
 from hoov_edge.runtime.demo import ReplayScore
+
+if TYPE_CHECKING:
+    from hoov_edge.runtime.engine import StepEngine
 
 
 def export_checkpoint(
@@ -16,7 +19,7 @@ def export_checkpoint(
     *,
     latency: bool = False,
     quiet: bool = True,
-) -> dict[str, Any]:
+) -> dict[str, object]:
     """Export a checkpoint (a path, or a shipped name such as ``hoov-reference``) for a target profile
     (``hoov-edge export --list-targets``) into ``out``; returns the report (``out/report.json``).
 
@@ -38,7 +41,9 @@ def simulate(seed: int = 0, duration: float = 60.0, **options: Any) -> Session:
     return simulate_session(seed, SimConfig(duration=duration, **options))
 
 
-def replay(session: Session, model: Any = None, *, speed: float | None = None) -> ReplayScore:
+def replay(
+    session: Session, model: StepEngine | str | None = None, *, speed: float | None = None
+) -> ReplayScore:
     """Run ``session`` through the whole runtime (transport, fusion, tracker, onnxruntime, WebSocket to the
     example headset client) as fast as possible (or at ``speed`` x real time) and score it against its
     ground truth, as ``hoov-edge demo`` does. ``model``: an engine, export directory or shipped name."""

@@ -20,7 +20,6 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import onnx
@@ -64,7 +63,7 @@ def _chain_model(shapes: list[tuple[int, int]], seed: int = 0) -> onnx.ModelProt
     return helper.make_model(graph, opset_imports=[helper.make_opsetid("", 18)])
 
 
-def _median_ms(fn: Any, runs: int, warmup: int = 20) -> float:
+def _median_ms(fn: Callable[..., object], runs: int, warmup: int = 20) -> float:
     for _ in range(warmup):
         fn()
     ts = []
@@ -75,7 +74,7 @@ def _median_ms(fn: Any, runs: int, warmup: int = 20) -> float:
     return float(np.median(ts))
 
 
-def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[str, Any]:
+def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[str, float]:
     """The three floors for the weight shapes of ``step_path`` (see the module docstring)."""
     shapes = weight_shapes(step_path)
     if not shapes:
@@ -89,7 +88,7 @@ def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[s
         for w, x in zip(ws, xs, strict=True):
             w @ x
 
-    out: dict[str, Any] = {
+    out: dict[str, float] = {
         "matrices": len(shapes),
         "weights_mb_fp32": n_bytes / 1e6,
         "macs": int(sum(a * b for a, b in shapes)),
@@ -107,7 +106,7 @@ def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[s
     return out
 
 
-def format_floors(f: dict[str, Any]) -> str:
+def format_floors(f: dict[str, float]) -> str:
     return (
         f"weight floors of the step ({f['matrices']} weight matrices, {f['macs'] / 1e6:.2f} M MACs, "
         f"{f['weights_mb_fp32']:.1f} MB fp32), 1 thread: numpy fp32 matrix-vector {f['gemv_fp32_ms']:.3f} ms "

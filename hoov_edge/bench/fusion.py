@@ -5,11 +5,13 @@ from __future__ import annotations
 import math
 import os
 import time
-from typing import Any
+from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hoov_edge import geometry as g
+from hoov_edge._types import F64
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion import native
 from hoov_edge.fusion.ekf import OrientationEKF, run_batch
@@ -33,9 +35,9 @@ def _signals(n: int, seed: int = 0) -> tuple[list, list, list]:
     return t.tolist(), [tuple(v) for v in gyro.tolist()], [tuple(v) for v in acc.tolist()]
 
 
-def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -> dict[str, Any]:
+def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -> dict[str, object]:
     t, gyro, acc = _signals(samples)
-    out: dict[str, Any] = {"cpu_count": os.cpu_count() or 0, "load_avg_1min": float(os.getloadavg()[0])}
+    out: dict[str, object] = {"cpu_count": os.cpu_count() or 0, "load_avg_1min": float(os.getloadavg()[0])}
     out["kernels"] = native.status()
     # the streaming (per-sample) kernels: compiled where available (the default), and the Python forms
     for prefix, nat in (("stream", True), ("python_stream", False)):
@@ -120,14 +122,14 @@ def fuse_session_speed(seed: int = 11, duration: float = 20.0, repeats: int = 3)
 
 def synthetic_head(
     dur: float = 60.0, rate: float = 72.0, jitter: float = 0.002, drop: float = 0.02, seed: int = 0
-) -> tuple[Any, Any, Any, Any]:
+) -> tuple[Callable[[ArrayLike], tuple[F64, F64]], F64, F64, F64]:
     """Synthetic head motion (VR-like: yaw sweeps up to ~+-60 deg, pitch nods, cm-level sway) sampled by a
     jittery headset: returns (true-pose function, frame stamps, frame positions, frame quaternions)."""
     rng = np.random.default_rng(seed)
     fy = rng.uniform(0.15, 0.35, 3)
     ph = rng.uniform(0, 2 * np.pi, 8)
 
-    def pose(t: Any) -> tuple[Any, Any]:
+    def pose(t: ArrayLike) -> tuple[F64, F64]:
         t = np.asarray(t, np.float64)
         yaw = 0.7 * np.sin(2 * np.pi * fy[0] * t + ph[0]) + 0.3 * np.sin(2 * np.pi * 0.9 * t + ph[1])
         pitch = 0.25 * np.sin(2 * np.pi * fy[1] * t + ph[2]) + 0.1 * np.sin(2 * np.pi * 1.7 * t + ph[3])
@@ -151,7 +153,7 @@ def synthetic_head(
     return pose, tf, p, q
 
 
-def resample_study(imu_rate: float = 427.0, seed: int = 0) -> list[dict[str, Any]]:
+def resample_study(imu_rate: float = 427.0, seed: int = 0) -> list[dict[str, object]]:
     """Causal head resampling: fixed delay vs extrapolation, errors against the true head pose."""
     from hoov_edge.fusion.resample import FLAG_HELD, FLAG_OK, ResampleConfig, resample_causal
 

@@ -52,7 +52,7 @@ class TokenErrors:
     n_windows: int
 
 
-def token_errors(ws: WindowSet, preds: Sequence[NDArray[Any]]) -> TokenErrors:
+def token_errors(ws: WindowSet, preds: Sequence[NDArray[np.float64]]) -> TokenErrors:
     """Errors of ``preds`` (one (T/8, 9) array per window of ``ws``) against the window targets."""
     if len(preds) != len(ws):
         raise ValueError(f"{len(preds)} predictions for {len(ws)} windows")
@@ -106,7 +106,7 @@ def _cm(v: float) -> float:
 
 def summarize(e: TokenErrors) -> dict[str, Any]:
     """The table row (cm / deg) of one predictor on one window set (strict JSON; NaN-free: empty -> None)."""
-    out: dict[str, Any] = {"windows": e.n_windows, "tokens": int(e.pos.size)}
+    out: dict[str, object] = {"windows": e.n_windows, "tokens": int(e.pos.size)}
     if e.pos.size == 0:
         out.update(pos_mean_cm=None, pos_median_cm=None, pos_within_user_std_cm=None, rot_mean_deg=None)
         return out
@@ -151,7 +151,7 @@ def summarize(e: TokenErrors) -> dict[str, Any]:
     return out
 
 
-def error_curve(e: TokenErrors, bin_s: float = 0.25, t_max: float | None = None) -> dict[str, Any]:
+def error_curve(e: TokenErrors, bin_s: float = 0.25, t_max: float | None = None) -> dict[str, object]:
     """Position error (cm) vs time since hand-off in bins of ``bin_s``: mean, median, 5th and 95th
     percentile, token count per bin; plus the histogram of interval durations (windows per bin)."""
     if bin_s <= 0:
@@ -171,7 +171,11 @@ def error_curve(e: TokenErrors, bin_s: float = 0.25, t_max: float | None = None)
     nb = max(1, int(np.ceil(top / bin_s + 1e-9)))
     idx = np.minimum((e.t_since / bin_s).astype(np.int64), nb - 1)
     keep = e.t_since <= top + 1e-9
-    mean, med, p5, p95, n = [], [], [], [], []
+    mean: list[float | None] = []
+    med: list[float | None] = []
+    p5: list[float | None] = []
+    p95: list[float | None] = []
+    n: list[int] = []
     for b in range(nb):
         v = e.pos[(idx == b) & keep] * 100.0
         n.append(int(v.size))

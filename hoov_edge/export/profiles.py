@@ -18,7 +18,7 @@ import sys
 from dataclasses import dataclass, field
 from importlib.resources.abc import Traversable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -45,6 +45,18 @@ QUANT_TYPES = ("u8", "s8", "u16", "s16")
 
 class ProfileError(ValueError):
     """A target profile that cannot be used (missing, bad TOML, unknown keys, impossible settings)."""
+
+
+class ExportKwargs(TypedDict):
+    """A profile's keyword arguments for ``onnx_export.export_graph`` (:meth:`Profile.export_kwargs`)."""
+
+    opset: int
+    fused: bool
+    cache: str
+    conv_gemm: bool
+    split_segment: bool
+    attention: str
+    mobile: bool
 
 
 @dataclass(frozen=True)
@@ -196,7 +208,7 @@ class Profile:
             ("segment",) if self.split_for(variant) and "step" in self.quantization.graphs else ()
         )
 
-    def export_kwargs(self, variant: str) -> dict[str, Any]:
+    def export_kwargs(self, variant: str) -> ExportKwargs:
         """The ``onnx_export.export_graph`` settings of this profile for a network of ``variant``."""
         e = self.export
         return {
@@ -220,7 +232,7 @@ class Profile:
         i = self.graphs.index("step") + 1
         return (*self.graphs[:i], "segment", *self.graphs[i:])
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, object]:
         return dataclasses.asdict(self)
 
 
@@ -239,7 +251,7 @@ _SECTIONS: dict[str, type] = {
 _TOP = {"name", "description", "target", "precision", "graphs", "opset", *_SECTIONS}
 
 
-def _coerce(where: str, key: str, value: Any, default: Any, ftype: Any) -> Any:
+def _coerce(where: str, key: str, value: object, default: object, ftype: object) -> Any:
     t = str(ftype)
     if "tuple[float, float]" in t:
         if value is None:
@@ -276,7 +288,7 @@ def _coerce(where: str, key: str, value: Any, default: Any, ftype: Any) -> Any:
     return value
 
 
-def _section(where: str, name: str, raw: Any, cls: type) -> Any:
+def _section(where: str, name: str, raw: object, cls: type) -> Any:
     if raw is None:
         return cls()
     if not isinstance(raw, dict):
@@ -293,7 +305,7 @@ def _section(where: str, name: str, raw: Any, cls: type) -> Any:
     return cls(**kw)
 
 
-def parse_profile(data: dict[str, Any], where: str = "profile") -> Profile:
+def parse_profile(data: dict[str, object], where: str = "profile") -> Profile:
     unknown = sorted(set(data) - _TOP)
     if unknown:
         raise ProfileError(f"{where}: unknown top-level keys {unknown} (known: {sorted(_TOP)})")

@@ -27,13 +27,16 @@ import math
 import os
 import struct
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import torch
 from torch import Tensor
 
 from hoov_edge import __version__
 from hoov_edge.model.config import STEP_SAMPLES, HoovConfig
+
+if TYPE_CHECKING:
+    from hoov_edge.model.layers import HoovBase
 
 FORMAT_NAME = "hoov-edge-checkpoint"
 FORMAT_VERSION = 1
@@ -57,7 +60,7 @@ def weights_sha256(tensors: dict[str, Tensor]) -> str:
     return h.hexdigest()
 
 
-def _json_dumps(obj: Any, what: str) -> str:
+def _json_dumps(obj: object, what: str) -> str:
     try:
         return json.dumps(obj, sort_keys=True, allow_nan=False)
     except (TypeError, ValueError) as exc:
@@ -66,11 +69,11 @@ def _json_dumps(obj: Any, what: str) -> str:
 
 def save_checkpoint(
     path: str | os.PathLike[str],
-    net: torch.nn.Module,
+    net: HoovBase,
     *,
-    provenance: dict[str, Any],
-    scores: dict[str, Any],
-) -> dict[str, Any]:
+    provenance: dict[str, object],
+    scores: dict[str, object],
+) -> dict[str, object]:
     """Write ``net`` (a HoovReference / HoovRMT) to ``path`` (.safetensors); returns the header written."""
     from safetensors.torch import save_file
 
@@ -83,7 +86,7 @@ def save_checkpoint(
     for name, t in tensors.items():
         if t.is_floating_point() and not torch.isfinite(t).all():
             raise ValueError(f"tensor {name} has non-finite values; refusing to save")
-    header: dict[str, Any] = {
+    header: dict[str, object] = {
         "format": FORMAT_NAME,
         "format_version": FORMAT_VERSION,
         "hoov_edge_version": __version__,
@@ -92,7 +95,7 @@ def save_checkpoint(
         "feature_layout": cfg.feature_layout,
         "sample_rate": cfg.sample_rate,
         "step_samples": STEP_SAMPLES,
-        "normalisation": net.normalisation(),  # type: ignore[operator]
+        "normalisation": net.normalisation(),
         "provenance": provenance,
         "scores": scores,
         "weights_sha256": weights_sha256(tensors),
@@ -106,7 +109,7 @@ def save_checkpoint(
     return header
 
 
-def _read_safetensors_header(path: Path) -> dict[str, Any]:
+def _read_safetensors_header(path: Path) -> dict[str, object]:
     """Parse the safetensors JSON header by hand (8-byte little-endian length + JSON), with checks."""
     try:
         size = path.stat().st_size
@@ -168,7 +171,7 @@ def read_checkpoint_meta(path: str | os.PathLike[str]) -> dict[str, Any]:
     return meta
 
 
-def load_checkpoint(path: str | os.PathLike[str]) -> tuple[torch.nn.Module, dict[str, Any]]:
+def load_checkpoint(path: str | os.PathLike[str]) -> tuple[torch.nn.Module, dict[str, object]]:
     """Load a checkpoint -> (network in eval mode, header dict). Raises CheckpointError on any problem."""
     from safetensors import SafetensorError
     from safetensors.torch import load_file

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Protocol
 
 SEED_STRIDE = 1_000_003  # session seeds of run seed S: S * SEED_STRIDE + i
 
@@ -61,7 +61,7 @@ def _tasks(text: str) -> tuple[str, ...]:
     return names
 
 
-def register(subparsers: Any) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = subparsers.add_parser(
         "simulate",
         help="write synthetic sessions (MCAP session files with ground truth)",
@@ -93,7 +93,15 @@ def register(subparsers: Any) -> None:
     st.set_defaults(func=_stats)
 
 
-def _progress(n: int, disable: bool) -> Any:
+class _Progress(Protocol):
+    """What the simulate loop uses of a progress bar (tqdm's, or the plain counter below)."""
+
+    def update(self, n: int = 1, /) -> object: ...
+
+    def close(self) -> object: ...
+
+
+def _progress(n: int, disable: bool) -> _Progress:
     try:
         from tqdm import tqdm
     except ModuleNotFoundError:  # tqdm is optional: a plain counter on stderr
@@ -128,7 +136,7 @@ def _simulate(args: argparse.Namespace) -> int:
         print(f"error: --out {out} exists and is not a directory", file=sys.stderr)
         return 2
     out.mkdir(parents=True, exist_ok=True)
-    index: list[dict[str, Any]] = []
+    index: list[dict[str, object]] = []
     bar = _progress(args.sessions, args.no_progress)
     try:
         for i in range(args.sessions):
@@ -149,7 +157,9 @@ def _simulate(args: argparse.Namespace) -> int:
             s = simulate_session(seed, cfg)
             s.meta["run"] = {"seed": args.seed, "index": i, "sessions_per_body": args.sessions_per_body}
             write_session(path, s)
-            body_id = s.meta["body"]["id"]
+            body = s.meta["body"]
+            assert isinstance(body, dict)
+            body_id = body["id"]
             index.append(
                 {
                     "file": path.name,

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,7 +41,7 @@ class FovSpec:
     reacquire_s: float = 0.08
     min_dist_m: float = 0.12
 
-    def to_meta(self) -> dict[str, Any]:
+    def to_meta(self) -> dict[str, object]:
         return {
             "horizontal_deg": self.horizontal_deg,
             "up_deg": self.up_deg,
@@ -137,7 +136,9 @@ def correlated_uniform(rng: np.random.Generator, n: int, tau_frames: float = 8.0
     for i in range(1, n):  # n ~ 72 per second: cheap
         z[i] = a * z[i - 1] + e[i]
     erf = np.frompyfunc(math.erf, 1, 1)
-    return 0.5 * (1.0 + erf(z / math.sqrt(2.0)).astype(np.float64))
+    u = erf(z / math.sqrt(2.0))
+    assert isinstance(u, np.ndarray)  # an array in, an object array out
+    return 0.5 * (1.0 + u.astype(np.float64))
 
 
 @dataclass

@@ -8,7 +8,6 @@ import itertools
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -95,7 +94,7 @@ class PinchCounts:
 
 
 def pinch_counts(
-    s: Session, acc: Any = None, counts: PinchCounts | None = None, mode: str = "reference"
+    s: Session, acc: F64 | None = None, counts: PinchCounts | None = None, mode: str = "reference"
 ) -> PinchCounts:
     c = counts or PinchCounts()
     t = s.imu.t
@@ -281,7 +280,9 @@ def physics_check(seed: int = 5, duration: float = 12.0) -> dict[str, float]:
         rv = 0.5 * (w[k] + w[k + 1]) * dt + np.cross(w[k], w[k + 1]) * dt * dt / 12.0
         q = geo.quat_mul(q, geo.quat_from_rotvec(rv))
     gyro_err = float(np.degrees(geo.quat_angle(q, s.gt.imu_quat[n])))
-    r = np.array(s.meta["device"]["mount_offset_forearm_m"])
+    device = s.meta["device"]
+    assert isinstance(device, dict)
+    r = np.array(device["mount_offset_forearm_m"])
     worst = 0.0
     for t0 in np.arange(0.5, duration - 1.5, 1.0):
         i0, i1 = int(np.searchsorted(t, t0)), int(np.searchsorted(t, t0 + 1.0))
