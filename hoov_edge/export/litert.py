@@ -215,6 +215,7 @@ class TfliteStepper:
     def __init__(self, init_onnx: Path, step_path: Path, xnnpack: bool = True) -> None:
         from hoov_edge.export.quantize import cpu_session
 
+        self.path = step_path
         self._init = cpu_session(init_onnx)
         self.names = [o.name.removeprefix("state_out.") for o in self._init.get_outputs()]
         _, self._step = _interpreter(step_path, xnnpack=xnnpack)
@@ -234,7 +235,11 @@ class TfliteStepper:
 
     def step(self, x8: np.ndarray) -> np.ndarray:
         feed = {k: _quantise(v, self._qin.get(k)) for k, v in self.feed(x8).items()}
-        out = {k: _dequantise(v, self._qout.get(k)) for k, v in self._step(**feed).items()}
+        try:
+            raw = self._step(**feed)
+        except RuntimeError as exc:  # a kernel refusing a value (e.g. a quantised divisor at its zero point)
+            raise ExportError(f"the LiteRT interpreter failed on {self.path.name}: {exc}") from exc
+        out = {k: _dequantise(v, self._qout.get(k)) for k, v in raw.items()}
         self.state = [out[f"output_{i + 1}"] for i in range(len(self.names))]
         return np.asarray(out["output_0"], np.float64).reshape(9)
 
