@@ -65,6 +65,37 @@ def test_noise_free_specific_force_double_integrates_to_position(ideal_session, 
     assert 0.5 * imu.G * 1.0**2 > 1.0 and np.abs(aw_bad - aw).max() > 9.0
 
 
+@pytest.mark.parametrize("kind", ["oscillation", "smooth", "in_hand"])
+def test_training_motion_imu_is_consistent_with_ground_truth(kind: str) -> None:
+    """The training motions' noise-free IMU against their ground truth, full vectors (the magnitude-only
+    check is in test_data_motions.py): integrated gyro = gt.imu_quat, specific force = R^T (a - g) with
+    ``a`` the finite-difference acceleration of gt.imu_pos's motion, a constant strap mount, no clipping."""
+    cfg = SimConfig(duration=8.0, motion=kind, ideal=True)
+    s = simulate_session(2, cfg)
+    assert s.gt is not None and s.gt.imu_quat is not None and s.gt.imu_pos is not None
+    q = _integrate_gyro(s.imu.t, s.imu.gyro, s.gt.imu_quat[0])
+    err = np.degrees(geo.quat_angle(q, s.gt.imu_quat))
+    assert np.degrees(np.abs(s.imu.gyro).max()) > 50.0  # it rotates
+    assert err.max() < 0.1, f"{kind}: gyro integration drifted {err.max():.4f} deg in 8 s"
+    _, motion, _ = simulate_motion(2, cfg)
+    r = np.array(s.meta["device"]["mount_offset_forearm_m"])
+    idx = np.linspace(50, len(s.imu.t) - 50, 200).astype(int)
+    t, h = s.gt.t[idx], 1e-4
+
+    def pos(tt: np.ndarray) -> np.ndarray:
+        f = motion.kinematics(tt).forearm
+        return f.p + np.einsum("nij,j->ni", f.R, r)
+
+    np.testing.assert_allclose(pos(t), s.gt.imu_pos[idx], atol=1e-9)
+    a = (pos(t + h) - 2 * pos(t) + pos(t - h)) / h**2
+    f = np.einsum("nji,nj->ni", geo.quat_to_matrix(s.gt.imu_quat[idx]), a + G_UP)
+    np.testing.assert_allclose(s.imu.acc[idx], f, atol=0.05)
+    mount = geo.quat_mul(geo.quat_conj(s.gt.wrist_quat), s.gt.imu_quat)
+    m_meta = np.asarray(s.meta["device"]["mount_quat_forearm"], dtype=np.float64)
+    assert np.degrees(geo.quat_angle(mount, np.broadcast_to(m_meta, mount.shape))).max() < 1e-4
+    assert np.abs(s.imu.acc).max() < 0.9 * 8 * imu.G and np.abs(s.imu.gyro).max() < np.radians(0.9 * 2000)
+
+
 def test_kinematic_derivatives_match_finite_differences():
     body = sample_body(3)
     rng = np.random.default_rng(0)
