@@ -7,6 +7,7 @@ backwards, orientation updates with and without a reset, head frames with gaps a
 
 from __future__ import annotations
 
+import itertools
 import math
 import struct
 import types
@@ -331,3 +332,93 @@ def test_copy_and_pickle_carry_the_compiled_state() -> None:
 
 def test_kernel_source_builds_warning_free_and_cppcheck_clean(tmp_path) -> None:
     check_extension_source(Path(native.__file__).with_name("_ckernels.c"), tmp_path)
+
+
+@pytest.mark.parametrize("nat", [False, True])
+def test_push_block_equals_push_imu(nat: bool) -> None:
+    """``push_block`` over blocks of 1..12 samples (frames pushed between blocks, as the runtime does) gives
+    every sample's result, the X rows, the history and the statistics of one ``push_imu`` per sample, bit
+    for bit; non-finite samples included."""
+    from hoov_edge.fusion.pipeline import (
+        COL_EKF_Q,
+        COL_HEAD_FLAG,
+        COL_HEAD_P,
+        COL_HEAD_Q,
+        COL_PINCH_EVENT,
+        COL_PINCH_SCORE,
+        COL_WRIST_Q,
+        FUSED_COLS,
+        ImuBlock,
+    )
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    if nat and native.kernels() is None:
+        pytest.skip("compiled kernels not built")
+    s = simulate_session(22, SimConfig(duration=10.0))
+    t = s.imu.t.copy()
+    acc, gyro = s.imu.acc.copy(), s.imu.gyro.copy()
+    acc[500, 1] = np.nan
+    gyro[1500:1503, 2] = np.inf
+    n = len(t)
+    rng = np.random.default_rng(3)
+    cuts = [0]
+    while cuts[-1] < n:
+        cuts.append(min(n, cuts[-1] + int(rng.integers(1, 13))))
+    h = next(c for c in cuts if c > n // 3) - 1  # hand-off after sample h (the end of a block)
+    e = next(c for c in cuts if c > 2 * n // 3)  # end of the out-of-view interval: a block start
+
+    def feed(sf: StreamingFusion, i: int, cur: list[int]) -> None:
+        while cur[0] < len(s.head.t) and s.head.t[cur[0]] <= t[i]:
+            sf.push_head(s.head.t[cur[0]], s.head.pos[cur[0]], s.head.quat[cur[0]])
+            cur[0] += 1
+        while cur[1] < len(s.hand.t) and s.hand.t[cur[1]] <= t[i]:
+            k = cur[1]
+            sf.push_hand(s.hand.t[k], s.hand.pos[k], s.hand.quat[k], bool(s.hand.tracked[k]))
+            cur[1] += 1
+
+    ref = StreamingFusion(FusionConfig(), native=nat)
+    res, rows, cur = [], [], [0, 0]
+    tl, al, gl = t.tolist(), acc.tolist(), gyro.tolist()
+    for i in range(n):
+        if i in cuts:
+            feed(ref, i, cur)
+        if i == e:
+            ref.end_out_of_view()
+        r = ref.push_imu(tl[i], al[i], gl[i])
+        res.append((r.ekf_quat, r.wrist_quat, r.head_pos, r.head_quat, r.head_flag, r.pinch_score,
+                    r.pinch_event, r.hand_tracked))  # fmt: skip
+        if i == h:
+            ref.begin_out_of_view()
+            rows.append(ref.current_x().tobytes())
+        elif r.x is not None:
+            rows.append(r.x.tobytes())
+    sf = StreamingFusion(FusionConfig(), native=nat)
+    got, xrows, cur = [], [], [0, 0]
+    for a, b in itertools.pairwise(cuts):
+        feed(sf, a, cur)
+        if a == e:
+            sf.end_out_of_view()
+        blk = ImuBlock(tl[a:b], np.concatenate([acc[a:b], gyro[a:b]], axis=1))
+        out = np.empty((b - a, FUSED_COLS))
+        k = 0
+        while k < b - a:
+            m = sf.push_block(blk, k, b - a, out)
+            assert m >= 1
+            if sf.out_of_view:
+                xrows.extend(r.tobytes() for r in sf.x_rows(blk, out, k, k + m))
+            for j in range(k, k + m):
+                o = out[j].tolist()
+                got.append((tuple(o[COL_EKF_Q]), tuple(o[COL_WRIST_Q]), tuple(o[COL_HEAD_P]),
+                            tuple(o[COL_HEAD_Q]), int(o[COL_HEAD_FLAG]), o[COL_PINCH_SCORE],
+                            o[COL_PINCH_EVENT] != 0.0, sf.hand_tracked))  # fmt: skip
+            k += m
+        if b - 1 == h:
+            sf.begin_out_of_view()
+            xrows.append(sf.current_x().tobytes())
+    assert _bits(got) == _bits(res)
+    assert xrows == rows and len(rows) > 1000
+    assert sf.all_stats() == ref.all_stats() and ref.all_stats()["orientation_updates"] > 0
+    assert _bits(sf.history) == _bits(ref.history)
+    assert (
+        sf.last is not None and ref.last is not None and _bits(sf.last.ekf_quat) == _bits(ref.last.ekf_quat)
+    )

@@ -1075,7 +1075,7 @@ static PyObject *x_row(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize
 }
 
 /* ==================================================================== the head-pose spline */
-#define KERNEL_ABI 3 /* hoov_edge.fusion.native.KERNEL_ABI */
+#define KERNEL_ABI 4 /* hoov_edge.fusion.native.KERNEL_ABI */
 #define HEAD_MAX 256 /* frames; ResampleConfig.buffer must not exceed it (checked at construction) */
 enum { H_OK = 0, H_EXTRAPOLATED = 1, H_HELD = 2, H_NONE = 3 };
 
@@ -1148,43 +1148,49 @@ static PyObject *pose_result(const double p[3], const double q[4], int flag)
     return Py_BuildValue("(NNi)", pt, qt, flag);
 }
 
-/* query(tau) -> (pos, quat, flag): resample.CausalHeadResampler.query */
-static PyObject *Head_query(HeadObject *self, PyObject *arg)
+/* resample.CausalHeadResampler.query at ``tau`` into p, q; returns the flag */
+static int head_query(HeadObject *self, double tau, double po[3], double qo[4])
 {
-    double tau = PyFloat_AsDouble(arg);
-    if (tau == -1.0 && PyErr_Occurred())
-        return NULL;
     int n = self->n;
     if (n == 0) {
-        double p[3] = {0.0, 0.0, 0.0}, q[4] = {1.0, 0.0, 0.0, 0.0};
-        return pose_result(p, q, H_NONE);
+        po[0] = po[1] = po[2] = 0.0;
+        qo[0] = 1.0, qo[1] = qo[2] = qo[3] = 0.0;
+        return H_NONE;
     }
     /* bisect_right(t, tau) - 1 with bisect's comparison (tau < t[k]): the last frame with t <= tau; a NaN
      * tau compares false everywhere and gives the last frame, as bisect does */
     int k = n - 1;
     while (k >= 0 && tau < self->t[k])
         k--;
-    if (k < 0)
-        return pose_result(self->p[0], self->q[0], H_HELD);
+    if (k < 0) {
+        memcpy(po, self->p[0], 3 * sizeof(double));
+        memcpy(qo, self->q[0], 4 * sizeof(double));
+        return H_HELD;
+    }
     if (k >= n - 1) {
         if (n >= 2 && tau - self->t[n - 1] <= self->max_extrapolation &&
             self->t[n - 1] - self->t[n - 2] <= self->max_gap) {
             double tk = self->t[n - 2], tk1 = self->t[n - 1];
             double s = (tau - tk) / (tk1 - tk);
-            double qk1[4], p[3], q[4], qo[4];
+            double qk1[4], q[4];
             align(self->q[n - 2], self->q[n - 1], qk1);
             for (int i = 0; i < 3; i++)
-                p[i] = self->p[n - 2][i] + s * (self->p[n - 1][i] - self->p[n - 2][i]);
+                po[i] = self->p[n - 2][i] + s * (self->p[n - 1][i] - self->p[n - 2][i]);
             for (int i = 0; i < 4; i++)
                 q[i] = self->q[n - 2][i] + s * (qk1[i] - self->q[n - 2][i]);
             q_normalize(q, qo);
-            return pose_result(p, qo, H_EXTRAPOLATED);
+            return H_EXTRAPOLATED;
         }
-        return pose_result(self->p[n - 1], self->q[n - 1], H_HELD);
+        memcpy(po, self->p[n - 1], 3 * sizeof(double));
+        memcpy(qo, self->q[n - 1], 4 * sizeof(double));
+        return H_HELD;
     }
     double tk = self->t[k], tk1 = self->t[k + 1];
-    if (tk1 - tk > self->max_gap)
-        return pose_result(self->p[k], self->q[k], H_HELD);
+    if (tk1 - tk > self->max_gap) {
+        memcpy(po, self->p[k], 3 * sizeof(double));
+        memcpy(qo, self->q[k], 4 * sizeof(double));
+        return H_HELD;
+    }
     int has_m = k >= 1 && tk - self->t[k - 1] <= self->max_gap;
     int has_2 = k + 2 < n && self->t[k + 2] - tk1 <= self->max_gap;
     if (!(self->seg_valid && self->seg_tk == tk && self->seg_has_m == has_m && self->seg_has_2 == has_2)) {
@@ -1219,14 +1225,27 @@ static PyObject *Head_query(HeadObject *self, PyObject *arg)
         self->seg_valid = 1;
     }
     double s = (tau - self->seg_tk) / self->seg_h;
-    double v[7], q[4];
+    double v[7];
     for (int i = 0; i < 7; i++) {
         const double *c = self->seg_c[i];
         v[i] = ((c[3] * s + c[2]) * s + c[1]) * s + c[0];
     }
-    q_normalize(v + 3, q);
-    return pose_result(v, q, H_OK);
+    memcpy(po, v, 3 * sizeof(double));
+    q_normalize(v + 3, qo);
+    return H_OK;
 }
+
+/* query(tau) -> (pos, quat, flag): resample.CausalHeadResampler.query */
+static PyObject *Head_query(HeadObject *self, PyObject *arg)
+{
+    double tau = PyFloat_AsDouble(arg);
+    if (tau == -1.0 && PyErr_Occurred())
+        return NULL;
+    double p[3], q[4];
+    int flag = head_query(self, tau, p, q);
+    return pose_result(p, q, flag);
+}
+
 
 static PyMethodDef Head_methods[] = {
     {"push", (PyCFunction)(void (*)(void))Head_push, METH_FASTCALL,
@@ -1245,6 +1264,146 @@ static PyTypeObject HeadType = {
     .tp_methods = Head_methods,
 };
 
+/* ================================================================= blocks of samples (one call) */
+#define FUSED_COLS 18 /* q4 wq4 head_pos3 head_quat4 pinch_score pinch_flag pinch_event (fusion.pipeline) */
+
+/* a C-contiguous buffer of ``want`` items of format ``fmt`` ("d" or "f") */
+static int get_buf(PyObject *o, Py_buffer *b, Py_ssize_t want, const char *fmt, int writable, const char *what)
+{
+    if (PyObject_GetBuffer(o, b, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0)) < 0)
+        return -1;
+    if (b->format == NULL || strcmp(b->format, fmt) != 0 || b->len < want * b->itemsize) {
+        PyErr_Format(PyExc_ValueError, "%s: need %zd contiguous '%s' items", what, want, fmt);
+        PyBuffer_Release(b);
+        return -1;
+    }
+    return 0;
+}
+
+/* fuse_block(ekf, head, pinch, t, imu, out, i0, i1, q_mount, delay, due) -> n: StreamingFusion.push_imu
+ * steps 2-4 (EKF step, head pose at t - delay, wrist orientation, pinch) for samples i0, i0 + 1, ... of
+ * ``t`` (float64 (N,)) / ``imu`` (float64 (N, 6): acc | gyro), each into row k of ``out`` (float64
+ * (N, FUSED_COLS)); it stops before i1 and before any sample k > i0 with due <= t[k] (a headset frame
+ * becomes due there). The same operations in the same order as the per-sample calls. */
+static PyObject *fuse_block(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs_is(nargs, 11, "fuse_block") < 0)
+        return NULL;
+    if (Py_TYPE(args[0]) != &EkfType || Py_TYPE(args[1]) != &HeadType || Py_TYPE(args[2]) != &PinchType) {
+        PyErr_SetString(PyExc_TypeError, "fuse_block: needs an Ekf, a HeadSpline and a Pinch");
+        return NULL;
+    }
+    EkfObject *e = (EkfObject *)args[0];
+    HeadObject *h = (HeadObject *)args[1];
+    PinchObject *pn = (PinchObject *)args[2];
+    Py_ssize_t i0 = PyLong_AsSsize_t(args[6]), i1 = PyLong_AsSsize_t(args[7]);
+    double qm[4], delay, due;
+    if ((i0 == -1 || i1 == -1) && PyErr_Occurred())
+        return NULL;
+    if (vec_arg(args[8], qm, 4, "fuse_block q_mount") < 0 || float_arg(args[9], &delay) < 0 ||
+        float_arg(args[10], &due) < 0)
+        return NULL;
+    if (i0 < 0 || i1 < i0) {
+        PyErr_SetString(PyExc_ValueError, "fuse_block: need 0 <= i0 <= i1");
+        return NULL;
+    }
+    Py_buffer bt, bi, bo;
+    if (get_buf(args[3], &bt, i1, "d", 0, "fuse_block t") < 0)
+        return NULL;
+    if (get_buf(args[4], &bi, 6 * i1, "d", 0, "fuse_block imu") < 0) {
+        PyBuffer_Release(&bt);
+        return NULL;
+    }
+    if (get_buf(args[5], &bo, FUSED_COLS * i1, "d", 1, "fuse_block out") < 0) {
+        PyBuffer_Release(&bt);
+        PyBuffer_Release(&bi);
+        return NULL;
+    }
+    const double *t = (const double *)bt.buf, *imu = (const double *)bi.buf;
+    double *out = (double *)bo.buf;
+    double qc[4] = {qm[0], -qm[1], -qm[2], -qm[3]};
+    Py_ssize_t k = i0;
+    for (; k < i1; k++) {
+        double tk = t[k];
+        if (k > i0 && due <= tk)
+            break;
+        const double *a = imu + 6 * k, *g = a + 3;
+        double *o = out + FUSED_COLS * k;
+        ekf_step(&e->s, e->c, tk, g, a);
+        memcpy(o, e->s.q, 4 * sizeof(double));
+        q_mul(o, qc, o + 4);
+        int flag = head_query(h, tk - delay, o + 8, o + 11);
+        double m = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        double sc;
+        int ev = pinch_step(pn, tk, m, &sc);
+        o[15] = sc;
+        o[16] = (double)flag;
+        o[17] = ev ? 1.0 : 0.0;
+    }
+    PyBuffer_Release(&bt);
+    PyBuffer_Release(&bi);
+    PyBuffer_Release(&bo);
+    return PyLong_FromSsize_t(k - i0);
+}
+
+/* x_rows(origin, fr, imu, fused, i0, i1, x): the X rows (x_row) of samples i0..i1-1 from ``imu`` (float64
+ * (N, 6)) and fuse_block's rows ``fused`` (float64 (N, FUSED_COLS)) into rows 0.. of ``x`` (float32
+ * (i1 - i0, 21)), each component rounded to float32 as numpy's float64 -> float32 cast does */
+static PyObject *x_rows(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize_t nargs)
+{
+    double origin[3], fr[4];
+    if (nargs_is(nargs, 7, "x_rows") < 0 || vec_arg(args[0], origin, 3, "x_rows origin") < 0 ||
+        vec_arg(args[1], fr, 4, "x_rows frame") < 0)
+        return NULL;
+    Py_ssize_t i0 = PyLong_AsSsize_t(args[4]), i1 = PyLong_AsSsize_t(args[5]);
+    if ((i0 == -1 || i1 == -1) && PyErr_Occurred())
+        return NULL;
+    if (i0 < 0 || i1 < i0) {
+        PyErr_SetString(PyExc_ValueError, "x_rows: need 0 <= i0 <= i1");
+        return NULL;
+    }
+    Py_buffer bi, bf, bx;
+    if (get_buf(args[2], &bi, 6 * i1, "d", 0, "x_rows imu") < 0)
+        return NULL;
+    if (get_buf(args[3], &bf, FUSED_COLS * i1, "d", 0, "x_rows fused") < 0) {
+        PyBuffer_Release(&bi);
+        return NULL;
+    }
+    if (get_buf(args[6], &bx, 21 * (i1 - i0), "f", 1, "x_rows x") < 0) {
+        PyBuffer_Release(&bi);
+        PyBuffer_Release(&bf);
+        return NULL;
+    }
+    const double *imu = (const double *)bi.buf, *fu = (const double *)bf.buf;
+    float *x = (float *)bx.buf;
+    for (Py_ssize_t k = i0; k < i1; k++) {
+        double ag[6];
+        memcpy(ag, imu + 6 * k, 6 * sizeof(double));
+        for (int i = 0; i < 6; i++)
+            if (!isfinite(ag[i]))
+                ag[i] = 0.0;
+        const double *f = fu + FUSED_COLS * k;
+        const double *iq = f, *wq = f + 4, *hp = f + 8, *hq = f + 11;
+        double qn[4], ri[9], aw[3], ww[3], o[21];
+        q_normalize(iq, qn);
+        q_matrix(qn, ri);
+        m_apply(ri, ag, aw);
+        m_apply(ri, ag + 3, ww);
+        yaw_t(fr, aw[0], aw[1] - GRAVITY, aw[2], o);
+        yaw_t(fr, ww[0], ww[1], ww[2], o + 3);
+        yaw_t(fr, hp[0] - origin[0], hp[1] - origin[1], hp[2] - origin[2], o + 6);
+        local_rot6(fr, hq, o + 9);
+        local_rot6(fr, wq, o + 15);
+        float *row = x + 21 * (k - i0);
+        for (int i = 0; i < 21; i++)
+            row[i] = (float)o[i];
+    }
+    PyBuffer_Release(&bi);
+    PyBuffer_Release(&bf);
+    PyBuffer_Release(&bx);
+    Py_RETURN_NONE;
+}
+
 /* ===================================================================================== module */
 static PyObject *q_mul_py(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize_t nargs)
 {
@@ -1262,6 +1421,10 @@ static PyMethodDef module_methods[] = {
      "x_row(origin, fr, acc, gyro, head_pos, head_quat, imu_quat, wrist_quat) -> the 21 X components"},
     {"q_mul_conj", (PyCFunction)(void (*)(void))q_mul_py, METH_FASTCALL,
      "q_mul_conj(a, b) -> a * conj(b) (geometry.lq_mul(a, lq_conj(b)))"},
+    {"fuse_block", (PyCFunction)(void (*)(void))fuse_block, METH_FASTCALL,
+     "fuse_block(ekf, head, pinch, t, imu, out, i0, i1, q_mount, delay, due) -> samples fused"},
+    {"x_rows", (PyCFunction)(void (*)(void))x_rows, METH_FASTCALL,
+     "x_rows(origin, fr, imu, fused, i0, i1, x): X rows of fused samples i0..i1-1 into x (float32)"},
     {NULL, NULL, 0, NULL},
 };
 
@@ -1284,7 +1447,7 @@ PyMODINIT_FUNC PyInit__ckernels(void)
         PyModule_AddObject(m, "Pinch", (PyObject *)&PinchType) < 0 ||
         PyModule_AddObject(m, "HeadSpline", (PyObject *)&HeadType) < 0 ||
         PyModule_AddIntConstant(m, "HEAD_MAX", HEAD_MAX) < 0 ||
-        PyModule_AddIntConstant(m, "ABI", KERNEL_ABI) < 0 || PyModule_AddIntConstant(m, "EKF_NCFG", C_NCFG) < 0 ||
+        PyModule_AddIntConstant(m, "ABI", KERNEL_ABI) < 0 || PyModule_AddIntConstant(m, "FUSED_COLS", FUSED_COLS) < 0 || PyModule_AddIntConstant(m, "EKF_NCFG", C_NCFG) < 0 ||
         PyModule_AddIntConstant(m, "EKF_NSTATS", S_NSTATS) < 0) {
         Py_DECREF(m);
         return NULL;

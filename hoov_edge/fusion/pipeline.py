@@ -85,6 +85,60 @@ class ImuResult:
     x: NDArray[np.float32] | None  # X row (21,) while out of view, else None
 
 
+class ImuBlock:
+    """Consecutive IMU samples in one object (a wristband frame, or what the resampler made of one).
+
+    ``t``: host times (s) as floats and as a float64 array; ``imu``: float64 (n, 6), C-contiguous, acc
+    (m/s^2) then gyro (rad/s) in the sensor frame; ``recv_wall``: when the frame arrived (host monotonic
+    s); ``start``: the first sample not yet processed (the runtime's merge advances it); ``finite``:
+    per-sample all-six-finite flags, None when every sample is finite."""
+
+    __slots__ = ("finite", "imu", "recv_wall", "start", "t", "t_arr")
+
+    def __init__(
+        self, t: list[float], imu: NDArray[np.float64], recv_wall: float = 0.0, all_finite: bool = False
+    ) -> None:
+        """``all_finite``: the caller knows every value is finite (int16 samples times finite scales)."""
+        if imu.dtype != np.float64 or not imu.flags.c_contiguous:
+            imu = np.ascontiguousarray(imu, np.float64)
+        if imu.shape != (len(t), 6):
+            raise ValueError(f"ImuBlock: imu must have shape ({len(t)}, 6), got {imu.shape}")
+        self.t = t
+        self.t_arr = np.array(t, np.float64)
+        self.imu = imu
+        self.recv_wall = recv_wall
+        self.start = 0
+        self.finite: list[bool] | None = None
+        if not all_finite:
+            fin = np.isfinite(imu).all(axis=1)
+            self.finite = None if fin.all() else fin.tolist()
+
+    @classmethod
+    def of(cls, t: ArrayLike, acc: ArrayLike, gyro: ArrayLike, recv_wall: float = 0.0) -> ImuBlock:
+        """From host times (n,) and acc / gyro (n, 3)."""
+        tl = np.asarray(t, np.float64).reshape(-1).tolist()
+        a = np.asarray(acc, np.float64).reshape(-1, 3)
+        g = np.asarray(gyro, np.float64).reshape(-1, 3)
+        return cls(tl, np.concatenate([a, g], axis=1), recv_wall)
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    @property
+    def acc(self) -> NDArray[np.float64]:
+        return self.imu[:, :3]
+
+    @property
+    def gyro(self) -> NDArray[np.float64]:
+        return self.imu[:, 3:]
+
+
+# columns of a fused block (StreamingFusion.push_block), one row per sample
+FUSED_COLS = 18
+COL_EKF_Q, COL_WRIST_Q, COL_HEAD_P, COL_HEAD_Q = slice(0, 4), slice(4, 8), slice(8, 11), slice(11, 15)
+COL_PINCH_SCORE, COL_HEAD_FLAG, COL_PINCH_EVENT = 15, 16, 17
+
+
 @dataclass
 class FusedStream:
     """Batch output of :func:`fuse_session`, one row per IMU sample unless noted."""
@@ -150,6 +204,10 @@ class StreamingFusion:
         mod = _native.kernels() if native else None
         self._x_row = _x_row_py if mod is None else mod.x_row
         self._mul_conj = _mul_conj_py if mod is None else mod.q_mul_conj
+        self._fuse_block = None if mod is None else mod.fuse_block
+        self.block_events = 0  # pinch events in the last push_block call
+        self._events_seen = 0
+        self._x_rows_c = None if mod is None else mod.x_rows
         self._delay = cfg.resample.delay
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
         self._q_mount: tuple = self._fixed or (1.0, 0.0, 0.0, 0.0)
@@ -264,6 +322,95 @@ class StreamingFusion:
         self.last = res
         return res
 
+    def push_block(self, blk: ImuBlock, i0: int, i1: int, out: NDArray[np.float64]) -> int:
+        """Samples ``i0``, ``i0 + 1``, ... (before ``i1``) of ``blk``, as :meth:`push_imu` of each would,
+        each result into row k of ``out`` (float64 (len(blk), FUSED_COLS): EKF quaternion, wrist
+        quaternion, head position, head quaternion, pinch score, head flag, pinch event). It stops before
+        a sample that a pushed headset frame becomes due for, so the hand-tracked flag and the history
+        hold for every sample of one call; returns how many samples it took (>= 1 when i0 < i1).
+        Afterwards :attr:`last` is the last sample's result (with ``x`` None)."""
+        if i0 >= i1:
+            return 0
+        t = blk.t
+        if self._pending:
+            self._apply_due(t[i0])
+        pend = self._pending
+        due = pend[0][0] + self.config.resample.latency if pend else math.inf
+        fuse = self._fuse_block
+        if (
+            fuse is not None
+            and self.ekf._c is not None
+            and self.head._c is not None
+            and self.pinch._c is not None
+        ):
+            n = fuse(self.ekf._c, self.head._c, self.pinch._c, blk.t_arr, blk.imu, out, i0, i1,
+                     self._q_mount, self._delay, due)  # fmt: skip
+        else:
+            n = self._push_block_py(blk, i0, i1, out, due)
+        self.stats["imu_samples"] += n
+        ev = self.pinch.events
+        self.block_events, self._events_seen = ev - self._events_seen, ev
+        k1 = i0 + n
+        rows = out[i0:k1, 0:4].tolist()
+        last_t, ht, hq = self._last_imu_t, self._hist_t, self._hist_q
+        for k in range(i0, k1):
+            tk = t[k]
+            if tk > last_t and tk != math.inf:  # (a NaN t compares false)
+                last_t = tk
+                ht.append(tk)
+                hq.append(tuple(rows[k - i0]))
+        self._last_imu_t = last_t
+        a = blk.imu[k1 - 1].tolist()
+        self._last_acc, self._last_gyro = (a[0], a[1], a[2]), (a[3], a[4], a[5])
+        f = out[k1 - 1].tolist()
+        self.last = ImuResult(
+            t[k1 - 1], tuple(f[0:4]), tuple(f[4:8]), tuple(f[8:11]), tuple(f[11:15]), int(f[16]),
+            self.hand_tracked, f[15], f[17] != 0.0, None,
+        )  # fmt: skip
+        return n
+
+    def _push_block_py(self, blk: ImuBlock, i0: int, i1: int, out: NDArray[np.float64], due: float) -> int:
+        t, imu = blk.t, blk.imu[i0:i1].tolist()
+        step, query, mul_conj, pinch = (
+            self.ekf.step_lanes,
+            self.head.query,
+            self._mul_conj,
+            self.pinch.push_acc,
+        )
+        qm, delay = self._q_mount, self._delay
+        k = i0
+        while k < i1:
+            tk = t[k]
+            if k > i0 and due <= tk:
+                break
+            r = imu[k - i0]
+            acc_t, gyro_t = (r[0], r[1], r[2]), (r[3], r[4], r[5])
+            q = step(tk, gyro_t, acc_t)
+            hp, hq, hflag = query(tk - delay)
+            wq = mul_conj(q, qm)
+            score, ev = pinch(tk, acc_t)
+            out[k] = (*q, *wq, *hp, *hq, score, float(hflag), 1.0 if ev else 0.0)
+            k += 1
+        return k - i0
+
+    def x_rows(self, blk: ImuBlock, fused: NDArray[np.float64], i0: int, i1: int) -> NDArray[np.float32]:
+        """X rows (i1 - i0, 21) in the active hand-off frame of samples ``i0..i1-1`` of ``blk`` from their
+        :meth:`push_block` rows ``fused``: the rows :meth:`push_imu` would have given them."""
+        if self._frame_lanes is None:
+            raise RuntimeError("x_rows: not out of view")
+        o, rl = self._frame_lanes
+        x = np.empty((i1 - i0, F.X_DIM), np.float32)
+        rows = self._x_rows_c
+        if rows is not None:
+            rows(o, rl, blk.imu, fused, i0, i1, x)
+            return x
+        imu, fu = blk.imu[i0:i1].tolist(), fused[i0:i1].tolist()
+        for j in range(i1 - i0):
+            a, f = imu[j], fu[j]
+            x[j] = self._x_row(o, rl, (a[0], a[1], a[2]), (a[3], a[4], a[5]), tuple(f[8:11]), tuple(f[11:15]),
+                               tuple(f[0:4]), tuple(f[4:8]))  # fmt: skip
+        return x
+
     def _x(self, acc: tuple, gyro: tuple, hp: tuple, hq: tuple, q: tuple, wq: tuple) -> NDArray[np.float32]:
         o, rl = self._frame_lanes  # type: ignore[misc]
         return np.array(self._x_row(o, rl, acc, gyro, hp, hq, q, wq), dtype=np.float32)
@@ -279,7 +426,16 @@ class StreamingFusion:
             raise RuntimeError("begin_out_of_view: no IMU sample yet")
         if not self.history:
             raise RuntimeError("begin_out_of_view: no tracked hand frame yet (S needs at least one)")
-        frame = F.handoff_frame(self.last.head_pos, self.last.head_quat)
+        return self.begin_out_of_view_at(self.last.head_pos, self.last.head_quat)
+
+    def begin_out_of_view_at(
+        self, head_pos: tuple, head_quat: tuple
+    ) -> tuple[F.HandoffFrame, NDArray[np.float32]]:
+        """:meth:`begin_out_of_view` at a sample of the last :meth:`push_block` call (its head pose): the
+        history is the same for every sample of one call."""
+        if not self.history:
+            raise RuntimeError("begin_out_of_view: no tracked hand frame yet (S needs at least one)")
+        frame = F.handoff_frame(head_pos, head_quat)
         self._frame = frame
         self._frame_lanes = frame.lanes()
         s = _build_s_from(frame, self.history[-F.S_LEN :])

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from hoov_edge.fusion.pipeline import ImuBlock
 from hoov_edge.headset.protocol import (
     SOURCE_HOOV,
     STATE_NO_WRISTBAND,
@@ -40,7 +41,7 @@ from hoov_edge.headset.protocol import (
     Truth,
 )
 from hoov_edge.runtime.resample_imu import ImuResampler
-from hoov_edge.runtime.tracker import PoseOut, Tracker, TrackerConfig, finite6
+from hoov_edge.runtime.tracker import PoseOut, Tracker, TrackerConfig
 from hoov_edge.transport.base import LinkEvent, Received, Transport
 from hoov_edge.transport.clock import ClockModel, DeviceTimeline, IdentityClock, StreamHealth
 from hoov_edge.transport.codec import (
@@ -111,6 +112,17 @@ class PipelineStats:
     sample_cpu_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
 
 
+@dataclass(slots=True)
+class StreamMarker:
+    """A wristband stream event in the merge, in order with the samples: ``gap`` (``n_lost`` samples
+    lost just before the next one) or ``link_lost``; ``t``: its place on the stream timeline."""
+
+    t: float
+    kind: str
+    n_lost: int = 0
+    recv_wall: float = 0.0
+
+
 @dataclass
 class _HeadsetSource:
     client_id: int
@@ -154,7 +166,8 @@ class Pipeline:
         self.timeline = DeviceTimeline(clock=clock, health=self.health)
         self.device_hello: DeviceHello | None = None
         self._si_hello: DeviceHello | None = None  # the HELLO that _si_scale was computed from
-        self._si_scale = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)  # raw -> SI factors (acc m/s^2 x3, gyro rad/s x3)
+        self._si_scale = np.ones(6)  # raw -> SI factors (acc m/s^2 x3, gyro rad/s x3)
+        self._si_finite = True  # all six factors finite: so is every sample
         self._ingest_error: Exception | None = None  # raised while merging a directly delivered message
         self.resampler: ImuResampler | None = None
         make = tracker_factory or Tracker
@@ -162,7 +175,9 @@ class Pipeline:
         self.stats = PipelineStats()
         self.poses: list[PoseOut] = []
         self.pinch_events: list[PinchOut] = []
-        self._imu: deque[tuple[float, float, float, float, float, float, float, float, bool]] = deque()
+        # IMU samples (one block per wristband frame) and stream events waiting for their turn
+        self._imu: deque[ImuBlock | StreamMarker] = deque()
+        self._n_waiting = 0  # samples in _imu not processed yet
         # (key, frame on stream timeline or None: the headset left, rx wall)
         self._frames: deque[tuple[float, Frame | None, float]] = deque()
         self._headsets: dict[int, _HeadsetSource] = {}
@@ -360,7 +375,7 @@ class Pipeline:
         elif isinstance(msg, LinkEvent):
             self._link_up = bool(msg.connected)
             if not msg.connected:  # in order with the samples still waiting in the merge
-                self._imu.append((self._imu_watermark, None, "link_lost", 0))  # type: ignore[arg-type]
+                self._imu.append(StreamMarker(self._imu_watermark, "link_lost", recv_wall=r.host_time))
             log.info("wristband link %s: %s", "up" if msg.connected else "down", msg.detail)
 
     def _configure_resampling(self, stream_hz: float) -> None:
@@ -386,34 +401,32 @@ class Pipeline:
             return
         host = tb.host_s
         if tb.gap:
-            self._imu.append((host[0], None, "gap", tb.gap))  # type: ignore[arg-type]
+            self._imu.append(StreamMarker(host[0], "gap", tb.gap, recv_wall))
         if self._si_hello is not self.device_hello:  # raw -> SI factors (ProtocolError on a bad HELLO)
-            ax, ay, az, gx, gy, gz = (float(v) for v in si_scale_row(self.device_hello))
-            self._si_scale = (ax, ay, az, gx, gy, gz)
+            self._si_scale = np.asarray(si_scale_row(self.device_hello), np.float64).reshape(6)
+            self._si_finite = bool(np.isfinite(self._si_scale).all())
             self._si_hello = self.device_hello
         skip = b.n - len(host)  # overlap trimmed by the timeline
-        # raw -> SI on Python floats (int16 -> float64 is exact; each product the same IEEE multiply as
-        # numpy's): numpy costs more than the math for 4 x 6 values
-        c0, c1, c2, c3, c4, c5 = self._si_scale
-        raw = b.samples[skip:].tolist()
-        rows = [[r[0] * c0, r[1] * c1, r[2] * c2, r[3] * c3, r[4] * c4, r[5] * c5] for r in raw]
+        raw = b.samples[skip:] if skip else b.samples
+        si = raw * self._si_scale  # (n, 6) float64: acc m/s^2 | gyro rad/s (int16 -> float64 is exact)
         if self.recorder is not None:
-            si = np.array(rows, dtype=np.float64).reshape(-1, 6)  # (n, 6): acc m/s^2 | gyro rad/s
-            self.recorder.imu(tb.host_t, si[:, :3], si[:, 3:], b.samples[skip:], recv_wall)
+            self.recorder.imu(tb.host_t, si[:, :3], si[:, 3:], raw, recv_wall)
         now = time.monotonic()
         self._rate_window.append((now, len(host)))
         self._imu_watermark = host[-1]
-        last = len(host) - 1
         rs = self.resampler
-        imu = self._imu
-        for k, t in enumerate(host):
-            r = rows[k]
-            if rs is None:
-                imu.append((t, r[0], r[1], r[2], r[3], r[4], r[5], recv_wall, k == last))
-                continue
-            outs = rs.push((t, r[0], r[1], r[2], r[3], r[4], r[5]))
-            for j, o in enumerate(outs):
-                self._imu.append((*o, recv_wall, k == last and j == len(outs) - 1))
+        if rs is None:
+            blk = ImuBlock(host, si, recv_wall, all_finite=self._si_finite)
+        else:
+            outs: list[tuple[float, ...]] = []
+            for t, r in zip(host, si.tolist(), strict=True):
+                outs.extend(rs.push((t, r[0], r[1], r[2], r[3], r[4], r[5])))
+            if not outs:
+                return
+            arr = np.array(outs, np.float64).reshape(-1, 7)
+            blk = ImuBlock(arr[:, 0].tolist(), arr[:, 1:], recv_wall)
+        self._imu.append(blk)
+        self._n_waiting += len(blk)
 
     # ========================================================================== the merge
     def _drain(self, force: bool = False) -> None:
@@ -426,9 +439,14 @@ class Pipeline:
         imu, frames = self._imu, self._frames
         now_wall = time.monotonic()
         holds, watermark = (False, math.inf) if force else self._headset_holds(now_wall)
+        lockstep, max_hold = self.lockstep, self.config.max_hold_s
         while imu or frames:
-            if frames and (not imu or frames[0][0] <= imu[0][0]):
-                if not imu and self.lockstep and not force and frames[0][0] > self._imu_watermark:
+            head = imu[0] if imu else None
+            head_t = math.inf
+            if head is not None:
+                head_t = head.t if isinstance(head, StreamMarker) else head.t[head.start]
+            if frames and (head is None or frames[0][0] <= head_t):
+                if head is None and lockstep and not force and frames[0][0] > self._imu_watermark:
                     break  # lockstep: the wristband stream has not reached this frame yet
                 key, fr, _rx = frames.popleft()
                 if fr is None:  # the streaming headset left here (``_headset_gone``)
@@ -440,47 +458,78 @@ class Pipeline:
                     self._publish_head(fr)
                 self._emit(self.tracker.on_frame(fr.t, fr.head, fr.hand_tracked, fr.hand))
                 continue
-            s = imu[0]
-            if holds and s[0] > watermark:
-                if self.lockstep or now_wall - s[7] < self.config.max_hold_s:
+            assert head is not None
+            # a sample waits while a headset holds the stream and has not passed it (lockstep, or live
+            # for at most max_hold_s after its frame arrived)
+            held = holds and (lockstep or now_wall - head.recv_wall < max_hold)
+            if isinstance(head, StreamMarker):
+                if held and head.t > watermark:
                     break
-            imu.popleft()
-            if s[1] is None:  # a stream event marker, in order with the samples
-                if s[2] == "gap":
-                    self.tracker.gap(int(s[3]))
+                imu.popleft()
+                self._n_waiting -= 1
+                if head.kind == "gap":
+                    self.tracker.gap(head.n_lost)
                 else:
                     self.tracker.link_lost()
                 continue
-            self._process_sample(s)
+            blk = head
+            # the samples that go before the next headset frame (key <= t: the frame first) and the hold
+            t, i = blk.t, blk.start
+            j, n = i, len(t)
+            key = frames[0][0] if frames else math.inf
+            while j < n and not (key <= t[j]) and not (held and t[j] > watermark):
+                j += 1
+            if j == i:
+                break  # held (a frame due first was taken above)
+            self._process_block(blk, i, j)
+            if j == n:
+                imu.popleft()
+            else:
+                blk.start = j
 
-    def _process_sample(self, s: tuple[float, float, float, float, float, float, float, float, bool]) -> None:
-        t = s[0]
-        self._last_processed_t = t
-        self.stats.imu_samples += 1
+    def _process_block(self, blk: ImuBlock, i0: int, i1: int) -> None:
+        """Samples ``i0..i1-1`` of one block: fusion, tracker, their poses and pinches in sample order."""
+        t = blk.t
+        self._last_processed_t = t[i1 - 1]
+        n = i1 - i0
+        self._n_waiting -= n
+        st = self.stats
+        st.imu_samples += n
         t_in = time.perf_counter()
         cpu = self.config.measure_cpu
         c_in = time.thread_time() if cpu else 0.0
-        acc = (s[1], s[2], s[3])
-        gyro = (s[4], s[5], s[6])
-        if not finite6(acc, gyro):
-            self.stats.nonfinite_samples += 1
-        if self._truth is not None:
-            self._publish_truth(t)
-        out, pinch = self.tracker.on_imu(t, acc, gyro)
-        if pinch is not None:
-            self._on_pinch(pinch)
-        if out is not None:
-            self._emit([out])
+        if blk.finite is not None:
+            st.nonfinite_samples += blk.finite[i0:i1].count(False)
+        outs, hits = self.tracker.on_block(blk, i0, i1)
+        step = False
+        if self._truth is not None or hits:
+            # in sample order: truth (before the sample), then its pinch, then its pose
+            oi = hi = 0
+            for k in range(i0, i1):
+                if self._truth is not None:
+                    self._publish_truth(t[k])
+                while hi < len(hits) and hits[hi][0] == k:
+                    self._on_pinch(hits[hi][1])
+                    hi += 1
+                while oi < len(outs) and outs[oi][0] == k:
+                    o = outs[oi][1]
+                    step = step or o.model_pose is not None
+                    self._emit([o])
+                    oi += 1
+        elif outs:
+            poses = [o for _, o in outs]
+            step = any(o.model_pose is not None for o in poses)
+            self._emit(poses)
         dt = time.perf_counter() - t_in
-        if out is not None and out.model_pose is not None:
-            self.stats.step_latency_s.append(dt)
-            self.stats.e2e_latency_s.append(time.monotonic() - s[7])
+        if step:  # a block that completes a model step: its time is the step's latency
+            st.step_latency_s.append(dt)
+            st.e2e_latency_s.append(time.monotonic() - blk.recv_wall)
             if cpu:
-                self.stats.step_cpu_s.append(time.thread_time() - c_in)
-        else:
-            self.stats.sample_latency_s.append(dt)
+                st.step_cpu_s.append(time.thread_time() - c_in)
+        else:  # the others: their time per sample
+            st.sample_latency_s.append(dt / n)
             if cpu:
-                self.stats.sample_cpu_s.append(time.thread_time() - c_in)
+                st.sample_cpu_s.append((time.thread_time() - c_in) / n)
         if getattr(self.engine, "pending", False):
             self.engine.flush()  # a split RMT's segment boundary, after the pose has gone out
 
@@ -655,7 +704,7 @@ class Pipeline:
                         raise _TransportEnded
                     on_received(nxt)  # type: ignore[arg-type]
                 self._drain()
-                if self.lockstep and len(self._imu) > self.config.max_pending:
+                if self.lockstep and self._n_waiting > self.config.max_pending:
                     await self._backpressure()
             if self._ingest_error is not None:  # raised where the receive loop would have raised it
                 raise self._ingest_error
@@ -696,13 +745,13 @@ class Pipeline:
     def _room(self) -> Awaitable[None] | None:
         """Asked by a paced replay after each direct delivery: ``None`` (go on) or what to await first
         (the lockstep backpressure)."""
-        if self.lockstep and len(self._imu) > self.config.max_pending:
+        if self.lockstep and self._n_waiting > self.config.max_pending:
             return self._backpressure()
         return None
 
     async def _backpressure(self) -> None:
         """Lockstep: stop reading the transport while too many samples wait for the headset."""
-        while self.lockstep and len(self._imu) > self.config.max_pending:
+        while self.lockstep and self._n_waiting > self.config.max_pending:
             holds, _ = self._headset_holds(time.monotonic())
             if not holds:
                 self._drain()

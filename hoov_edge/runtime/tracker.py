@@ -35,7 +35,20 @@ from numpy.typing import NDArray
 from hoov_edge import geometry as geo
 from hoov_edge.data.segments import may_hand_off, out_of_view_segments
 from hoov_edge.fusion import features as F
-from hoov_edge.fusion.pipeline import FusedStream, FusionConfig, StreamingFusion, segment_features
+from hoov_edge.fusion.pipeline import (
+    COL_HEAD_FLAG,
+    COL_HEAD_P,
+    COL_HEAD_Q,
+    COL_PINCH_EVENT,
+    COL_PINCH_SCORE,
+    COL_WRIST_Q,
+    FUSED_COLS,
+    FusedStream,
+    FusionConfig,
+    ImuBlock,
+    StreamingFusion,
+    segment_features,
+)
 from hoov_edge.fusion.resample import FLAG_NONE
 from hoov_edge.headset.protocol import (
     SOURCE_HEADSET,
@@ -108,6 +121,7 @@ class Tracker:
         self._tracked = False  # fusion's tracked flag at the previous IMU sample
         self._t_handoff = 0.0
         self._x8 = np.zeros((STEP_SAMPLES, X_DIM), np.float32)  # the X rows of the next step
+        self._fused = np.empty((STEP_SAMPLES, FUSED_COLS))  # push_block's rows of the current block
         self._nx = 0  # rows in _x8
         self._n_since_pose = 0
         self._segment = -1
@@ -180,71 +194,119 @@ class Tracker:
 
     # =================================================================================== IMU
     def on_imu(self, t: float, acc: tuple, gyro: tuple) -> tuple[PoseOut | None, PinchHit | None]:
-        r = self.fusion.push_imu(t, acc, gyro)
-        hit = self._pinch(t, r.pinch_score) if r.pinch_event else None
-        was, now = self._tracked, r.hand_tracked
+        """One IMU sample (:meth:`on_block` of a one-sample block): (pose or None, pinch or None)."""
+        outs, hits = self.on_block(ImuBlock.of([t], [acc], [gyro]), 0, 1)
+        return (outs[0][1] if outs else None), (hits[0][1] if hits else None)
+
+    def on_block(
+        self, blk: ImuBlock, i0: int, i1: int
+    ) -> tuple[list[tuple[int, PoseOut]], list[tuple[int, PinchHit]]]:
+        """Samples ``i0..i1-1`` of ``blk``: the poses and pinch hits they produce, each with its sample
+        index, in sample order (at one sample the hit comes before the pose), exactly as one
+        :meth:`on_imu` per sample would give them."""
+        outs: list[tuple[int, PoseOut]] = []
+        hits: list[tuple[int, PinchHit]] = []
+        fused = self._fused
+        if len(fused) < len(blk):
+            fused = self._fused = np.empty((len(blk), FUSED_COLS))
+        k = i0
+        while k < i1:
+            n = self.fusion.push_block(blk, k, i1, fused)
+            self._run(blk, fused, k, k + n, outs, hits)
+            k += n
+        return outs, hits
+
+    def _run(
+        self,
+        blk: ImuBlock,
+        fused: NDArray[np.float64],
+        a: int,
+        b: int,
+        outs: list[tuple[int, PoseOut]],
+        hits: list[tuple[int, PinchHit]],
+    ) -> None:
+        """Samples ``a..b-1`` fused by one ``push_block`` call: the tracked flag is the same for all of
+        them, so a state change other than LOST can only happen at sample ``a``."""
+        t = blk.t
+        evk: list[int] = []
+        if self.fusion.block_events:
+            evk = (np.flatnonzero(fused[a:b, COL_PINCH_EVENT]) + a).tolist()
+        if evk and evk[0] == a:
+            hits.append((a, self._pinch(t[a], float(fused[a, COL_PINCH_SCORE]))))
+            evk.pop(0)
+        was, now = self._tracked, self.fusion.hand_tracked
         self._tracked = now
-        if self.state == NO_HEADSET:
-            if r.head_flag == FLAG_NONE:
-                return None, hit
+        handoff = False
+        if self.state == NO_HEADSET and int(fused[a, COL_HEAD_FLAG]) != FLAG_NONE:
             self.state = IN_VIEW
-        elif self.state == HEADSET_GONE:
-            return None, hit
-        finite = finite6(acc, gyro)
-        if now:
+        if self.state in (NO_HEADSET, HEADSET_GONE):
+            pass  # NO_HEADSET: no head frame applied, none is before sample b either
+        elif now:
             if self.state in (OUT_OF_VIEW, LOST):
                 self._reacquire()
-            return None, hit
-        if was and self.state == IN_VIEW:
-            self._handoff(t)
-            if self.state != OUT_OF_VIEW:
-                return None, hit
-            x0 = self.fusion.current_x()
-            if not finite:
-                return self._nan_reset(hit)
-            self._x8[0] = x0
-            self._nx = 1
-            return self._emit_between(t, r.wrist_quat), hit
+        elif was and self.state == IN_VIEW:
+            self._handoff(
+                t[a], int(fused[a, COL_HEAD_FLAG]), tuple(fused[a, COL_HEAD_P].tolist()),
+                tuple(fused[a, COL_HEAD_Q].tolist()),
+            )  # fmt: skip
+            handoff = self.state == OUT_OF_VIEW
         if self.state != OUT_OF_VIEW:
-            return None, hit
-        if not finite:
-            return self._nan_reset(hit)
-        assert r.x is not None and self.engine is not None and self._frame is not None
-        self._x8[self._nx] = r.x
-        self._nx += 1
-        if self._nx < STEP_SAMPLES:
-            return self._emit_between(t, r.wrist_quat), hit
+            for k in evk:  # nothing else changes before sample b
+                hits.append((k, self._pinch(t[k], float(fused[k, COL_PINCH_SCORE]))))
+            return
+        x = self.fusion.x_rows(blk, fused, a, b)
+        fin = blk.finite
+        x8, every = self._x8, self.config.pose_every
+        for k in range(a, b):
+            if evk and evk[0] == k:
+                evk.pop(0)
+                hits.append((k, self._pinch(t[k], float(fused[k, COL_PINCH_SCORE]))))
+            if self.state != OUT_OF_VIEW:
+                continue
+            if fin is not None and not fin[k]:
+                self._nan_reset()
+                continue
+            if handoff and k == a:
+                x8[0] = x[0]
+                self._nx = 1
+            else:
+                x8[self._nx] = x[k - a]
+                self._nx += 1
+                if self._nx == STEP_SAMPLES:
+                    out = self._step(t[k], fused, k)
+                    if out is not None:
+                        outs.append((k, out))
+                    continue
+            self._n_since_pose += 1  # a pose between steps every pose_every samples
+            if self._n_since_pose >= every and self._model_pos is not None and self._blend_from is None:
+                self._n_since_pose = 0
+                wq = tuple(fused[k, COL_WRIST_Q].tolist())
+                outs.append((k, self._out(t[k], SOURCE_HOOV, self._model_pos, wq, t[k] - self._t_handoff)))
+
+    def _step(self, t: float, fused: NDArray[np.float64], k: int) -> PoseOut | None:
+        """The model step on the eight rows collected (the last one: sample ``k``)."""
+        assert self.engine is not None and self._frame is not None
         self._nx = 0
         pose9 = self.engine.step(self._x8)  # the engine copies the rows into its bound input
         isf = math.isfinite
         if not all(isf(v) for v in pose9.tolist()):
             self.stats.bad_outputs += 1
             self._lose()
-            return None, hit
+            return None
         self.stats.steps += 1
         self._model_pos = model_position(self._frame_lanes, pose9)
         self._n_since_pose = 0
         if self._blend_from is not None:  # a tracked frame is already out: do not publish HOOV over it
-            return None, hit
-        out = self._out(t, SOURCE_HOOV, self._model_pos, r.wrist_quat, t - self._t_handoff)
+            return None
+        wq = tuple(fused[k, COL_WRIST_Q].tolist())
+        out = self._out(t, SOURCE_HOOV, self._model_pos, wq, t - self._t_handoff)
         out.model_pose = pose9
         out.step = self.engine.steps - 1
-        return out, hit
+        return out
 
-    def _emit_between(self, t: float, wrist_quat: tuple) -> PoseOut | None:
-        self._n_since_pose += 1
-        if (
-            self._n_since_pose < self.config.pose_every
-            or self._model_pos is None
-            or self._blend_from is not None
-        ):
-            return None
-        self._n_since_pose = 0
-        return self._out(t, SOURCE_HOOV, self._model_pos, wrist_quat, t - self._t_handoff)
-
-    def _handoff(self, t: float) -> None:
-        last = self.fusion.last
-        if last is None or not may_hand_off(len(self.fusion.history), last.head_flag):
+    def _handoff(self, t: float, head_flag: int, head_pos: tuple, head_quat: tuple) -> None:
+        """The hand left the view at the sample stamped ``t`` (its head flag and pose)."""
+        if not may_hand_off(len(self.fusion.history), head_flag):
             return
         self.stats.handoffs += 1
         self._segment += 1
@@ -257,7 +319,7 @@ class Tracker:
             self.stats.lost_no_model += 1
             self.state = LOST
             return
-        self._frame, s = self.fusion.begin_out_of_view()
+        self._frame, s = self.fusion.begin_out_of_view_at(head_pos, head_quat)
         self._frame_lanes = frame_rotation(self._frame)
         self.engine.reset(s)
         self.state = OUT_OF_VIEW
@@ -271,10 +333,9 @@ class Tracker:
         self._nx = 0
         self.state = IN_VIEW
 
-    def _nan_reset(self, hit: PinchHit | None) -> tuple[None, PinchHit | None]:
+    def _nan_reset(self) -> None:
         self.stats.nan_resets += 1
         self._lose()
-        return None, hit
 
     def _lose(self) -> None:
         if self.engine is not None:
