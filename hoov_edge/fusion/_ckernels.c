@@ -1280,57 +1280,76 @@ static int get_buf(PyObject *o, Py_buffer *b, Py_ssize_t want, const char *fmt, 
     return 0;
 }
 
-/* fuse_block(ekf, head, pinch, t, imu, out, i0, i1, q_mount, delay, due) -> n: StreamingFusion.push_imu
- * steps 2-4 (EKF step, head pose at t - delay, wrist orientation, pinch) for samples i0, i0 + 1, ... of
- * ``t`` (float64 (N,)) / ``imu`` (float64 (N, 6): acc | gyro), each into row k of ``out`` (float64
- * (N, FUSED_COLS)); it stops before i1 and before any sample k > i0 with due <= t[k] (a headset frame
- * becomes due there). The same operations in the same order as the per-sample calls. */
+/* fuse_block(ekf, head, pinch, t, imu, out, i0, i1, q_mount, delay, due, hist, hn) -> (n, hn, events):
+ * StreamingFusion.push_imu steps 2-4 (EKF step, head pose at t - delay, wrist orientation, pinch) for
+ * samples i0, i0 + 1, ... of ``t`` (a list of floats) / ``imu`` (float64 (N, 6): acc | gyro), each into
+ * row k of ``out`` (float64 (N, FUSED_COLS)); it stops before i1 and before any sample k > i0 with
+ * due <= t[k] (a headset frame becomes due there). A sample later than the last one in the EKF history
+ * ``hist`` (float64 (M, 5): t, q; ``hn`` rows used) and not +inf is appended to it (the caller leaves
+ * room for i1 - i0 rows). The same operations in the same order as the per-sample calls. Returns the
+ * samples taken, the rows now in ``hist`` and the pinch events fired. */
 static PyObject *fuse_block(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize_t nargs)
 {
-    if (nargs_is(nargs, 11, "fuse_block") < 0)
+    if (nargs_is(nargs, 13, "fuse_block") < 0)
         return NULL;
     if (Py_TYPE(args[0]) != &EkfType || Py_TYPE(args[1]) != &HeadType || Py_TYPE(args[2]) != &PinchType) {
         PyErr_SetString(PyExc_TypeError, "fuse_block: needs an Ekf, a HeadSpline and a Pinch");
         return NULL;
     }
+    if (!PyList_Check(args[3])) {
+        PyErr_SetString(PyExc_TypeError, "fuse_block: t must be a list of floats");
+        return NULL;
+    }
     EkfObject *e = (EkfObject *)args[0];
     HeadObject *h = (HeadObject *)args[1];
     PinchObject *pn = (PinchObject *)args[2];
+    PyObject *tl = args[3];
     Py_ssize_t i0 = PyLong_AsSsize_t(args[6]), i1 = PyLong_AsSsize_t(args[7]);
+    Py_ssize_t hn = PyLong_AsSsize_t(args[12]);
     double qm[4], delay, due;
-    if ((i0 == -1 || i1 == -1) && PyErr_Occurred())
+    if ((i0 == -1 || i1 == -1 || hn == -1) && PyErr_Occurred())
         return NULL;
     if (vec_arg(args[8], qm, 4, "fuse_block q_mount") < 0 || float_arg(args[9], &delay) < 0 ||
         float_arg(args[10], &due) < 0)
         return NULL;
-    if (i0 < 0 || i1 < i0) {
-        PyErr_SetString(PyExc_ValueError, "fuse_block: need 0 <= i0 <= i1");
+    if (i0 < 0 || i1 < i0 || i1 > PyList_GET_SIZE(tl) || hn < 0) {
+        PyErr_SetString(PyExc_ValueError, "fuse_block: need 0 <= i0 <= i1 <= len(t) and hn >= 0");
         return NULL;
     }
-    Py_buffer bt, bi, bo;
-    if (get_buf(args[3], &bt, i1, "d", 0, "fuse_block t") < 0)
+    Py_buffer bi, bo, bh;
+    if (get_buf(args[4], &bi, 6 * i1, "d", 0, "fuse_block imu") < 0)
         return NULL;
-    if (get_buf(args[4], &bi, 6 * i1, "d", 0, "fuse_block imu") < 0) {
-        PyBuffer_Release(&bt);
-        return NULL;
-    }
     if (get_buf(args[5], &bo, FUSED_COLS * i1, "d", 1, "fuse_block out") < 0) {
-        PyBuffer_Release(&bt);
         PyBuffer_Release(&bi);
         return NULL;
     }
-    const double *t = (const double *)bt.buf, *imu = (const double *)bi.buf;
-    double *out = (double *)bo.buf;
+    if (get_buf(args[11], &bh, 5 * (hn + i1 - i0), "d", 1, "fuse_block hist") < 0) {
+        PyBuffer_Release(&bi);
+        PyBuffer_Release(&bo);
+        return NULL;
+    }
+    const double *imu = (const double *)bi.buf;
+    double *out = (double *)bo.buf, *hist = (double *)bh.buf;
     double qc[4] = {qm[0], -qm[1], -qm[2], -qm[3]};
+    double last_t = hn > 0 ? hist[5 * (hn - 1)] : -INFINITY;
+    long long ev0 = pn->events;
     Py_ssize_t k = i0;
     for (; k < i1; k++) {
-        double tk = t[k];
+        double tk;
+        if (float_arg(PyList_GET_ITEM(tl, k), &tk) < 0)
+            break;
         if (k > i0 && due <= tk)
             break;
         const double *a = imu + 6 * k, *g = a + 3;
         double *o = out + FUSED_COLS * k;
         ekf_step(&e->s, e->c, tk, g, a);
         memcpy(o, e->s.q, 4 * sizeof(double));
+        if (tk > last_t && tk != INFINITY) { /* (a NaN t compares false) */
+            last_t = tk;
+            double *hr = hist + 5 * hn++;
+            hr[0] = tk;
+            memcpy(hr + 1, e->s.q, 4 * sizeof(double));
+        }
         q_mul(o, qc, o + 4);
         int flag = head_query(h, tk - delay, o + 8, o + 11);
         double m = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
@@ -1340,10 +1359,12 @@ static PyObject *fuse_block(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_
         o[16] = (double)flag;
         o[17] = ev ? 1.0 : 0.0;
     }
-    PyBuffer_Release(&bt);
     PyBuffer_Release(&bi);
     PyBuffer_Release(&bo);
-    return PyLong_FromSsize_t(k - i0);
+    PyBuffer_Release(&bh);
+    if (PyErr_Occurred())
+        return NULL;
+    return Py_BuildValue("(nnL)", k - i0, hn, pn->events - ev0);
 }
 
 /* x_rows(origin, fr, imu, fused, i0, i1, x): the X rows (x_row) of samples i0..i1-1 from ``imu`` (float64
@@ -1422,7 +1443,7 @@ static PyMethodDef module_methods[] = {
     {"q_mul_conj", (PyCFunction)(void (*)(void))q_mul_py, METH_FASTCALL,
      "q_mul_conj(a, b) -> a * conj(b) (geometry.lq_mul(a, lq_conj(b)))"},
     {"fuse_block", (PyCFunction)(void (*)(void))fuse_block, METH_FASTCALL,
-     "fuse_block(ekf, head, pinch, t, imu, out, i0, i1, q_mount, delay, due) -> samples fused"},
+     "fuse_block(ekf, head, pinch, t, imu, out, i0, i1, q_mount, delay, due, hist, hn) -> (n, hn, events)"},
     {"x_rows", (PyCFunction)(void (*)(void))x_rows, METH_FASTCALL,
      "x_rows(origin, fr, imu, fused, i0, i1, x): X rows of fused samples i0..i1-1 into x (float32)"},
     {NULL, NULL, 0, NULL},

@@ -26,7 +26,6 @@ from __future__ import annotations
 import bisect
 import heapq
 import math
-from collections import deque
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -88,12 +87,12 @@ class ImuResult:
 class ImuBlock:
     """Consecutive IMU samples in one object (a wristband frame, or what the resampler made of one).
 
-    ``t``: host times (s) as floats and as a float64 array; ``imu``: float64 (n, 6), C-contiguous, acc
+    ``t``: host times (s), a list of floats; ``imu``: float64 (n, 6), C-contiguous, acc
     (m/s^2) then gyro (rad/s) in the sensor frame; ``recv_wall``: when the frame arrived (host monotonic
     s); ``start``: the first sample not yet processed (the runtime's merge advances it); ``finite``:
     per-sample all-six-finite flags, None when every sample is finite."""
 
-    __slots__ = ("finite", "imu", "recv_wall", "start", "t", "t_arr")
+    __slots__ = ("finite", "imu", "recv_wall", "start", "t")
 
     def __init__(
         self, t: list[float], imu: NDArray[np.float64], recv_wall: float = 0.0, all_finite: bool = False
@@ -104,7 +103,6 @@ class ImuBlock:
         if imu.shape != (len(t), 6):
             raise ValueError(f"ImuBlock: imu must have shape ({len(t)}, 6), got {imu.shape}")
         self.t = t
-        self.t_arr = np.array(t, np.float64)
         self.imu = imu
         self.recv_wall = recv_wall
         self.start = 0
@@ -206,20 +204,23 @@ class StreamingFusion:
         self._mul_conj = _mul_conj_py if mod is None else mod.q_mul_conj
         self._fuse_block = None if mod is None else mod.fuse_block
         self.block_events = 0  # pinch events in the last push_block call
-        self._events_seen = 0
         self._x_rows_c = None if mod is None else mod.x_rows
         self._delay = cfg.resample.delay
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
         self._q_mount: tuple = self._fixed or (1.0, 0.0, 0.0, 0.0)
         self._pending: list[tuple] = []
         self._seq = 0
-        self._hist_t: deque[float] = deque(maxlen=cfg.history)
-        self._hist_q: deque[tuple] = deque(maxlen=cfg.history)
+        # the EKF history (t, q) of the last ``cfg.history`` samples, oldest first: rows [hn - history, hn)
+        # of a buffer twice as long, moved to the front when full
+        self._hist = np.zeros((2 * max(cfg.history, 1) + 16, 5))
+        self._hn = 0
         self.hand_tracked = False
         self.history: list[tuple] = []  # tracked frames (t, wrist_pos, wrist_quat, head_pos, head_quat)
         self._frame: F.HandoffFrame | None = None
         self._frame_lanes: tuple | None = None
-        self.last: ImuResult | None = None
+        self._last: ImuResult | None = None
+        self._last_block: tuple[ImuBlock, NDArray[np.float64]] | None = None  # push_block: block, last row
+        self._last_k = 0
         self._last_imu_t = -math.inf
         self._last_acc: tuple = (0.0, 0.0, 0.0)
         self._last_gyro: tuple = (0.0, 0.0, 0.0)
@@ -277,14 +278,18 @@ class StreamingFusion:
             mh = self._max_history
             if mh is not None and len(self.history) > 2 * mh:
                 del self.history[: len(self.history) - mh]
-        k = bisect.bisect_right(self._hist_t, tf) - 1 if self._hist_t else -1
+        hn = self._hn
+        hist = self._hist[max(0, hn - self.config.history) : hn]
+        # bisect_right on the increasing, finite history times (tf is finite here)
+        k = int(np.searchsorted(hist[:, 0], tf, side="right")) - 1 if len(hist) else -1
         if k < 0 or not self.ekf.initialized:
             return
-        q_then = self._hist_q[k]
-        if k + 1 < len(self._hist_t):  # EKF orientation at t_f: normalised lerp between the neighbours
-            t0, t1 = self._hist_t[k], self._hist_t[k + 1]
+        rows = hist[k : k + 2].tolist()
+        q_then = tuple(rows[0][1:])
+        if len(rows) > 1:  # EKF orientation at t_f: normalised lerp between the neighbours
+            t0, t1 = rows[0][0], rows[1][0]
             u = (tf - t0) / (t1 - t0)
-            qa, qb = q_then, self._hist_q[k + 1]
+            qa, qb = q_then, tuple(rows[1][1:])
             if qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3] < 0.0:
                 qb = (-qb[0], -qb[1], -qb[2], -qb[3])
             q_then = g.lq_normalize(tuple(a + u * (b - a) for a, b in zip(qa, qb, strict=True)))
@@ -309,8 +314,9 @@ class StreamingFusion:
         q = self.ekf.step_lanes(t, gyro_t, acc_t)
         if t > self._last_imu_t and t != math.inf:  # (a NaN t compares false)
             self._last_imu_t = t
-            self._hist_t.append(t)
-            self._hist_q.append(q)
+            self._hist_room(1)
+            self._hist[self._hn] = (t, *q)
+            self._hn += 1
         hp, hq, hflag = self.head.query(t - self._delay)
         wq = self._mul_conj(q, self._q_mount)
         score, ev = self.pinch.push_acc(t, acc_t)
@@ -318,6 +324,7 @@ class StreamingFusion:
         if self._frame is not None:
             x = self._x(acc_t, gyro_t, hp, hq, q, wq)
         self._last_acc, self._last_gyro = acc_t, gyro_t
+        self._last_block = None
         res = ImuResult(t, q, wq, hp, hq, hflag, self.hand_tracked, score, ev, x)
         self.last = res
         return res
@@ -337,39 +344,63 @@ class StreamingFusion:
         pend = self._pending
         due = pend[0][0] + self.config.resample.latency if pend else math.inf
         fuse = self._fuse_block
+        i1 = self._hist_room(i1 - i0) + i0
         if (
             fuse is not None
             and self.ekf._c is not None
             and self.head._c is not None
             and self.pinch._c is not None
         ):
-            n = fuse(self.ekf._c, self.head._c, self.pinch._c, blk.t_arr, blk.imu, out, i0, i1,
-                     self._q_mount, self._delay, due)  # fmt: skip
+            n, hn, self.block_events = fuse(
+                self.ekf._c, self.head._c, self.pinch._c, t, blk.imu, out, i0, i1, self._q_mount, self._delay,
+                due, self._hist, self._hn,
+            )  # fmt: skip
         else:
-            n = self._push_block_py(blk, i0, i1, out, due)
+            ev = self.pinch.events
+            n, hn = self._push_block_py(blk, i0, i1, out, due)
+            self.block_events = self.pinch.events - ev
         self.stats["imu_samples"] += n
-        ev = self.pinch.events
-        self.block_events, self._events_seen = ev - self._events_seen, ev
         k1 = i0 + n
-        rows = out[i0:k1, 0:4].tolist()
-        last_t, ht, hq = self._last_imu_t, self._hist_t, self._hist_q
-        for k in range(i0, k1):
-            tk = t[k]
-            if tk > last_t and tk != math.inf:  # (a NaN t compares false)
-                last_t = tk
-                ht.append(tk)
-                hq.append(tuple(rows[k - i0]))
-        self._last_imu_t = last_t
-        a = blk.imu[k1 - 1].tolist()
-        self._last_acc, self._last_gyro = (a[0], a[1], a[2]), (a[3], a[4], a[5])
-        f = out[k1 - 1].tolist()
-        self.last = ImuResult(
-            t[k1 - 1], tuple(f[0:4]), tuple(f[4:8]), tuple(f[8:11]), tuple(f[11:15]), int(f[16]),
-            self.hand_tracked, f[15], f[17] != 0.0, None,
-        )  # fmt: skip
+        if hn != self._hn:
+            self._hn = hn
+            self._last_imu_t = float(self._hist[hn - 1, 0])
+        self._last_block = (blk, out[k1 - 1].copy())  # ``last`` on demand
+        self._last_k = k1 - 1
         return n
 
-    def _push_block_py(self, blk: ImuBlock, i0: int, i1: int, out: NDArray[np.float64], due: float) -> int:
+    @property
+    def last(self) -> ImuResult | None:
+        """The result of the latest IMU sample (``x``: None after :meth:`push_block`)."""
+        lb = self._last_block
+        if lb is not None:
+            blk, row = lb
+            f = row.tolist()
+            k = self._last_k
+            a = blk.imu[k].tolist()
+            self._last_acc, self._last_gyro = (a[0], a[1], a[2]), (a[3], a[4], a[5])
+            self._last = ImuResult(
+                blk.t[k], tuple(f[0:4]), tuple(f[4:8]), tuple(f[8:11]), tuple(f[11:15]), int(f[16]),
+                self.hand_tracked, f[15], f[17] != 0.0, None,
+            )  # fmt: skip
+            self._last_block = None
+        return self._last
+
+    @last.setter
+    def last(self, r: ImuResult | None) -> None:
+        self._last = r
+        self._last_block = None
+
+    def _hist_room(self, n: int) -> int:
+        """Room for ``n`` more history rows (moves the last ``history`` to the front); how many fit."""
+        hist, keep = self._hist, max(self.config.history, 1)
+        if self._hn + n > len(hist) and self._hn > keep:
+            hist[:keep] = hist[self._hn - keep : self._hn]
+            self._hn = keep
+        return max(1, min(n, len(hist) - self._hn))
+
+    def _push_block_py(
+        self, blk: ImuBlock, i0: int, i1: int, out: NDArray[np.float64], due: float
+    ) -> tuple[int, int]:
         t, imu = blk.t, blk.imu[i0:i1].tolist()
         step, query, mul_conj, pinch = (
             self.ekf.step_lanes,
@@ -386,20 +417,33 @@ class StreamingFusion:
             r = imu[k - i0]
             acc_t, gyro_t = (r[0], r[1], r[2]), (r[3], r[4], r[5])
             q = step(tk, gyro_t, acc_t)
+            if tk > self._last_imu_t and tk != math.inf:  # (a NaN t compares false)
+                self._last_imu_t = tk
+                self._hist[self._hn] = (tk, *q)
+                self._hn += 1
             hp, hq, hflag = query(tk - delay)
             wq = mul_conj(q, qm)
             score, ev = pinch(tk, acc_t)
             out[k] = (*q, *wq, *hp, *hq, score, float(hflag), 1.0 if ev else 0.0)
             k += 1
-        return k - i0
+        return k - i0, self._hn
 
-    def x_rows(self, blk: ImuBlock, fused: NDArray[np.float64], i0: int, i1: int) -> NDArray[np.float32]:
+    def x_rows(
+        self,
+        blk: ImuBlock,
+        fused: NDArray[np.float64],
+        i0: int,
+        i1: int,
+        x: NDArray[np.float32] | None = None,
+    ) -> NDArray[np.float32]:
         """X rows (i1 - i0, 21) in the active hand-off frame of samples ``i0..i1-1`` of ``blk`` from their
-        :meth:`push_block` rows ``fused``: the rows :meth:`push_imu` would have given them."""
+        :meth:`push_block` rows ``fused``: the rows :meth:`push_imu` would have given them (into ``x``, a
+        C-contiguous float32 array of that shape, where given)."""
         if self._frame_lanes is None:
             raise RuntimeError("x_rows: not out of view")
         o, rl = self._frame_lanes
-        x = np.empty((i1 - i0, F.X_DIM), np.float32)
+        if x is None:
+            x = np.empty((i1 - i0, F.X_DIM), np.float32)
         rows = self._x_rows_c
         if rows is not None:
             rows(o, rl, blk.imu, fused, i0, i1, x)
@@ -443,9 +487,9 @@ class StreamingFusion:
 
     def current_x(self) -> NDArray[np.float32]:
         """X row of the latest IMU sample in the active hand-off frame."""
-        if self._frame is None or self.last is None:
-            raise RuntimeError("current_x: not out of view")
         r = self.last
+        if self._frame is None or r is None:
+            raise RuntimeError("current_x: not out of view")
         return self._x(self._last_acc, self._last_gyro, r.head_pos, r.head_quat, r.ekf_quat, r.wrist_quat)
 
     def end_out_of_view(self) -> None:

@@ -236,7 +236,6 @@ class Tracker:
             evk.pop(0)
         was, now = self._tracked, self.fusion.hand_tracked
         self._tracked = now
-        handoff = False
         if self.state == NO_HEADSET and int(fused[a, COL_HEAD_FLAG]) != FLAG_NONE:
             self.state = IN_VIEW
         if self.state in (NO_HEADSET, HEADSET_GONE):
@@ -249,39 +248,43 @@ class Tracker:
                 t[a], int(fused[a, COL_HEAD_FLAG]), tuple(fused[a, COL_HEAD_P].tolist()),
                 tuple(fused[a, COL_HEAD_Q].tolist()),
             )  # fmt: skip
-            handoff = self.state == OUT_OF_VIEW
         if self.state != OUT_OF_VIEW:
             for k in evk:  # nothing else changes before sample b
                 hits.append((k, self._pinch(t[k], float(fused[k, COL_PINCH_SCORE]))))
             return
-        x = self.fusion.x_rows(blk, fused, a, b)
         fin = blk.finite
         x8, every = self._x8, self.config.pose_every
-        for k in range(a, b):
-            if evk and evk[0] == k:
-                evk.pop(0)
-                hits.append((k, self._pinch(t[k], float(fused[k, COL_PINCH_SCORE]))))
-            if self.state != OUT_OF_VIEW:
-                continue
-            if fin is not None and not fin[k]:
-                self._nan_reset()
-                continue
-            if handoff and k == a:
-                x8[0] = x[0]
-                self._nx = 1
-            else:
-                x8[self._nx] = x[k - a]
+        k = a
+        while k < b and self.state == OUT_OF_VIEW:
+            # the next rows up to the step boundary, straight into the step's input rows
+            m = min(STEP_SAMPLES - self._nx, b - k)
+            if fin is not None:
+                m = 1  # a non-finite sample among these: one by one
+            if fin is None or fin[k]:
+                self.fusion.x_rows(blk, fused, k, k + m, x8[self._nx : self._nx + m])
+            for j in range(k, k + m):
+                if evk and evk[0] == j:
+                    evk.pop(0)
+                    hits.append((j, self._pinch(t[j], float(fused[j, COL_PINCH_SCORE]))))
+                if fin is not None and not fin[j]:
+                    self._nan_reset()
+                    break
                 self._nx += 1
                 if self._nx == STEP_SAMPLES:
-                    out = self._step(t[k], fused, k)
+                    out = self._step(t[j], fused, j)
                     if out is not None:
-                        outs.append((k, out))
+                        outs.append((j, out))
                     continue
-            self._n_since_pose += 1  # a pose between steps every pose_every samples
-            if self._n_since_pose >= every and self._model_pos is not None and self._blend_from is None:
-                self._n_since_pose = 0
-                wq = tuple(fused[k, COL_WRIST_Q].tolist())
-                outs.append((k, self._out(t[k], SOURCE_HOOV, self._model_pos, wq, t[k] - self._t_handoff)))
+                self._n_since_pose += 1  # a pose between steps every pose_every samples
+                if self._n_since_pose >= every and self._model_pos is not None and self._blend_from is None:
+                    self._n_since_pose = 0
+                    wq = tuple(fused[j, COL_WRIST_Q].tolist())
+                    outs.append(
+                        (j, self._out(t[j], SOURCE_HOOV, self._model_pos, wq, t[j] - self._t_handoff))
+                    )
+            k += m
+        for j in evk:  # after a reset (LOST): nothing else changes before sample b
+            hits.append((j, self._pinch(t[j], float(fused[j, COL_PINCH_SCORE]))))
 
     def _step(self, t: float, fused: NDArray[np.float64], k: int) -> PoseOut | None:
         """The model step on the eight rows collected (the last one: sample ``k``)."""
