@@ -12,10 +12,12 @@ import numpy as np
 import onnx
 import pytest
 
+from hoov_edge.data.session import Session
+from hoov_edge.fusion.pipeline import ImuBlock
 from hoov_edge.headset.client import frames_from_session
 from hoov_edge.runtime.engine import ModelError, ModelMismatchError, StepEngine
 from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
-from hoov_edge.runtime.tracker import IN_VIEW, LOST, OUT_OF_VIEW, Tracker
+from hoov_edge.runtime.tracker import IN_VIEW, LOST, OUT_OF_VIEW, PinchHit, PoseOut, Tracker
 from hoov_edge.sim.generator import SimConfig, simulate_session
 from hoov_edge.testing.testmodel import build_test_model
 from hoov_edge.transport.replay import ReplayTransport
@@ -84,6 +86,83 @@ def test_nan_and_inf_samples_reset_cleanly(model_dir: Path, session) -> None:  #
     for o in outs:
         assert all(math.isfinite(v) for v in (*o.pos, *o.quat, *o.pinch_point)), o
     assert tr.fusion.ekf.stats["skipped_nonfinite"] == len(bad)
+
+
+def feed_blocks(
+    tracker: Tracker, session: Session, bad: set[int], seed: int = 0
+) -> tuple[list[PoseOut], list[tuple[int, PinchHit]], list[tuple[int, str]]]:
+    """As :func:`feed`, the samples in blocks of 1..12 (frames between blocks, as the runtime's merge
+    hands them over: a frame due inside a block splits it); ``bad``: samples made NaN / inf."""
+    frames = frames_from_session(session)
+    t, acc, gyro = session.imu.t.tolist(), session.imu.acc.copy(), session.imu.gyro.copy()
+    for i in bad:
+        acc[i, 0], gyro[i, 1] = math.nan, math.inf
+    imu = np.concatenate([acc, gyro], axis=1)
+    rng = np.random.default_rng(seed)
+    outs, hits, states = [], [], []
+    i = j = 0
+    while i < len(t):
+        b = min(len(t), i + int(rng.integers(1, 13)))
+        blk = ImuBlock(t[i:b], imu[i:b])
+        k = 0
+        while k < b - i:
+            while j < len(frames) and frames[j].t <= t[i + k]:
+                f = frames[j]
+                outs += [(i + k, o) for o in tracker.on_frame(f.t, f.head, f.hand_tracked, f.hand)]
+                j += 1
+            m = k + 1
+            while m < b - i and not (j < len(frames) and frames[j].t <= t[i + m]):
+                m += 1
+            o2, h2 = tracker.on_block(blk, k, m)
+            outs += [(i + q, o) for q, o in o2]
+            hits += [(i + q, h) for q, h in h2]
+            states.append((i + m - 1, tracker.state))  # the state after the last sample of the call
+            k = m
+        i = b
+    return [o for _, o in sorted(outs, key=lambda x: x[0])], hits, states
+
+
+@pytest.mark.parametrize("nan", [False, True])
+def test_blocks_equal_samples(model_dir: Path, session: Session, nan: bool) -> None:
+    """The tracker fed blocks gives the poses (every field), pinches, hand-off samples and statistics of
+    the tracker fed one sample at a time, bit for bit."""
+    tr0 = Tracker(StepEngine.from_dir(model_dir))
+    _, states0 = feed(tr0, session)
+    out_idx = [i for i, s in enumerate(states0) if s == OUT_OF_VIEW]
+    bad = {out_idx[len(out_idx) // 3], out_idx[len(out_idx) // 3] + 1, out_idx[2 * len(out_idx) // 3]}
+    bad = bad if nan else set()
+
+    def corrupt(i: int, a: tuple, w: tuple) -> tuple[tuple, tuple]:
+        return ((math.nan, a[1], a[2]), (w[0], math.inf, w[2])) if i in bad else (a, w)
+
+    ref = Tracker(StepEngine.from_dir(model_dir))
+    frames = frames_from_session(session)
+    t, acc, gyro = session.imu.t, session.imu.acc, session.imu.gyro
+    outs, hits, states = [], [], []
+    j = 0
+    for i in range(len(t)):
+        while j < len(frames) and frames[j].t <= t[i]:
+            f = frames[j]
+            outs += ref.on_frame(f.t, f.head, f.hand_tracked, f.hand)
+            j += 1
+        o, h = ref.on_imu(float(t[i]), *corrupt(i, tuple(acc[i]), tuple(gyro[i])))
+        outs += [o] if o is not None else []
+        hits += [(i, h)] if h is not None else []
+        states.append(ref.state)
+    tr = Tracker(StepEngine.from_dir(model_dir))
+    bouts, bhits, bstates = feed_blocks(tr, session, bad)
+
+    def key(o: PoseOut) -> tuple[object, ...]:
+        mp = None if o.model_pose is None else o.model_pose.tobytes()
+        return (o.t, o.source, o.pos, o.quat, o.pinch_point, o.since_handoff, o.segment, o.step, mp)
+
+    assert [key(o) for o in bouts] == [key(o) for o in outs] and len(outs) > 500
+    assert [(i, h.t, h.point, h.source, h.score) for i, h in bhits] == [
+        (i, h.t, h.point, h.source, h.score) for i, h in hits
+    ]
+    assert [st for _, st in bstates] == [states[i] for i, _ in bstates] and OUT_OF_VIEW in states
+    assert tr.stats == ref.stats and (tr.stats.nan_resets > 0) == nan
+    assert tr.fusion.all_stats() == ref.fusion.all_stats()
 
 
 def test_long_gap_out_of_view_goes_lost(model_dir: Path, session) -> None:  # type: ignore[no-untyped-def]

@@ -177,7 +177,7 @@ class Pipeline:
         self.pinch_events: list[PinchOut] = []
         # IMU samples (one block per wristband frame) and stream events waiting for their turn
         self._imu: deque[ImuBlock | StreamMarker] = deque()
-        self._n_waiting = 0  # samples in _imu not processed yet
+        self._n_waiting = 0  # samples (and stream markers) in _imu not processed yet
         # (key, frame on stream timeline or None: the headset left, rx wall)
         self._frames: deque[tuple[float, Frame | None, float]] = deque()
         self._headsets: dict[int, _HeadsetSource] = {}
@@ -376,6 +376,7 @@ class Pipeline:
             self._link_up = bool(msg.connected)
             if not msg.connected:  # in order with the samples still waiting in the merge
                 self._imu.append(StreamMarker(self._imu_watermark, "link_lost", recv_wall=r.host_time))
+                self._n_waiting += 1
             log.info("wristband link %s: %s", "up" if msg.connected else "down", msg.detail)
 
     def _configure_resampling(self, stream_hz: float) -> None:
@@ -402,6 +403,7 @@ class Pipeline:
         host = tb.host_s
         if tb.gap:
             self._imu.append(StreamMarker(host[0], "gap", tb.gap, recv_wall))
+            self._n_waiting += 1
         if self._si_hello is not self.device_hello:  # raw -> SI factors (ProtocolError on a bad HELLO)
             self._si_scale = np.asarray(si_scale_row(self.device_hello), np.float64).reshape(6)
             self._si_finite = bool(np.isfinite(self._si_scale).all())
