@@ -7,9 +7,11 @@ time and memory are the runtime's alone. When the runtime is pinned to some core
 client runs on the others: a headset is another device, and a client sharing the runtime's core preempts
 it right after each pose send (replay p99 5.2 ms instead of 1.4 ms on this 2-core VM).
 
-* per-step latency: processing of the IMU sample that completes a model step, from the pipeline taking
-  it to its ``pose`` message handed to the WebSocket layer (X row, step graph, decode, JSON, broadcast).
-* per-sample latency: the same for every other IMU sample (fusion, pinch, maybe a between-steps pose).
+* per-step latency: processing of the IMU samples of one wristband frame (or of the part of one before
+  a headset frame) that complete a model step, from the pipeline taking them to their ``pose``
+  messages handed to the WebSocket layer (fusion, X rows, step graph, decode, JSON, broadcast).
+* per-sample latency: the same for the other blocks, divided by their samples (fusion, pinch, maybe a
+  between-steps pose).
 * CPU share: runtime process CPU seconds / wall seconds while streaming at 1x (427 Hz).
 * replay speed: session seconds / wall seconds when replaying as fast as possible.
 * memory growth: RSS of the runtime process after the first minute vs at the end of a long replay.

@@ -9,6 +9,8 @@
  * compares the two bit for bit on random streams that reach every branch. KERNEL_ABI (exported as ABI)
  * changes with every change of a kernel's state or configuration layout; hoov_edge.fusion.native refuses
  * a module built from other sources (a stale in-place build). Units: s, rad, rad/s, m/s^2 (as the Python kernels).
+ * fuse_block and x_rows run the same kernels over the samples of one block in one call (the runtime's
+ * StreamingFusion.push_block / x_rows), the same operations per sample as the single-sample calls.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>

@@ -71,7 +71,7 @@ class PipelineConfig:
     haptic_amplitude: int = 200
     haptic_decay_pct: int = 10
     keep_outputs: bool = False  # keep every pose/pinch output in memory (tests, demo, bench)
-    measure_cpu: bool = False  # also time each sample on the thread CPU clock (bench; 2 syscalls/sample)
+    measure_cpu: bool = False  # also time each block on the thread CPU clock (bench; 2 syscalls/block)
     direct: bool = True  # transport messages straight into the merge (Transport.set_sink), not its queue
     # Write the pose messages once per drain / socket read instead of one by one. None: in a replay as
     # fast as possible (a drain emits many there); never on a live or paced stream, where each pose is
@@ -104,6 +104,8 @@ class PipelineStats:
     haptics_sent: int = 0
     haptic_acks: int = 0
     device_status: dict[str, Any] = field(default_factory=dict)
+    # per block of samples handed to the tracker: blocks that complete a model step (their whole time),
+    # the others (their time per sample); e2e: a step block's frame receive -> its poses handed over
     step_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
     e2e_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
     sample_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))

@@ -8,9 +8,9 @@ model. States:
 * ``IN_VIEW`` - the headset tracks the hand: each tracked frame's wrist pose is forwarded
   (``source="headset"``); fusion keeps the S history and applies the orientation update.
 * ``OUT_OF_VIEW`` - from the first IMU sample whose fusion result says the hand is no longer tracked
-  (the frame rule of ``fusion.pipeline``): ``begin_out_of_view()`` gives the hand-off frame and S, the
-  init graph the state; the X rows (``current_x()`` of the hand-off sample, then one per sample) go to
-  the step graph every ``STEP_SAMPLES`` rows. Between steps a pose goes out every ``pose_every``
+  (the frame rule of ``fusion.pipeline``): ``begin_out_of_view_at()`` gives the hand-off frame and S,
+  the init graph the state; the X rows (of the hand-off sample, then one per sample) go to the step
+  graph every ``STEP_SAMPLES`` rows. Between steps a pose goes out every ``pose_every``
   samples with the last model position and the EKF wrist orientation (before the first step: the last
   tracked position).
 * ``LOST`` - out of view but not trackable (no model, a NaN/inf sample, a long stream gap, a non-finite
