@@ -26,7 +26,6 @@ from __future__ import annotations
 import bisect
 import heapq
 import math
-from collections import deque
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -83,6 +82,59 @@ class ImuResult:
     pinch_score: float
     pinch_event: bool
     x: NDArray[np.float32] | None  # X row (21,) while out of view, else None
+
+
+class ImuBlock:
+    """Consecutive IMU samples in one object (a wristband frame, or what the resampler made of one).
+
+    ``t``: host times (s), a list of floats; ``imu``: float64 (n, 6), C-contiguous, acc
+    (m/s^2) then gyro (rad/s) in the sensor frame; ``recv_wall``: when the frame arrived (host monotonic
+    s); ``start``: the first sample not yet processed (the runtime's merge advances it); ``finite``:
+    per-sample all-six-finite flags, None when every sample is finite."""
+
+    __slots__ = ("finite", "imu", "recv_wall", "start", "t")
+
+    def __init__(
+        self, t: list[float], imu: NDArray[np.float64], recv_wall: float = 0.0, all_finite: bool = False
+    ) -> None:
+        """``all_finite``: the caller knows every value is finite (int16 samples times finite scales)."""
+        if imu.dtype != np.float64 or not imu.flags.c_contiguous:
+            imu = np.ascontiguousarray(imu, np.float64)
+        if imu.shape != (len(t), 6):
+            raise ValueError(f"ImuBlock: imu must have shape ({len(t)}, 6), got {imu.shape}")
+        self.t = t
+        self.imu = imu
+        self.recv_wall = recv_wall
+        self.start = 0
+        self.finite: list[bool] | None = None
+        if not all_finite:
+            fin = np.isfinite(imu).all(axis=1)
+            self.finite = None if fin.all() else fin.tolist()
+
+    @classmethod
+    def of(cls, t: ArrayLike, acc: ArrayLike, gyro: ArrayLike, recv_wall: float = 0.0) -> ImuBlock:
+        """From host times (n,) and acc / gyro (n, 3)."""
+        tl = np.asarray(t, np.float64).reshape(-1).tolist()
+        a = np.asarray(acc, np.float64).reshape(-1, 3)
+        g = np.asarray(gyro, np.float64).reshape(-1, 3)
+        return cls(tl, np.concatenate([a, g], axis=1), recv_wall)
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    @property
+    def acc(self) -> NDArray[np.float64]:
+        return self.imu[:, :3]
+
+    @property
+    def gyro(self) -> NDArray[np.float64]:
+        return self.imu[:, 3:]
+
+
+# columns of a fused block (StreamingFusion.push_block), one row per sample
+FUSED_COLS = 18
+COL_EKF_Q, COL_WRIST_Q, COL_HEAD_P, COL_HEAD_Q = slice(0, 4), slice(4, 8), slice(8, 11), slice(11, 15)
+COL_PINCH_SCORE, COL_HEAD_FLAG, COL_PINCH_EVENT = 15, 16, 17
 
 
 @dataclass
@@ -150,18 +202,25 @@ class StreamingFusion:
         mod = _native.kernels() if native else None
         self._x_row = _x_row_py if mod is None else mod.x_row
         self._mul_conj = _mul_conj_py if mod is None else mod.q_mul_conj
+        self._fuse_block = None if mod is None else mod.fuse_block
+        self.block_events = 0  # pinch events in the last push_block call
+        self._x_rows_c = None if mod is None else mod.x_rows
         self._delay = cfg.resample.delay
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
         self._q_mount: tuple = self._fixed or (1.0, 0.0, 0.0, 0.0)
         self._pending: list[tuple] = []
         self._seq = 0
-        self._hist_t: deque[float] = deque(maxlen=cfg.history)
-        self._hist_q: deque[tuple] = deque(maxlen=cfg.history)
+        # the EKF history (t, q) of the last ``cfg.history`` samples, oldest first: rows [hn - history, hn)
+        # of a buffer twice as long, moved to the front when full
+        self._hist = np.zeros((2 * max(cfg.history, 1) + 16, 5))
+        self._hn = 0
         self.hand_tracked = False
         self.history: list[tuple] = []  # tracked frames (t, wrist_pos, wrist_quat, head_pos, head_quat)
         self._frame: F.HandoffFrame | None = None
         self._frame_lanes: tuple | None = None
-        self.last: ImuResult | None = None
+        self._last: ImuResult | None = None
+        self._last_block: tuple[ImuBlock, NDArray[np.float64]] | None = None  # push_block: block, last row
+        self._last_k = 0
         self._last_imu_t = -math.inf
         self._last_acc: tuple = (0.0, 0.0, 0.0)
         self._last_gyro: tuple = (0.0, 0.0, 0.0)
@@ -219,14 +278,18 @@ class StreamingFusion:
             mh = self._max_history
             if mh is not None and len(self.history) > 2 * mh:
                 del self.history[: len(self.history) - mh]
-        k = bisect.bisect_right(self._hist_t, tf) - 1 if self._hist_t else -1
+        hn = self._hn
+        hist = self._hist[max(0, hn - self.config.history) : hn]
+        # bisect_right on the increasing, finite history times (tf is finite here)
+        k = int(np.searchsorted(hist[:, 0], tf, side="right")) - 1 if len(hist) else -1
         if k < 0 or not self.ekf.initialized:
             return
-        q_then = self._hist_q[k]
-        if k + 1 < len(self._hist_t):  # EKF orientation at t_f: normalised lerp between the neighbours
-            t0, t1 = self._hist_t[k], self._hist_t[k + 1]
+        rows = hist[k : k + 2].tolist()
+        q_then = tuple(rows[0][1:])
+        if len(rows) > 1:  # EKF orientation at t_f: normalised lerp between the neighbours
+            t0, t1 = rows[0][0], rows[1][0]
             u = (tf - t0) / (t1 - t0)
-            qa, qb = q_then, self._hist_q[k + 1]
+            qa, qb = q_then, tuple(rows[1][1:])
             if qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3] < 0.0:
                 qb = (-qb[0], -qb[1], -qb[2], -qb[3])
             q_then = g.lq_normalize(tuple(a + u * (b - a) for a, b in zip(qa, qb, strict=True)))
@@ -251,8 +314,9 @@ class StreamingFusion:
         q = self.ekf.step_lanes(t, gyro_t, acc_t)
         if t > self._last_imu_t and t != math.inf:  # (a NaN t compares false)
             self._last_imu_t = t
-            self._hist_t.append(t)
-            self._hist_q.append(q)
+            self._hist_room(1)
+            self._hist[self._hn] = (t, *q)
+            self._hn += 1
         hp, hq, hflag = self.head.query(t - self._delay)
         wq = self._mul_conj(q, self._q_mount)
         score, ev = self.pinch.push_acc(t, acc_t)
@@ -260,9 +324,136 @@ class StreamingFusion:
         if self._frame is not None:
             x = self._x(acc_t, gyro_t, hp, hq, q, wq)
         self._last_acc, self._last_gyro = acc_t, gyro_t
+        self._last_block = None
         res = ImuResult(t, q, wq, hp, hq, hflag, self.hand_tracked, score, ev, x)
         self.last = res
         return res
+
+    def push_block(self, blk: ImuBlock, i0: int, i1: int, out: NDArray[np.float64]) -> int:
+        """Samples ``i0``, ``i0 + 1``, ... (before ``i1``) of ``blk``, as :meth:`push_imu` of each would,
+        each result into row k of ``out`` (float64 (len(blk), FUSED_COLS): EKF quaternion, wrist
+        quaternion, head position, head quaternion, pinch score, head flag, pinch event). It stops before
+        a sample that a pushed headset frame becomes due for, so the hand-tracked flag and the history
+        hold for every sample of one call; returns how many samples it took (>= 1 when i0 < i1).
+        Afterwards :attr:`last` is the last sample's result (with ``x`` None)."""
+        if i0 >= i1:
+            return 0
+        t = blk.t
+        if self._pending:
+            self._apply_due(t[i0])
+        pend = self._pending
+        due = pend[0][0] + self.config.resample.latency if pend else math.inf
+        fuse = self._fuse_block
+        i1 = self._hist_room(i1 - i0) + i0
+        if (
+            fuse is not None
+            and self.ekf._c is not None
+            and self.head._c is not None
+            and self.pinch._c is not None
+        ):
+            n, hn, self.block_events = fuse(
+                self.ekf._c, self.head._c, self.pinch._c, t, blk.imu, out, i0, i1, self._q_mount, self._delay,
+                due, self._hist, self._hn,
+            )  # fmt: skip
+        else:
+            ev = self.pinch.events
+            n, hn = self._push_block_py(blk, i0, i1, out, due)
+            self.block_events = self.pinch.events - ev
+        self.stats["imu_samples"] += n
+        k1 = i0 + n
+        if hn != self._hn:
+            self._hn = hn
+            self._last_imu_t = float(self._hist[hn - 1, 0])
+        self._last_block = (blk, out[k1 - 1].copy())  # ``last`` on demand
+        self._last_k = k1 - 1
+        return n
+
+    @property
+    def last(self) -> ImuResult | None:
+        """The result of the latest IMU sample (``x``: None after :meth:`push_block`)."""
+        lb = self._last_block
+        if lb is not None:
+            blk, row = lb
+            f = row.tolist()
+            k = self._last_k
+            a = blk.imu[k].tolist()
+            self._last_acc, self._last_gyro = (a[0], a[1], a[2]), (a[3], a[4], a[5])
+            self._last = ImuResult(
+                blk.t[k], tuple(f[0:4]), tuple(f[4:8]), tuple(f[8:11]), tuple(f[11:15]), int(f[16]),
+                self.hand_tracked, f[15], f[17] != 0.0, None,
+            )  # fmt: skip
+            self._last_block = None
+        return self._last
+
+    @last.setter
+    def last(self, r: ImuResult | None) -> None:
+        self._last = r
+        self._last_block = None
+
+    def _hist_room(self, n: int) -> int:
+        """Room for ``n`` more history rows (moves the last ``history`` to the front); how many fit."""
+        hist, keep = self._hist, max(self.config.history, 1)
+        if self._hn + n > len(hist) and self._hn > keep:
+            hist[:keep] = hist[self._hn - keep : self._hn]
+            self._hn = keep
+        return max(1, min(n, len(hist) - self._hn))
+
+    def _push_block_py(
+        self, blk: ImuBlock, i0: int, i1: int, out: NDArray[np.float64], due: float
+    ) -> tuple[int, int]:
+        t, imu = blk.t, blk.imu[i0:i1].tolist()
+        step, query, mul_conj, pinch = (
+            self.ekf.step_lanes,
+            self.head.query,
+            self._mul_conj,
+            self.pinch.push_acc,
+        )
+        qm, delay = self._q_mount, self._delay
+        k = i0
+        while k < i1:
+            tk = t[k]
+            if k > i0 and due <= tk:
+                break
+            r = imu[k - i0]
+            acc_t, gyro_t = (r[0], r[1], r[2]), (r[3], r[4], r[5])
+            q = step(tk, gyro_t, acc_t)
+            if tk > self._last_imu_t and tk != math.inf:  # (a NaN t compares false)
+                self._last_imu_t = tk
+                self._hist[self._hn] = (tk, *q)
+                self._hn += 1
+            hp, hq, hflag = query(tk - delay)
+            wq = mul_conj(q, qm)
+            score, ev = pinch(tk, acc_t)
+            out[k] = (*q, *wq, *hp, *hq, score, float(hflag), 1.0 if ev else 0.0)
+            k += 1
+        return k - i0, self._hn
+
+    def x_rows(
+        self,
+        blk: ImuBlock,
+        fused: NDArray[np.float64],
+        i0: int,
+        i1: int,
+        x: NDArray[np.float32] | None = None,
+    ) -> NDArray[np.float32]:
+        """X rows (i1 - i0, 21) in the active hand-off frame of samples ``i0..i1-1`` of ``blk`` from their
+        :meth:`push_block` rows ``fused``: the rows :meth:`push_imu` would have given them (into ``x``, a
+        C-contiguous float32 array of that shape, where given)."""
+        if self._frame_lanes is None:
+            raise RuntimeError("x_rows: not out of view")
+        o, rl = self._frame_lanes
+        if x is None:
+            x = np.empty((i1 - i0, F.X_DIM), np.float32)
+        rows = self._x_rows_c
+        if rows is not None:
+            rows(o, rl, blk.imu, fused, i0, i1, x)
+            return x
+        imu, fu = blk.imu[i0:i1].tolist(), fused[i0:i1].tolist()
+        for j in range(i1 - i0):
+            a, f = imu[j], fu[j]
+            x[j] = self._x_row(o, rl, (a[0], a[1], a[2]), (a[3], a[4], a[5]), tuple(f[8:11]), tuple(f[11:15]),
+                               tuple(f[0:4]), tuple(f[4:8]))  # fmt: skip
+        return x
 
     def _x(self, acc: tuple, gyro: tuple, hp: tuple, hq: tuple, q: tuple, wq: tuple) -> NDArray[np.float32]:
         o, rl = self._frame_lanes  # type: ignore[misc]
@@ -279,7 +470,16 @@ class StreamingFusion:
             raise RuntimeError("begin_out_of_view: no IMU sample yet")
         if not self.history:
             raise RuntimeError("begin_out_of_view: no tracked hand frame yet (S needs at least one)")
-        frame = F.handoff_frame(self.last.head_pos, self.last.head_quat)
+        return self.begin_out_of_view_at(self.last.head_pos, self.last.head_quat)
+
+    def begin_out_of_view_at(
+        self, head_pos: tuple, head_quat: tuple
+    ) -> tuple[F.HandoffFrame, NDArray[np.float32]]:
+        """:meth:`begin_out_of_view` at a sample of the last :meth:`push_block` call (its head pose): the
+        history is the same for every sample of one call."""
+        if not self.history:
+            raise RuntimeError("begin_out_of_view: no tracked hand frame yet (S needs at least one)")
+        frame = F.handoff_frame(head_pos, head_quat)
         self._frame = frame
         self._frame_lanes = frame.lanes()
         s = _build_s_from(frame, self.history[-F.S_LEN :])
@@ -287,9 +487,9 @@ class StreamingFusion:
 
     def current_x(self) -> NDArray[np.float32]:
         """X row of the latest IMU sample in the active hand-off frame."""
-        if self._frame is None or self.last is None:
-            raise RuntimeError("current_x: not out of view")
         r = self.last
+        if self._frame is None or r is None:
+            raise RuntimeError("current_x: not out of view")
         return self._x(self._last_acc, self._last_gyro, r.head_pos, r.head_quat, r.ekf_quat, r.wrist_quat)
 
     def end_out_of_view(self) -> None:
