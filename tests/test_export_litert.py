@@ -37,7 +37,7 @@ def _ckpt(path: Path) -> Path:
 
 @pytest.mark.slow
 @pytest.mark.timeout(2400)  # three litert-torch conversions and closed-loop interpreter runs
-def test_litert_profile_writes_three_precisions_that_track_the_onnx_step(tmp_path: Path) -> None:
+def test_litert_int8_profile_writes_three_precisions_that_track_the_onnx_step(tmp_path: Path) -> None:
     pytest.importorskip(
         "litert_torch", reason="litert-torch is not installed (pip install 'hoov-edge[litert]')"
     )
@@ -51,7 +51,7 @@ def test_litert_profile_writes_three_precisions_that_track_the_onnx_step(tmp_pat
     windows = simulated_windows(1, 3, duration=14.0, max_tokens=40)
     calib = simulated_windows(1, 7, duration=14.0, max_tokens=40)
     out = tmp_path / "litert"
-    prof = resolve_profile("litert")
+    prof = resolve_profile("litert-int8")
     rep = run_export(
         _ckpt(tmp_path / "t.safetensors"),
         prof,

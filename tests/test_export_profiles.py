@@ -62,6 +62,10 @@ def test_profile_contents_follow_the_brief() -> None:
     assert resolve_profile("fp16").thresholds.mean_pos_delta_cm == pytest.approx(0.1)
     assert resolve_profile("cpu-fp32").converted_graphs() == ()
     assert "cpu-qdq" in available_profiles()
+    # the default LiteRT export passes on the shipped checkpoints; full INT8 is its own, opt-in profile
+    assert resolve_profile("litert").litert.precisions == ("fp32", "int8-dynamic")
+    full = resolve_profile("litert-int8")
+    assert full.target == "litert" and "int8" in full.litert.precisions and full.litert.calibration_steps > 0
 
 
 def test_resolve_by_path(tmp_path: Path) -> None:
