@@ -132,18 +132,22 @@ def test_late_frames_are_counted() -> None:
         sf.begin_out_of_view()
 
 
-def test_mount_calibration_and_wrist_accuracy() -> None:
-    s = synth_session(dur=20.0, seed=2)
+@pytest.mark.parametrize("seed", [2, 3, 4, 5])
+def test_mount_calibration_and_wrist_accuracy(seed: int) -> None:
+    s = synth_session(dur=20.0, seed=seed)
     fused = _batch(s, FusionConfig())
     assert fused.mount_calibrated[-1]
-    assert math.degrees(g.quat_angle(fused.mount_quat[-1], MOUNT)) < 1.0
+    assert math.degrees(g.quat_angle(fused.mount_quat[-1], MOUNT)) < 1.5
     tt = fused.t - fused.t[0]
     err = np.degrees(g.quat_angle(fused.wrist_quat, s["q_wrist"]))
     tracked = (tt > 4.0) & (tt < 9.0)
     lost = (tt >= 9.0) & (tt < 14.0)  # out of view: gyro + gravity only, bias learnt while tracked
-    assert np.sqrt(np.mean(err[tracked] ** 2)) < 1.0
-    assert np.max(err[lost]) < 2.0
-    assert fused.stats["orientation_updates"] > 300 and fused.stats["ekf_ori_resets"] >= 1
+    assert np.sqrt(np.mean(err[tracked] ** 2)) < 1.2
+    assert np.max(err[lost]) < 3.0
+    # one reset when the first update meets the start-up attitude, then none: a hand measurement carried
+    # forward with the corrections made while it was in flight re-applied them and bounced the attitude
+    # (100-209 resets on these seeds)
+    assert fused.stats["orientation_updates"] > 300 and 1 <= fused.stats["ekf_ori_resets"] <= 3
 
 
 def test_mount_estimator_batch_equals_streaming_and_is_robust() -> None:

@@ -332,7 +332,9 @@ def test_golden_exercises_the_branches(golden: dict[str, np.ndarray]) -> None:
                  "ekf_gyro_saturated", "ekf_acc_innov_scaled", "pinch_events"):  # fmt: skip
         assert stat("edge", name) > 0, name
     assert stat("batch", "orientation_updates") > 0 and stat("batch", "ekf_ori_resets") > 0
-    assert stat("batch", "mount_pairs") > 0 and stat("batch", "ekf_acc_innov_scaled") > 0
+    # (the scaled accelerometer innovation is exercised by the edge stream above: the batch session's
+    # attitude no longer jumps once hand measurements stop re-applying earlier corrections)
+    assert stat("batch", "mount_pairs") > 0
     assert len(golden["batch_segments"]) >= 1 and golden["stream_x"].shape[0] > 100
     assert golden["replay_step_pose"].shape[0] > 10 and golden["replay_pinch_t"].shape[0] > 0
     assert 0 in golden["batch_head_flag"] and int(golden["batch_pinch_event"].sum()) > 0

@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 
 from hoov_edge.data.segments import out_of_view_segments
 from hoov_edge.fusion import features as F
-from hoov_edge.fusion.pipeline import FusionConfig, fuse_session, segment_features
+from hoov_edge.fusion.pipeline import FUSION_VERSION, FusionConfig, fuse_session, segment_features
 
 if TYPE_CHECKING:
     from hoov_edge.data.session import Session
@@ -671,6 +671,7 @@ def _cache_key(src: Source, fov: str | None, fusion: FusionConfig) -> dict[str, 
         "source": src.key(),
         "fov": fov,
         "fusion": fusion.to_dict(),
+        "fusion_version": FUSION_VERSION,
         "dataset_version": DATASET_VERSION,
         "feature_layout": F.FEATURE_LAYOUT_VERSION,
     }

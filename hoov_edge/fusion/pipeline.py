@@ -8,7 +8,7 @@ Per IMU sample ``i`` (time ``t_i``), in this order:
    (paired with the latest applied head frame at or before it), feeds the mount estimator with the EKF
    orientation of the latest IMU sample at or before ``t_f``, and -- once the mount is calibrated --
    becomes an EKF orientation update ``q_hand * q_mount``, carried forward from ``t_f`` to the current
-   state by the gyro-integrated EKF rotation since then.
+   state by the EKF's propagation since then, without the orientation updates applied in between.
 2. **EKF step** with the IMU sample.
 3. **Head pose** = the causal spline at ``t_i - delay`` over the applied head frames.
 4. **Wrist orientation** = ``q_ekf * conj(q_mount)``; **pinch** detector step.
@@ -39,6 +39,12 @@ from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
 from hoov_edge.fusion.mount import MountConfig, MountEstimator
 from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
 from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleConfig
+
+
+# The version of what fuse_session / StreamingFusion compute for the same inputs and config: part of the
+# fused-window cache key (hoov_edge.data.dataset), so a cache made by another version is not reused.
+# 2: hand measurements are carried forward without the orientation updates made since their frame time.
+FUSION_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -181,6 +187,20 @@ def _flat(v: Any) -> tuple:
     return _t4(np.ravel(v))
 
 
+def _nlerp_at(rows: list[list[float]], tf: float) -> tuple:
+    """The quaternion of history rows ``[t, w, x, y, z]`` (one, or two around ``tf``) at ``tf``:
+    normalised lerp between the neighbours."""
+    q = tuple(rows[0][1:])
+    if len(rows) > 1:
+        t0, t1 = rows[0][0], rows[1][0]
+        u = (tf - t0) / (t1 - t0)
+        qa, qb = q, tuple(rows[1][1:])
+        if qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3] < 0.0:
+            qb = (-qb[0], -qb[1], -qb[2], -qb[3])
+        q = g.lq_normalize(tuple(a + u * (b - a) for a, b in zip(qa, qb, strict=True)))
+    return q
+
+
 class StreamingFusion:
     """Live form of the pipeline (see the module docstring for the event ordering rule)."""
 
@@ -214,6 +234,12 @@ class StreamingFusion:
         # of a buffer twice as long, moved to the front when full
         self._hist = np.zeros((2 * max(cfg.history, 1) + 16, 5))
         self._hn = 0
+        # orientation updates applied so far, as one world-frame rotation D (q_after = D * q_before), and
+        # (IMU time it was applied at, D up to and including it) per update, oldest first: the history's q
+        # with conj(D) taken off is the uncorrected propagation, so a carried-forward hand measurement does
+        # not re-apply corrections made between its frame time and now
+        self._d_cum: tuple = (1.0, 0.0, 0.0, 0.0)
+        self._corr: list[tuple[float, tuple]] = []
         self.hand_tracked = False
         self.history: list[tuple] = []  # tracked frames (t, wrist_pos, wrist_quat, head_pos, head_quat)
         self._frame: F.HandoffFrame | None = None
@@ -258,9 +284,9 @@ class StreamingFusion:
                 self.stats["head_frames"] += 1
                 self.head.push(tf, pl[0], pl[1])
             else:
-                self._apply_hand(tf, *pl)
+                self._apply_hand(tf, *pl, t_imu)
 
-    def _apply_hand(self, tf: float, pos: tuple, quat: tuple, tracked: bool) -> None:
+    def _apply_hand(self, tf: float, pos: tuple, quat: tuple, tracked: bool, t_imu: float) -> None:
         self.stats["hand_frames"] += 1
         self.hand_tracked = tracked
         if not tracked:
@@ -285,22 +311,37 @@ class StreamingFusion:
         if k < 0 or not self.ekf.initialized:
             return
         rows = hist[k : k + 2].tolist()
-        q_then = tuple(rows[0][1:])
-        if len(rows) > 1:  # EKF orientation at t_f: normalised lerp between the neighbours
-            t0, t1 = rows[0][0], rows[1][0]
-            u = (tf - t0) / (t1 - t0)
-            qa, qb = q_then, tuple(rows[1][1:])
-            if qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3] < 0.0:
-                qb = (-qb[0], -qb[1], -qb[2], -qb[3])
-            q_then = g.lq_normalize(tuple(a + u * (b - a) for a, b in zip(qa, qb, strict=True)))
+        q_then = _nlerp_at(rows, tf)  # EKF orientation at t_f
         if self._fixed is None:
             self._q_mount = self.mount.update(qh, q_then)
             self.stats["mount_pairs"] += 1
         if self.config.orientation_updates and (self._fixed is not None or self.mount.calibrated):
             q_now = self.ekf.q_lanes
-            qm = g.lq_mul(g.lq_mul(qh, self._q_mount), g.lq_mul(g.lq_conj(q_then), q_now))
+            # the rotation since t_f by propagation only: the history rows with the corrections applied
+            # up to their times taken off (the orientation updates since t_f are already in q_now)
+            if self._corr:
+                rows = [[r[0], *g.lq_mul(g.lq_conj(self._corr_at(r[0])), tuple(r[1:]))] for r in rows]
+                u_then, u_now = _nlerp_at(rows, tf), g.lq_mul(g.lq_conj(self._d_cum), q_now)
+            else:
+                u_then, u_now = q_then, q_now
+            qm = g.lq_mul(g.lq_mul(qh, self._q_mount), g.lq_mul(g.lq_conj(u_then), u_now))
             self.ekf.ori_update_lanes(qm, self.config.orientation_sigma)
             self.stats["orientation_updates"] += 1
+            d = g.lq_mul(self.ekf.q_lanes, g.lq_conj(q_now))
+            self._d_cum = g.lq_normalize(g.lq_mul(d, self._d_cum))
+            self._corr.append((t_imu, self._d_cum))  # in the rows from the sample at t_imu on
+            t_old = float(hist[0, 0])
+            while len(self._corr) > 1 and self._corr[1][0] <= t_old:
+                del self._corr[0]  # only the newest update at or before the oldest history row matters
+
+    def _corr_at(self, t: float) -> tuple:
+        """The accumulated correction D in effect at history time ``t`` (identity before the first)."""
+        d: tuple = (1.0, 0.0, 0.0, 0.0)
+        for tc, dc in self._corr:
+            if tc > t:
+                break
+            d = dc
+        return d
 
     # ----------------------------------------------------------------------------------------- IMU input
     def push_imu(self, t: float, acc: ArrayLike, gyro: ArrayLike) -> ImuResult:
