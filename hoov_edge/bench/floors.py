@@ -26,6 +26,7 @@ import onnx
 import onnxruntime as ort
 from onnx import TensorProto, helper, numpy_helper
 
+from hoov_edge._types import F32
 from hoov_edge.export.quantize import cpu_session, quantize_int8_dynamic
 
 
@@ -63,6 +64,18 @@ def _chain_model(shapes: list[tuple[int, int]], seed: int = 0) -> onnx.ModelProt
     return helper.make_model(graph, opset_imports=[helper.make_opsetid("", 18)])
 
 
+def _chain_feeds(shapes: list[tuple[int, int]], rng: np.random.Generator) -> dict[str, F32]:
+    return {f"x{i}": rng.normal(size=(1, a)).astype(np.float32) for i, (a, _) in enumerate(shapes)}
+
+
+def _chain_graphs(shapes: list[tuple[int, int]], folder: Path) -> tuple[Path, Path]:
+    """The fp32 MatMul chain on ``shapes`` and its dynamic INT8 form, written into ``folder``."""
+    f32, i8 = folder / "chain.onnx", folder / "chain_int8.onnx"
+    onnx.save(_chain_model(shapes), str(f32))
+    quantize_int8_dynamic(f32, i8, quantize_pe_table=False)
+    return f32, i8
+
+
 def _median_ms(fn: Callable[..., object], runs: int, warmup: int = 20) -> float:
     for _ in range(warmup):
         fn()
@@ -95,11 +108,9 @@ def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[s
     }
     out["gemv_fp32_ms"] = _median_ms(gemv, runs)
     out["stream_gb_s"] = n_bytes / (out["gemv_fp32_ms"] * 1e-3) / 1e9
-    feeds = {f"x{i}": rng.normal(size=(1, a)).astype(np.float32) for i, (a, _) in enumerate(shapes)}
+    feeds = _chain_feeds(shapes, rng)
     with tempfile.TemporaryDirectory(prefix="hoov-floors-") as td:
-        f32, i8 = Path(td) / "chain.onnx", Path(td) / "chain_int8.onnx"
-        onnx.save(_chain_model(shapes), str(f32))
-        quantize_int8_dynamic(f32, i8, quantize_pe_table=False)
+        f32, i8 = _chain_graphs(shapes, Path(td))
         for key, path in (("ort_fp32_ms", f32), ("ort_int8_ms", i8)):
             sess = cpu_session(path)
             out[key] = _median_ms(lambda s=sess: s.run(None, feeds), runs)
@@ -198,11 +209,9 @@ def side_by_side(
 
             timers[f"{label}@{m:g}s"] = run_mark
     shapes = weight_shapes(floor_step)
-    feeds = {f"x{i}": rng.normal(size=(1, a)).astype(np.float32) for i, (a, _) in enumerate(shapes)}
+    feeds = _chain_feeds(shapes, rng)
     with tempfile.TemporaryDirectory(prefix="hoov-floors-") as td:
-        f32, i8 = Path(td) / "chain.onnx", Path(td) / "chain_int8.onnx"
-        onnx.save(_chain_model(shapes), str(f32))
-        quantize_int8_dynamic(f32, i8, quantize_pe_table=False)
+        f32, i8 = _chain_graphs(shapes, Path(td))
         for key, path in (("floor_fp32", f32), ("floor_int8", i8)):
             sess = cpu_session(path)
 
