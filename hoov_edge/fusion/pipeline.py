@@ -40,7 +40,6 @@ from hoov_edge.fusion.mount import MountConfig, MountEstimator
 from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
 from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleConfig
 
-
 # The version of what fuse_session / StreamingFusion compute for the same inputs and config: part of the
 # fused-window cache key (hoov_edge.data.dataset), so a cache made by another version is not reused.
 # 2: hand measurements are carried forward without the orientation updates made since their frame time.
