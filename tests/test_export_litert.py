@@ -35,26 +35,23 @@ def _ckpt(path: Path) -> Path:
     return path
 
 
-@pytest.mark.slow
-@pytest.mark.timeout(2400)  # three litert-torch conversions and closed-loop interpreter runs
-def test_litert_int8_profile_writes_three_precisions_that_track_the_onnx_step(tmp_path: Path) -> None:
+def _litert_export(tmp_path: Path, profile: str) -> tuple[dict, Path, object]:
+    """Export the tiny untrained network with ``profile`` on small real and simulated sets; returns
+    (report, output folder, evaluation windows). An export that misses a threshold raises ExportFailed."""
     pytest.importorskip(
         "litert_torch", reason="litert-torch is not installed (pip install 'hoov-edge[litert]')"
     )
     pytest.importorskip("ai_edge_litert", reason="ai-edge-litert is not installed")
-    from hoov_edge.export.litert import TfliteStepper
-
     trials = sorted((REPO / "data" / "broad").glob("*.npz"))
     assert len(trials) >= 2, "the BROAD trials of the repository are missing"
     real = (broad_windows(trials[:1], max_tokens=40), broad_windows(trials[1:2], max_tokens=40))
     assert len(real[0]) > 0 and len(real[1]) > 0
     windows = simulated_windows(1, 3, duration=14.0, max_tokens=40)
     calib = simulated_windows(1, 7, duration=14.0, max_tokens=40)
-    out = tmp_path / "litert"
-    prof = resolve_profile("litert-int8")
+    out = tmp_path / profile
     rep = run_export(
         _ckpt(tmp_path / "t.safetensors"),
-        prof,
+        resolve_profile(profile),
         out,
         quiet=True,
         windows=windows,
@@ -62,18 +59,25 @@ def test_litert_int8_profile_writes_three_precisions_that_track_the_onnx_step(tm
         real_windows=real,
         latency=False,
     )
+    return rep, out, windows
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(2400)  # two litert-torch conversions and closed-loop interpreter runs
+def test_litert_profile_writes_fp32_and_dynamic_int8_that_track_the_onnx_step(tmp_path: Path) -> None:
+    rep, out, windows = _litert_export(tmp_path, "litert")
+    from hoov_edge.export.litert import TfliteStepper
+
     lt = rep["litert"]
-    assert set(lt["precisions"]) == {"fp32", "int8-dynamic", "int8"}
-    fp32, dyn, full = (lt["precisions"][p] for p in ("fp32", "int8-dynamic", "int8"))
+    assert set(lt["precisions"]) == {"fp32", "int8-dynamic"}
+    fp32, dyn = (lt["precisions"][p] for p in ("fp32", "int8-dynamic"))
     assert fp32["max_abs_pose_vs_onnx_fp32"] <= 1e-4
-    for row in (fp32, dyn, full):
+    for row in (fp32, dyn):
         assert (out / row["file"]).is_file()
         assert abs(row["mean_pos_delta_cm"]) <= 0.5 and abs(row["mean_pos_delta_cm_real"]) <= 0.5
         assert row["x86_step_ms"] > 0
-    assert full["size_mb"] < fp32["size_mb"] and dyn["size_mb"] < fp32["size_mb"]
-    assert "QUANTIZE" in full["ops"] and "CONV_2D" in fp32["ops"]
-    assert lt["calibration"]["windows"] == len(real[0]) and lt["calibration"]["feeds"] > 0
-    assert lt["calibration"]["simulated_windows"] == len(calib)
+    assert dyn["size_mb"] < fp32["size_mb"] and "CONV_2D" in fp32["ops"]
+    assert "feeds" not in lt["calibration"]  # no full INT8, no calibration pass
     assert rep["passed"]
     # independently of the report: the written fp32 .tflite gives the ONNX step's poses
     from hoov_edge.export.report import ort_step_poses
@@ -82,10 +86,30 @@ def test_litert_int8_profile_writes_three_precisions_that_track_the_onnx_step(tm
     a = TfliteStepper(out / "init.onnx", out / "step_fp32.tflite").poses(w)
     b, _ = ort_step_poses(out / "init.onnx", out / "step.onnx", w)
     assert np.abs(a - b).max() <= 1e-4
-    assert (
-        json.loads((out / "report.json").read_text())["litert"]["precisions"]["int8"]["file"]
-        == "step_int8.tflite"
+    assert json.loads((out / "report.json").read_text())["litert"]["precisions"]["fp32"]["file"] == (
+        "step_fp32.tflite"
     )
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(2400)  # three litert-torch conversions, a calibration pass and interpreter runs
+def test_litert_int8_profile_runs_full_int8_and_reports_its_accuracy_miss(tmp_path: Path) -> None:
+    """Full INT8 runs end to end (calibrated, the interpreter accepts every step) but misses the 0.5 cm
+    limit, on this tiny network as on the shipped ones (docs/export.md): the export must say so, name the
+    precision and leave the graphs in OUT.failed. When full INT8 is fixed this test is the one to flip."""
+    from hoov_edge.export.report import ExportFailed
+
+    with pytest.raises(ExportFailed, match="LiteRT int8") as info:
+        _litert_export(tmp_path, "litert-int8")
+    lt = info.value.report["litert"]
+    assert isinstance(lt, dict)
+    assert set(lt["precisions"]) == {"fp32", "int8-dynamic", "int8"}
+    fp32, dyn, full = (lt["precisions"][p] for p in ("fp32", "int8-dynamic", "int8"))
+    assert abs(fp32["mean_pos_delta_cm"]) <= 0.5 and abs(dyn["mean_pos_delta_cm"]) <= 0.5
+    assert np.isfinite(full["mean_pos_delta_cm"]) and full["size_mb"] < fp32["size_mb"]
+    assert "QUANTIZE" in full["ops"] and lt["calibration"]["feeds"] > 0
+    failed = tmp_path / "litert-int8.failed"
+    assert (failed / "step_int8.tflite").is_file() and not (tmp_path / "litert-int8").exists()
 
 
 def test_coreml_profile_writes_an_ml_program_with_the_step_contract(tmp_path: Path) -> None:
