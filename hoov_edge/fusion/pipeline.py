@@ -233,11 +233,10 @@ class StreamingFusion:
         # of a buffer twice as long, moved to the front when full
         self._hist = np.zeros((2 * max(cfg.history, 1) + 16, 5))
         self._hn = 0
-        # orientation updates applied so far, as one world-frame rotation D (q_after = D * q_before), and
-        # (IMU time it was applied at, D up to and including it) per update, oldest first: the history's q
+        # the orientation updates applied so far as (IMU time it was applied at, D = every update up to and
+        # including it as one world-frame rotation, q_after = D * q_before), oldest first: the history's q
         # with conj(D) taken off is the uncorrected propagation, so a carried-forward hand measurement does
         # not re-apply corrections made between its frame time and now
-        self._d_cum: tuple = (1.0, 0.0, 0.0, 0.0)
         self._corr: list[tuple[float, tuple]] = []
         self.hand_tracked = False
         self.history: list[tuple] = []  # tracked frames (t, wrist_pos, wrist_quat, head_pos, head_quat)
@@ -319,16 +318,16 @@ class StreamingFusion:
             # the rotation since t_f by propagation only: the history rows with the corrections applied
             # up to their times taken off (the orientation updates since t_f are already in q_now)
             if self._corr:
+                d_now = self._corr[-1][1]
                 rows = [[r[0], *g.lq_mul(g.lq_conj(self._corr_at(r[0])), tuple(r[1:]))] for r in rows]
-                u_then, u_now = _nlerp_at(rows, tf), g.lq_mul(g.lq_conj(self._d_cum), q_now)
+                u_then, u_now = _nlerp_at(rows, tf), g.lq_mul(g.lq_conj(d_now), q_now)
             else:
-                u_then, u_now = q_then, q_now
+                d_now, u_then, u_now = (1.0, 0.0, 0.0, 0.0), q_then, q_now
             qm = g.lq_mul(g.lq_mul(qh, self._q_mount), g.lq_mul(g.lq_conj(u_then), u_now))
             self.ekf.ori_update_lanes(qm, self.config.orientation_sigma)
             self.stats["orientation_updates"] += 1
             d = g.lq_mul(self.ekf.q_lanes, g.lq_conj(q_now))
-            self._d_cum = g.lq_normalize(g.lq_mul(d, self._d_cum))
-            self._corr.append((t_imu, self._d_cum))  # in the rows from the sample at t_imu on
+            self._corr.append((t_imu, g.lq_normalize(g.lq_mul(d, d_now))))  # in the rows from t_imu on
             t_old = float(hist[0, 0])
             while len(self._corr) > 1 and self._corr[1][0] <= t_old:
                 del self._corr[0]  # only the newest update at or before the oldest history row matters
@@ -351,6 +350,23 @@ class StreamingFusion:
         self.stats["imu_samples"] += 1
         if self._pending:
             self._apply_due(t)
+        q, wq, hp, hq, hflag, score, ev = self._sample(t, acc_t, gyro_t)
+        x = None
+        if self._frame is not None:
+            x = self._x(acc_t, gyro_t, hp, hq, q, wq)
+        self._last_acc, self._last_gyro = acc_t, gyro_t
+        self._last_block = None
+        res = ImuResult(t, q, wq, hp, hq, hflag, self.hand_tracked, score, ev, x)
+        self.last = res
+        return res
+
+    def _sample(
+        self, t: float, acc_t: tuple, gyro_t: tuple
+    ) -> tuple[tuple, tuple, tuple, tuple, int, float, bool]:
+        """One sample through the per-sample kernels, the Python orchestration of :meth:`push_imu` and of
+        :meth:`push_block` without the compiled ``fuse_block``: EKF step, EKF history, head pose at
+        ``t - delay``, wrist orientation, pinch step -> (q, wrist q, head pos, head q, head flag, pinch
+        score, pinch event)."""
         q = self.ekf.step_lanes(t, gyro_t, acc_t)
         if t > self._last_imu_t and t != math.inf:  # (a NaN t compares false)
             self._last_imu_t = t
@@ -360,14 +376,7 @@ class StreamingFusion:
         hp, hq, hflag = self.head.query(t - self._delay)
         wq = self._mul_conj(q, self._q_mount)
         score, ev = self.pinch.push_acc(t, acc_t)
-        x = None
-        if self._frame is not None:
-            x = self._x(acc_t, gyro_t, hp, hq, q, wq)
-        self._last_acc, self._last_gyro = acc_t, gyro_t
-        self._last_block = None
-        res = ImuResult(t, q, wq, hp, hq, hflag, self.hand_tracked, score, ev, x)
-        self.last = res
-        return res
+        return q, wq, hp, hq, hflag, score, ev
 
     def push_block(self, blk: ImuBlock, i0: int, i1: int, out: NDArray[np.float64]) -> int:
         """Samples ``i0``, ``i0 + 1``, ... (before ``i1``) of ``blk``, as :meth:`push_imu` of each would,
@@ -442,28 +451,13 @@ class StreamingFusion:
         self, blk: ImuBlock, i0: int, i1: int, out: NDArray[np.float64], due: float
     ) -> tuple[int, int]:
         t, imu = blk.t, blk.imu[i0:i1].tolist()
-        step, query, mul_conj, pinch = (
-            self.ekf.step_lanes,
-            self.head.query,
-            self._mul_conj,
-            self.pinch.push_acc,
-        )
-        qm, delay = self._q_mount, self._delay
         k = i0
         while k < i1:
             tk = t[k]
             if k > i0 and due <= tk:
                 break
             r = imu[k - i0]
-            acc_t, gyro_t = (r[0], r[1], r[2]), (r[3], r[4], r[5])
-            q = step(tk, gyro_t, acc_t)
-            if tk > self._last_imu_t and tk != math.inf:  # (a NaN t compares false)
-                self._last_imu_t = tk
-                self._hist[self._hn] = (tk, *q)
-                self._hn += 1
-            hp, hq, hflag = query(tk - delay)
-            wq = mul_conj(q, qm)
-            score, ev = pinch(tk, acc_t)
+            q, wq, hp, hq, hflag, score, ev = self._sample(tk, (r[0], r[1], r[2]), (r[3], r[4], r[5]))
             out[k] = (*q, *wq, *hp, *hq, score, float(hflag), 1.0 if ev else 0.0)
             k += 1
         return k - i0, self._hn
@@ -508,8 +502,6 @@ class StreamingFusion:
         """
         if self.last is None:
             raise RuntimeError("begin_out_of_view: no IMU sample yet")
-        if not self.history:
-            raise RuntimeError("begin_out_of_view: no tracked hand frame yet (S needs at least one)")
         return self.begin_out_of_view_at(self.last.head_pos, self.last.head_quat)
 
     def begin_out_of_view_at(
