@@ -113,16 +113,10 @@ FLOAT_OPS_IN_FULL_INT8 = ("SQRT", "MAXIMUM", "DIV")
 def _static_int8_recipe() -> object:
     """ai-edge-quantizer's ``static_wi8_ai8`` (int8 weights and activations, per-channel weights) with
     :data:`FLOAT_OPS_IN_FULL_INT8` kept in float."""
-    from ai_edge_quantizer import algorithm_manager, qtyping, recipe_manager
+    from ai_edge_quantizer import algorithm_manager, qtyping, recipe, recipe_manager
 
     rm = recipe_manager.RecipeManager()
-    rm.add_static_config(
-        regex=".*",
-        operation_name=qtyping.TFLOperationName.ALL_SUPPORTED,
-        activation_num_bits=8,
-        weight_num_bits=8,
-        algorithm_key=algorithm_manager.AlgorithmName.MIN_MAX_UNIFORM_QUANT,
-    )
+    rm.load_quantization_recipe(recipe.static_wi8_ai8())
     for op in FLOAT_OPS_IN_FULL_INT8:
         rm.add_quantization_config(
             regex=".*",
