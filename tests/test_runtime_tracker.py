@@ -33,8 +33,9 @@ def session():  # type: ignore[no-untyped-def]
     return simulate_session(21, SimConfig(duration=15.0))
 
 
-def feed(tracker: Tracker, session, corrupt=None):  # type: ignore[no-untyped-def]
-    """Frames and IMU samples in time order (frames first at equal times); ``corrupt(i, acc, gyro)``."""
+def feed(tracker: Tracker, session, corrupt=None, hits=None):  # type: ignore[no-untyped-def]
+    """Frames and IMU samples in time order (frames first at equal times); ``corrupt(i, acc, gyro)``;
+    ``hits``: a list that collects ``(sample index, pinch hit)``."""
     frames = frames_from_session(session)
     t, acc, gyro = session.imu.t, session.imu.acc.copy(), session.imu.gyro.copy()
     outs, states = [], []
@@ -47,9 +48,11 @@ def feed(tracker: Tracker, session, corrupt=None):  # type: ignore[no-untyped-de
         a, w = tuple(acc[i]), tuple(gyro[i])
         if corrupt is not None:
             a, w = corrupt(i, a, w)
-        o, _ = tracker.on_imu(float(t[i]), a, w)
+        o, h = tracker.on_imu(float(t[i]), a, w)
         if o is not None:
             outs.append(o)
+        if h is not None and hits is not None:
+            hits.append((i, h))
         states.append(tracker.state)
     return outs, states
 
@@ -136,19 +139,8 @@ def test_blocks_equal_samples(model_dir: Path, session: Session, nan: bool) -> N
         return ((math.nan, a[1], a[2]), (w[0], math.inf, w[2])) if i in bad else (a, w)
 
     ref = Tracker(StepEngine.from_dir(model_dir))
-    frames = frames_from_session(session)
-    t, acc, gyro = session.imu.t, session.imu.acc, session.imu.gyro
-    outs, hits, states = [], [], []
-    j = 0
-    for i in range(len(t)):
-        while j < len(frames) and frames[j].t <= t[i]:
-            f = frames[j]
-            outs += ref.on_frame(f.t, f.head, f.hand_tracked, f.hand)
-            j += 1
-        o, h = ref.on_imu(float(t[i]), *corrupt(i, tuple(acc[i]), tuple(gyro[i])))
-        outs += [o] if o is not None else []
-        hits += [(i, h)] if h is not None else []
-        states.append(ref.state)
+    hits: list = []
+    outs, states = feed(ref, session, corrupt, hits)
     tr = Tracker(StepEngine.from_dir(model_dir))
     bouts, bhits, bstates = feed_blocks(tr, session, bad)
 
