@@ -83,3 +83,40 @@ def test_loss_is_finite_and_splits_are_the_recordings(data_dir: Path, tmp_path: 
     assert res.steps == 3
     last = res.history[-1]
     assert np.isfinite(last["loss"]) and np.isfinite(last["val_pos_cm"])
+
+
+def test_val_data_is_validated_beside_the_val_split_and_chooses_best(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``--val-data DIR``: simulated training with real-motion validation (here: a folder holding one
+    imported recording). Both validations are in every record, and ``.best`` is the record with the lowest
+    mean of the two."""
+    from hoov_edge.model.train import best_criterion
+
+    rec = _recording(tmp_path, 33, "test")  # its own split does not matter: every split of DIR validates
+    out = tmp_path / "sv.safetensors"
+    rc = main([
+        "train", "--init-from", str(REF), "--simulate", "24", "--sessions-per-body", "1",
+        "--sim-duration", "15", "--steps", "4", "--val-every-steps", "2", "--keep-best", "--lr", "1e-3",
+        "--warmup", "1", "--batch-tokens", "512", "--max-tokens", "64", "--val-data", str(rec.parent),
+        "--cache", str(tmp_path / "c"), "--out", str(out), "--no-progress", "--threads", "1",
+    ])  # fmt: skip
+    assert rc == 0, capsys.readouterr().err
+    prov = read_checkpoint_meta(out)["provenance"]
+    assert prov["extra_val_windows"] > 0 and prov["val_windows"] > 0
+    hist = [h for h in prov["history"] if "extra_pos_cm" in h]
+    assert len(hist) >= 3 and all(np.isfinite(h["extra_pos_cm"]) and "val_pos_cm" in h for h in hist)
+    assert best_criterion(hist[0]) == pytest.approx((hist[0]["val_pos_cm"] + hist[0]["extra_pos_cm"]) / 2)
+    best = min(hist, key=lambda h: best_criterion(h))  # type: ignore[arg-type,return-value]
+    assert read_checkpoint_meta(out.with_name("sv.best.safetensors"))["provenance"]["steps"] == best["step"]
+    assert best_criterion({"val_pos_cm": 3.0}) == 3.0 and best_criterion({}) is None
+
+
+def test_val_data_without_intervals_is_an_error(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    write_session(empty / "still.mcap", simulate_session(2, SimConfig(duration=3.0, fov=180.0)))
+    rc = main([
+        "train", "--simulate", "4", "--sim-duration", "10", "--steps", "1", "--config", "tiny",
+        "--val-data", str(empty), "--out", str(tmp_path / "x.safetensors"), "--no-progress",
+    ])  # fmt: skip
+    assert rc == 2
+    assert "--val-data" in capsys.readouterr().err

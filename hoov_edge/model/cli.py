@@ -137,6 +137,13 @@ def _register_train(subparsers: argparse._SubParsersAction) -> None:
         default=None,
         help="known wrist -> sensor mount for fusing the data: box, forearm or w,x,y,z (default: estimated)",
     )
+    p.add_argument(
+        "--val-data",
+        metavar="DIR",
+        default=None,
+        help="also validate on the recordings of DIR as recorded, every split (e.g. real motion: imported "
+        "BROAD trials); --keep-best then minimises the mean of the two validation errors",
+    )
     p.add_argument("--val-every", type=float, default=180.0, help="seconds between validations/checkpoints")
     p.add_argument("--val-every-steps", type=int, default=None)
     p.add_argument(
@@ -260,6 +267,7 @@ def _train(args: argparse.Namespace) -> int:
         if (args.steps is not None and args.steps < 1) or (args.minutes is not None and args.minutes <= 0):
             raise ValueError("--steps must be >= 1 and --minutes > 0")
         extra: dict = {}
+        fusion = None
         if args.windows is not None:
             from hoov_edge.data.dataset import load_window_dir, split_indices
 
@@ -275,7 +283,6 @@ def _train(args: argparse.Namespace) -> int:
             cache = args.cache
             if cache is None and args.data is not None:
                 cache = str(Path(args.data) / ".hoov-cache")
-            fusion = None
             if args.mount is not None:
                 from hoov_edge.data.importers.frames import parse_mount
                 from hoov_edge.fusion.pipeline import FusionConfig
@@ -290,6 +297,20 @@ def _train(args: argparse.Namespace) -> int:
                 progress=_progress("fusing"),
                 cache_only=args.cache_only,
             )
+        val_extra = None
+        if args.val_data is not None:
+            from hoov_edge.data.dataset import build_windows, find_sessions
+
+            vsrcs = find_sessions(args.val_data)
+            val_extra = build_windows(
+                vsrcs,
+                lambda s: [None],
+                fusion=fusion,
+                cache_dir=args.cache or str(Path(args.val_data) / ".hoov-cache"),
+                progress=_progress("fusing --val-data"),
+            )
+            if len(val_extra) == 0:
+                raise DatasetError(f"--val-data {args.val_data}: no out-of-view interval in its recordings")
         if len(tr) == 0:
             raise DatasetError(
                 "no training windows: the train split has no out-of-view interval (recordings: import them "
@@ -337,6 +358,7 @@ def _train(args: argparse.Namespace) -> int:
             resume=args.resume,
             provenance=prov,
             ddp=True if args.ddp else None,
+            val_extra=val_extra,
         )
     except (DatasetError, CheckpointError, ValueError, FileNotFoundError, RuntimeError) as exc:
         print(f"train: {exc}", file=sys.stderr)

@@ -352,6 +352,13 @@ def validate(
     return {"val_pos_cm": float(r["pos_mean_cm"]), "val_rot_deg": float(r["rot_mean_deg"])}
 
 
+def best_criterion(rec: Mapping[str, object]) -> float | None:
+    """What ``keep_best`` minimises in one validation record: ``val_pos_cm``, or with an extra validation
+    set the mean of ``val_pos_cm`` and ``extra_pos_cm`` (whichever of them the record has)."""
+    vals = [float(v) for k in ("val_pos_cm", "extra_pos_cm") if isinstance(v := rec.get(k), (int, float))]
+    return sum(vals) / len(vals) if vals else None
+
+
 def train(
     cfg: TrainConfig,
     train_ws: WindowSet,
@@ -365,8 +372,13 @@ def train(
     ddp: bool | None = None,
     log: Callable[[str], None] | None = None,
     pause_after: int | None = None,
+    val_extra: WindowSet | None = None,
 ) -> TrainResult:
     """Train a network on ``train_ws`` (validating on ``val_ws``) and write it to ``out``.
+
+    ``val_extra`` (e.g. real recordings) is validated beside ``val_ws`` at every validation, logged as
+    ``extra_pos_cm`` / ``extra_rot_deg``; with it, ``keep_best`` keeps the lowest mean of ``val_pos_cm``
+    and ``extra_pos_cm`` (:func:`best_criterion`), so neither set alone chooses the checkpoint.
 
     ``pause_after=k`` stops after k steps of this call (as an interruption would, with the schedule of
     the whole run), saving the state that ``resume=True`` continues from.
@@ -510,6 +522,7 @@ def train(
             train_windows=len(train_ws),
             train_out_of_view_minutes=round(train_ws.total_tokens * STEP / net.cfg.sample_rate / 60, 2),
             val_windows=0 if val_ws is None else len(val_ws),
+            extra_val_windows=0 if val_extra is None else len(val_extra),
             history=history[-200:],
             final=final and (cfg.steps is None or step >= cfg.steps),
             **init_info,
@@ -542,22 +555,34 @@ def train(
     best_p = out_p.with_name(out_p.stem + ".best" + out_p.suffix) if out_p is not None else None
     best = {"val_pos_cm": math.inf}
     for rec0 in history:
-        if "val_pos_cm" in rec0 and rec0["val_pos_cm"] is not None:
-            best["val_pos_cm"] = min(best["val_pos_cm"], float(rec0["val_pos_cm"]))
+        if (c0 := best_criterion(rec0)) is not None:
+            best["val_pos_cm"] = min(best["val_pos_cm"], c0)
 
     def keep_if_best(rec: Mapping[str, float]) -> None:
         if not (cfg.keep_best and best_p is not None and out_p is not None and dctx.main):
             return
-        v = rec.get("val_pos_cm")
-        if v is not None and float(v) < best["val_pos_cm"]:
-            best["val_pos_cm"] = float(v)
+        v = best_criterion(rec)
+        if v is not None and v < best["val_pos_cm"]:
+            best["val_pos_cm"] = v
             import shutil
 
             shutil.copyfile(out_p, best_p)
-            say(f"  best so far (val {float(v):.3f} cm) -> {best_p}")
+            say(f"  best so far (val {v:.3f} cm) -> {best_p}")
 
-    if cfg.keep_best and step == 0 and val_ws is not None and len(val_ws) and dctx.main:
-        rec = {"step": 0, "t": 0.0, **validate(shipped, val_ws, device, cfg.val_max_windows)}
+    def validations() -> dict[str, float]:
+        out: dict[str, float] = {}
+        if not dctx.main:
+            return out
+        if val_ws is not None and len(val_ws):
+            out.update(validate(shipped, val_ws, device, cfg.val_max_windows))
+        if val_extra is not None and len(val_extra):
+            r = validate(shipped, val_extra, device, cfg.val_max_windows)
+            out.update(extra_pos_cm=r["val_pos_cm"], extra_rot_deg=r["val_rot_deg"])
+        return out
+
+    has_val = (val_ws is not None and len(val_ws) > 0) or (val_extra is not None and len(val_extra) > 0)
+    if cfg.keep_best and step == 0 and has_val and dctx.main:
+        rec = {"step": 0, "t": 0.0, **validations()}
         history.append(rec)
         say(
             "  init "
@@ -631,8 +656,7 @@ def train(
                 rec.update(
                     loss=run_l / run_n, train_pos_l1_cm=100 * run_p / run_n, train_rot_l1=run_r / run_n
                 )
-            if val_ws is not None and len(val_ws) and dctx.main:
-                rec.update(validate(shipped, val_ws, device, cfg.val_max_windows))
+            rec.update(validations())
             history.append(rec)
             say(
                 "  "
@@ -648,8 +672,7 @@ def train(
     rec = {"step": step, "t": round(elapsed(), 1)}
     if run_n:
         rec.update(loss=run_l / run_n, train_pos_l1_cm=100 * run_p / run_n, train_rot_l1=run_r / run_n)
-    if val_ws is not None and len(val_ws) and dctx.main:
-        rec.update(validate(shipped, val_ws, device, cfg.val_max_windows))
+    rec.update(validations())
     history.append(rec)
     say("  final " + " ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in rec.items()))
     header = save(final=True) or header
