@@ -218,3 +218,12 @@ def test_ema_ships_the_weight_average_and_resumes(data, tmp_path: Path) -> None:
         train(_cfg(steps=3, ema=0.5), tr, va, two, resume=True)
     with pytest.raises(ValueError, match="ema must be"):
         train(_cfg(ema=1.0), tr, va, tmp_path / "e.safetensors")
+
+
+def test_progress_bar_runs_with_the_train_extra(data, tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``hoov-edge train`` shows a progress bar by default; its package (tqdm) is part of the train extra,
+    so the default run works on a ``pip install -e .[train]`` (it once failed with ModuleNotFoundError)."""
+    tr, va = data
+    res = train(_cfg(steps=2, progress=True), tr, va, tmp_path / "p.safetensors")
+    assert res.steps == 2
+    assert "step" in capsys.readouterr().err  # the bar's own line on stderr
