@@ -382,3 +382,71 @@ def test_evaluate_checks_the_imu_rate(tmp_path: Path) -> None:
     assert ws.stats["resampled"] == 1 and len(ws) >= 1
     with pytest.raises(DatasetError, match="300"):
         session_windows(s, source="s300", rate_policy="error")
+
+
+def test_broad_synthetic_head_sits_behind_along_the_forearm(tmp_path: Path) -> None:
+    """The synthetic headset's "behind" runs along the recording's mean forearm direction (wrist +y,
+    horizontal), so the wrist faces away from the head as a forearm does; ``--head-facing world`` keeps
+    world +z. Both look at the mean hand from 0.35 m above."""
+    from hoov_edge.data.importers.core import forearm_direction
+
+    p = tmp_path / "trial.npz"
+    np.savez(p, **_broad_arrays())
+    heads = {}
+    for facing in ("forearm", "world"):
+        out = tmp_path / f"{facing}.mcap"
+        args = ("broad", str(p), "-o", str(out), "--user", "broad-10", "--head-facing", facing)
+        assert _import(*args) == 0
+        s = read_session(out)
+        h = s.meta["headset"]
+        heads[facing] = s
+        assert h["facing"] == facing and h["offset_right_up_behind_m"] == [0.0, 0.35, 0.45]
+    s = heads["forearm"]
+    d = forearm_direction(s.gt.wrist_quat)
+    assert d is not None
+    b = np.asarray(s.meta["headset"]["behind_axis"])
+    assert np.degrees(np.arccos(np.clip(b @ d, -1, 1))) < 10.0  # the import's prefix vs the whole file
+    centre = np.asarray(s.head.pos[0]) - 0.35 * np.array([0, 1, 0]) - 0.45 * b
+    fin = np.all(np.isfinite(s.gt.wrist_pos), axis=1)
+    assert np.linalg.norm(centre - s.gt.wrist_pos[fin].mean(axis=0)) < 0.05  # mean hand (prefix vs whole)
+    assert np.allclose(heads["world"].meta["headset"]["behind_axis"], [0.0, 0.0, 1.0])
+    # the forearm points away from the head in the head's yaw frame: +y of the wrist towards the head
+    to_head = np.asarray(s.head.pos[0]) - s.gt.wrist_pos[fin].mean(axis=0)
+    to_head[1] = 0.0
+    assert float(to_head @ d) > 0.3
+    # a forearm pointing straight up or down on average gives no direction
+    up = g.quat_from_axis_angle(np.array([1.0, 0.0, 0.0]), 0.0)
+    assert forearm_direction(np.tile(up, (5, 1))) is None
+    assert forearm_direction(np.full((3, 4), np.nan)) is None
+
+
+def test_mount_recorded_fuses_each_recording_with_its_stated_mount(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``--mount recorded``: a recording's ``meta.device.mount_quat_wrist`` becomes its fixed mount;
+    sources that state none are estimated."""
+    from hoov_edge.data.dataset import FileSource, SimSource, mount_fusion, recorded_mount
+    from hoov_edge.fusion.pipeline import FusionConfig
+
+    p = tmp_path / "trial.npz"
+    np.savez(p, **_broad_arrays())
+    out = tmp_path / "t.mcap"
+    assert _import("broad", str(p), "-o", str(out), "--user", "broad-10") == 0
+    src = FileSource(out)
+    q = recorded_mount(src)
+    assert q is not None and np.allclose(q, read_session(out).meta["device"]["mount_quat_wrist"])
+    per = mount_fusion("recorded")
+    assert callable(per)
+    assert per(src) == FusionConfig(fixed_mount=q)
+    assert per(SimSource(1, ())) == FusionConfig()  # simulated: estimated
+    assert mount_fusion(None) is None
+    assert mount_fusion("box") == FusionConfig(fixed_mount=mount_fusion("box").fixed_mount)  # type: ignore[union-attr]
+
+    def hold_rot(*mount: str) -> float:
+        args = ["evaluate", "--baselines-only", "--data", str(tmp_path), "--split", "all", "--json", *mount]
+        capsys.readouterr()
+        assert main(args) == 0
+        rep = json.loads(capsys.readouterr().out)
+        return float(rep["fovs"]["recorded"]["results"]["hold-last"]["rot_mean_deg"])
+
+    # the stated mount makes the fused wrist orientation that of the ground truth
+    known, estimated = hold_rot("--mount", "recorded"), hold_rot()
+    assert known < 2.0 and known < estimated

@@ -75,7 +75,18 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "--headset", choices=("auto", "recorded", "synthetic", "none"), default="auto", help="headset streams"
     )
     p.add_argument(
-        "--head-offset", type=lambda s: _floats(s, 3), default=(0.0, 0.35, 0.45), metavar="X,UP,BEHIND"
+        "--head-offset",
+        type=lambda s: _floats(s, 3),
+        default=(0.0, 0.35, 0.45),
+        metavar="RIGHT,UP,BEHIND",
+        help="synthetic headset: m from the mean hand position (default 0,0.35,0.45)",
+    )
+    p.add_argument(
+        "--head-facing",
+        choices=("forearm", "world"),
+        default="forearm",
+        help="synthetic headset: BEHIND runs along the recording's mean forearm direction (wrist +y, "
+        "towards the body; default) or along world +z",
     )
     p.add_argument("--schedule-seed", type=int, default=0, help="imposed out-of-view schedule seed")
     p.add_argument(
@@ -199,6 +210,7 @@ def _import(args: argparse.Namespace) -> int:
             gt_offset_s=args.gt_offset,
             headset=args.headset,
             head_offset=tuple(args.head_offset),
+            head_facing=args.head_facing,
             schedule_seed=args.schedule_seed,
             foxglove_rate=args.foxglove_rate,
         )

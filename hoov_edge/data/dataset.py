@@ -739,11 +739,55 @@ def _job(
         return [], f"{src.name}: {exc}"
 
 
+FusionChoice = FusionConfig | Callable[[Source], FusionConfig] | None
+
+
+def recorded_mount(src: Source) -> tuple[float, float, float, float] | None:
+    """The wrist -> sensor mount a recording states (``meta.device.mount_quat_wrist``, e.g. the mount an
+    importer defined its wrist frame with), or None (simulated sources, recordings that do not state it)."""
+    if not isinstance(src, FileSource):
+        return None
+    from hoov_edge.data.session import SessionFormatError, read_meta
+
+    try:
+        dev = read_meta(src.path).get("device")
+    except (SessionFormatError, OSError):
+        return None
+    m = dev.get("mount_quat_wrist") if isinstance(dev, dict) else None
+    if not isinstance(m, list) or len(m) != 4 or not all(isinstance(v, (int, float)) for v in m):
+        return None
+    q = np.asarray(m, np.float64)
+    n = float(np.linalg.norm(q))
+    if not np.all(np.isfinite(q)) or n < 1e-6:
+        return None
+    w, x, y, z = (float(v) / n for v in q)
+    return (w, x, y, z)
+
+
+def mount_fusion(mount: str | None) -> FusionChoice:
+    """The fusion config(s) for a ``--mount`` option: None (estimated), ``recorded`` (each recording's
+    stated mount as a fixed mount, estimated where it states none: a function of the source), or a fixed
+    mount for every source (``box``, ``forearm``, ``w,x,y,z``)."""
+    if mount is None:
+        return None
+    if mount == "recorded":
+
+        def per_source(src: Source) -> FusionConfig:
+            q = recorded_mount(src)
+            return FusionConfig() if q is None else FusionConfig(fixed_mount=q)
+
+        return per_source
+    from hoov_edge.data.importers.frames import parse_mount
+
+    w, x, y, z = (float(v) for v in parse_mount(mount))
+    return FusionConfig(fixed_mount=(w, x, y, z))
+
+
 def build_windows(
     sources: Sequence[Source],
     fovs: Callable[[Source], list[str | None]] | Sequence[str | None] = (None,),
     *,
-    fusion: FusionConfig | None = None,
+    fusion: FusionChoice = None,
     cache_dir: str | os.PathLike[str] | None = None,
     workers: int = 1,
     progress: Callable[[int, int], None] | None = None,
@@ -752,16 +796,16 @@ def build_windows(
 ) -> WindowSet:
     """Windows of many sources for their FOVs (a list, or a function of the source), in source order.
 
+    ``fusion`` is one config for every source or a function of the source (:func:`mount_fusion`).
     ``workers > 1`` fuses in a process pool (fork). A source that cannot be read or fused is skipped and
     counted in ``stats['bad_sources']`` (the reasons are in ``build_windows.last_errors``). With
     ``cache_only`` a (source, FOV) that is not in the cache is skipped (``stats['not_cached']``).
     """
-    fusion = fusion or FusionConfig()
     jobs = [
         (
             src,
             list(fovs(src) if callable(fovs) else fovs),
-            fusion,
+            (fusion(src) if callable(fusion) else fusion) or FusionConfig(),
             None if cache_dir is None else str(cache_dir),
             cache_only,
             rate_policy,

@@ -10,7 +10,7 @@ from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from hoov_edge.fusion.pipeline import FusionConfig
+    from hoov_edge.data.dataset import FusionChoice
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -135,7 +135,8 @@ def _register_train(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--mount",
         default=None,
-        help="known wrist -> sensor mount for fusing the data: box, forearm or w,x,y,z (default: estimated)",
+        help="known wrist -> sensor mount for fusing the data: box, forearm, w,x,y,z, or recorded (each "
+        "recording's stated mount, meta device.mount_quat_wrist; default: estimated)",
     )
     p.add_argument(
         "--val-data",
@@ -258,7 +259,7 @@ def _train(args: argparse.Namespace) -> int:
 
     import numpy as np
 
-    from hoov_edge.data.dataset import DatasetError, training_windows
+    from hoov_edge.data.dataset import DatasetError, mount_fusion, training_windows
     from hoov_edge.model.checkpoint import CheckpointError
     from hoov_edge.model.train import TrainConfig, train
     from hoov_edge.models import resolve_checkpoint
@@ -267,7 +268,7 @@ def _train(args: argparse.Namespace) -> int:
         if (args.steps is not None and args.steps < 1) or (args.minutes is not None and args.minutes <= 0):
             raise ValueError("--steps must be >= 1 and --minutes > 0")
         extra: dict = {}
-        fusion = None
+        fusion = mount_fusion(args.mount) if args.windows is None else None
         if args.windows is not None:
             from hoov_edge.data.dataset import load_window_dir, split_indices
 
@@ -283,11 +284,7 @@ def _train(args: argparse.Namespace) -> int:
             cache = args.cache
             if cache is None and args.data is not None:
                 cache = str(Path(args.data) / ".hoov-cache")
-            if args.mount is not None:
-                from hoov_edge.data.importers.frames import parse_mount
-                from hoov_edge.fusion.pipeline import FusionConfig
-
-                fusion = FusionConfig(fixed_mount=tuple(float(v) for v in parse_mount(args.mount)))
+            fusion = mount_fusion(args.mount)
             tr, va = training_windows(
                 srcs,
                 fusion=fusion,
@@ -405,9 +402,7 @@ def _user_of(src: Any) -> str | None:
         return None
 
 
-def _reasons(
-    srcs: list, fov: str, fusion: FusionConfig | None, cache: str | None, rate_policy: str
-) -> list[str]:
+def _reasons(srcs: list, fov: str, fusion: FusionChoice, cache: str | None, rate_policy: str) -> list[str]:
     """Why each source gave no window at ``fov`` (one line per file)."""
     from hoov_edge.data.dataset import build_windows
 
@@ -464,7 +459,11 @@ def _register_evaluate(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--user", action="append", default=None, help="score only sessions of this user (repeatable)"
     )
-    p.add_argument("--mount", default=None, help="known wrist -> sensor mount: box, forearm or w,x,y,z")
+    p.add_argument(
+        "--mount",
+        default=None,
+        help="known wrist -> sensor mount: box, forearm, w,x,y,z or recorded (each recording's stated mount)",
+    )
     p.add_argument(
         "--rate-policy",
         choices=("resample", "error"),
@@ -526,12 +525,9 @@ def _evaluate(args: argparse.Namespace) -> int:
             raise ValueError("--fov needs at least one FOV")
         for f in fovs:
             check_fov(f)
-        fusion = None
-        if args.mount is not None:
-            from hoov_edge.data.importers.frames import parse_mount
-            from hoov_edge.fusion.pipeline import FusionConfig
+        from hoov_edge.data.dataset import mount_fusion
 
-            fusion = FusionConfig(fixed_mount=tuple(float(v) for v in parse_mount(args.mount)))
+        fusion = mount_fusion(args.mount)
         predictors: dict = {}
         if args.checkpoint:
             import torch

@@ -76,7 +76,8 @@ class ImportOptions:
     rate: float = MODEL_RATE
     imu_max_gap_s: float = 0.05
     headset: str = "auto"  # auto (recorded if given, else synthetic) / recorded / synthetic / none
-    head_offset: tuple[float, float, float] = (0.0, 0.35, 0.45)  # m from the mean hand: up, behind
+    head_offset: tuple[float, float, float] = (0.0, 0.35, 0.45)  # m from the mean hand: right, up, behind
+    head_facing: str = "forearm"  # "behind" is along the mean forearm (wrist +y, horizontal), or "world" +z
     headset_rate: float = 72.0
     schedule_seed: int = 0
     schedule_out_s: tuple[float, float] = (1.0, 5.0)
@@ -305,18 +306,26 @@ class Schedule:
 
 @dataclass
 class SyntheticHeadset:
-    """A static head ``offset`` (m: up, behind) from the mean hand position, looking at it, and a hand
-    stream at ``rate`` Hz that reports the ground-truth wrist pose (no latency, no noise) except inside
-    the imposed :class:`Schedule`."""
+    """A static head ``offset`` (m: right, up, behind) from the mean hand position, looking at it, and a
+    hand stream at ``rate`` Hz that reports the ground-truth wrist pose (no latency, no noise) except
+    inside the imposed :class:`Schedule`.
+
+    ``behind`` is the horizontal unit vector the offset's third component runs along (world +z, or the
+    mean forearm direction: see :func:`forearm_direction`); "right" is ``up x behind``."""
 
     centre: F64
     offset: tuple[float, float, float]
     rate: float
     schedule: Schedule
+    behind: F64 = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
+    facing: str = "world"
 
     @property
     def head_pos(self) -> F64:
-        return self.centre + np.array([self.offset[0], self.offset[1], self.offset[2]])
+        b = np.asarray(self.behind, np.float64)
+        right = np.cross(np.array([0.0, 1.0, 0.0]), b)
+        up = np.array([0.0, self.offset[1], 0.0])
+        return self.centre + self.offset[0] * right + up + self.offset[2] * b
 
     @property
     def head_quat(self) -> F64:
@@ -332,7 +341,9 @@ class SyntheticHeadset:
             "kind": "synthetic",
             "head_pos": self.head_pos.tolist(),
             "head_quat": self.head_quat.tolist(),
-            "offset_up_behind_m": list(self.offset),
+            "offset_right_up_behind_m": list(self.offset),
+            "facing": self.facing,
+            "behind_axis": [float(v) for v in self.behind],
             "rate_hz": self.rate,
             "hand": "ground-truth wrist pose at frame times, no latency or noise",
             "schedule": {
@@ -367,6 +378,20 @@ def _interp_gt(tg: F64, t: F64, v: F64, max_gap: float) -> F64:
         near = np.where(w < 0.5, a[:, 7], b[:, 7])
         out[:, 7] = np.where(ok, near, np.nan)
     return out
+
+
+def forearm_direction(q_wrist: F64) -> F64 | None:
+    """The mean horizontal direction of the wrist's +y axis (along the forearm, towards the elbow and the
+    body) over the finite rows of ``q_wrist`` (n, 4), y-up world; None when it is not defined (no rows,
+    or a forearm that points up or down on average)."""
+    q = np.asarray(q_wrist, np.float64)
+    q = q[np.all(np.isfinite(q), axis=1)]
+    if len(q) == 0:
+        return None
+    y = g.quat_rotate(g.quat_normalize(q), np.array([0.0, 1.0, 0.0])).mean(axis=0)
+    h = np.array([y[0], 0.0, y[2]])
+    n = float(np.linalg.norm(h))
+    return h / n if n > 0.1 else None
 
 
 def _wrist_and_sensor(q: F64, mount: F64 | None, gt_frame: str) -> tuple[F64, F64 | None]:
@@ -463,11 +488,22 @@ def write_recording(
             raise ImportFailed(
                 "synthetic headset: no ground-truth position in the first part of the recording"
             )
+        if opts.head_facing not in ("forearm", "world"):
+            raise ImportFailed(f"--head-facing {opts.head_facing!r}: forearm or world")
+        behind = np.array([0.0, 0.0, 1.0])
+        facing = "world"
+        if opts.head_facing == "forearm":
+            _, qw = world_pose(gt.v)
+            d = forearm_direction(_wrist_and_sensor(qw, mount, opts.gt_frame)[0])
+            if d is not None:
+                behind, facing = d, "forearm"
         synth = SyntheticHeadset(
             np.mean(p[fin], axis=0),
             opts.head_offset,
             opts.headset_rate,
             Schedule(opts.schedule_seed, opts.schedule_out_s, opts.schedule_in_s),
+            behind,
+            facing,
         )
     rep.headset = mode
 
