@@ -18,7 +18,9 @@ GRAV = 9.80665
 MOUNT = g.quat_normalize(np.array([0.8, 0.3, -0.4, 0.2]))  # strap rotation, IMU = wrist * mount
 
 
-def synth_session(dur: float = 20.0, seed: int = 0, lost: tuple[float, float] = (9.0, 14.0)) -> dict:
+def synth_session(
+    dur: float = 20.0, seed: int = 0, lost: tuple[float, float] = (9.0, 14.0), mount: np.ndarray = MOUNT
+) -> dict:
     """Tiny synthetic session: wrist orientation from smooth rates, IMU = wrist * MOUNT with noise and a
     gyro bias, head from bench.synthetic_head, hand frames with the head frames, untracked in ``lost``."""
     rng = np.random.default_rng(seed)
@@ -37,7 +39,7 @@ def synth_session(dur: float = 20.0, seed: int = 0, lost: tuple[float, float] = 
         cur = g.quat_mul(cur, dq[i])
         qi[i + 1] = cur
     qi = g.quat_normalize(qi)
-    qw = g.quat_mul(qi, g.quat_conj(MOUNT))
+    qw = g.quat_mul(qi, g.quat_conj(mount))
     bias = np.radians([0.4, -0.3, 0.5])
     gyro = np.vstack([bias[None], w[:-1] + bias]) + 0.0055 * rng.standard_normal((n, 3))
     a_lin = 0.8 * np.stack(
@@ -148,6 +150,50 @@ def test_mount_calibration_and_wrist_accuracy(seed: int) -> None:
     # forward with the corrections made while it was in flight re-applied them and bounced the attitude
     # (100-209 resets on these seeds)
     assert fused.stats["orientation_updates"] > 300 and 1 <= fused.stats["ekf_ori_resets"] <= 3
+
+
+def test_uncalibrated_mount_falls_back_to_the_nominal_wearing() -> None:
+    """Until the strap calibration completes, the wrist orientation uses the band's nominal mount (or an
+    estimate near it) and the hand frames align only the heading: a band worn 20 deg rotated about the
+    forearm reads within ~20 deg of the truth from the first frames on, not with the estimator's
+    unchecked first guess and an unaligned heading (tens of degrees off)."""
+    from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig, mount_angle_deg
+
+    m = g.quat_mul(g.quat_from_axis_angle(np.array([0.0, 1.0, 0.0]), math.radians(20.0)), NOMINAL_MOUNT)
+    s = synth_session(dur=20.0, seed=2, mount=m)
+    never = MountConfig(min_gap=2.0)  # a calibration that never completes (too little rotation)
+    new = _batch(s, FusionConfig(mount=never))
+    old = _batch(s, FusionConfig(mount=never, nominal_mount=None))
+    tt = new.t - new.t[0]
+    assert not new.mount_calibrated.any()
+    err_new = np.degrees(g.quat_angle(new.wrist_quat, s["q_wrist"]))[tt > 1.0]
+    err_old = np.degrees(g.quat_angle(old.wrist_quat, s["q_wrist"]))[tt > 1.0]
+    assert np.percentile(err_new, 95) < 25.0 and np.median(err_old) > 40.0
+    assert new.stats["heading_updates"] > 300 and new.stats["orientation_updates"] == 0
+    assert old.stats["heading_updates"] == 0
+    # with the default calibration it completes, finds the true mount and the wrist is as accurate as ever
+    cal = _batch(s, FusionConfig())
+    assert cal.mount_calibrated[-1] and mount_angle_deg(tuple(cal.mount_quat[-1]), tuple(m)) < 1.5
+    lost = (tt >= 9.0) & (tt < 14.0)
+    assert np.max(np.degrees(g.quat_angle(cal.wrist_quat, s["q_wrist"]))[lost]) < 3.0
+
+
+def test_heading_only_keeps_the_tilt() -> None:
+    from hoov_edge.fusion.pipeline import _heading_only
+
+    rng = np.random.default_rng(4)
+    up = np.array([0.0, 1.0, 0.0])
+    for _ in range(50):
+        qm, qn = (tuple(g.quat_normalize(rng.normal(size=4))) for _ in range(2))
+        out = np.array(_heading_only(qm, qn))
+        # the tilt (world up seen in the body frame) is q_now's, and the change is a turn about world up
+        assert np.allclose(g.quat_rotate(g.quat_conj(out), up), g.quat_rotate(g.quat_conj(np.array(qn)), up))
+        d = g.quat_mul(out, g.quat_conj(np.array(qn)))
+        assert abs(d[1]) < 1e-9 and abs(d[3]) < 1e-9
+        # a measurement that differs from q_now only in heading is taken whole
+        yaw = g.quat_from_axis_angle(up, float(rng.uniform(-3, 3)))
+        qy = tuple(g.quat_mul(yaw, np.array(qn)))
+        assert g.quat_angle(np.array(_heading_only(qy, qn)), np.array(qy)) < 1e-6
 
 
 def test_mount_estimator_batch_equals_streaming_and_is_robust() -> None:

@@ -30,6 +30,26 @@ from numpy.typing import ArrayLike, NDArray
 from hoov_edge import geometry as g
 
 
+def _nominal() -> tuple[float, float, float, float]:
+    # columns: the sensor's x, y, z in the wrist frame (x towards the hand = -wrist y, y = -wrist x, z out
+    # of the back of the wrist = -wrist z); the wrist frame is the headset's (y along the forearm to the
+    # elbow). The simulator's devices are this mount with a strap rotation and a small misalignment.
+    q = g.matrix_to_quat(np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]).T)
+    w, x, y, z = (float(v) for v in g.quat_normalize(q))
+    return (w, x, y, z)
+
+
+#: The wristband's nominal wearing (wrist -> sensor rotation ``q_mount``, ``q_imu = q_wrist * q_mount``):
+#: the mount the fusion uses until the strap calibration completes, and ``--mount forearm``.
+NOMINAL_MOUNT: tuple[float, float, float, float] = _nominal()
+
+
+def mount_angle_deg(a: tuple, b: tuple) -> float:
+    """Angle between two mounts (unit quaternions, either sign), degrees."""
+    d = abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
+    return math.degrees(2.0 * math.acos(min(1.0, d)))
+
+
 @dataclass(frozen=True)
 class MountConfig:
     cauchy_scale: float = 0.1  # residual (|v_imu - A v_wrist|, ~rad) where a pair's weight halves

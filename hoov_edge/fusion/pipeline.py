@@ -36,14 +36,16 @@ from hoov_edge import geometry as g
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
-from hoov_edge.fusion.mount import MountConfig, MountEstimator
+from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig, MountEstimator, mount_angle_deg
 from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
 from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleConfig
 
 # The version of what fuse_session / StreamingFusion compute for the same inputs and config: part of the
 # fused-window cache key (hoov_edge.data.dataset), so a cache made by another version is not reused.
 # 2: hand measurements are carried forward without the orientation updates made since their frame time.
-FUSION_VERSION = 2
+# 3: until the strap calibration completes the wrist orientation uses the nominal mount (or an estimate
+#    near it), not the estimator's unchecked first guess.
+FUSION_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -55,6 +57,10 @@ class FusionConfig:
     orientation_sigma: float = 2.0 * math.pi / 180.0  # rad, headset hand-orientation noise
     orientation_updates: bool = True
     fixed_mount: tuple[float, float, float, float] | None = None  # known q_mount (skips estimation)
+    # until the mount is calibrated: the estimate when within mount_fallback_deg of nominal_mount (the
+    # band's designed wearing), else nominal_mount; None: the estimate, unchecked
+    nominal_mount: tuple[float, float, float, float] | None = NOMINAL_MOUNT
+    mount_fallback_deg: float = 40.0
     history: int = 256  # IMU samples of EKF history kept for the latency compensation
 
     def to_dict(self) -> dict[str, Any]:
@@ -69,7 +75,8 @@ class FusionConfig:
             mount=MountConfig(**d.pop("mount", {})),
             pinch=PinchConfig(**d.pop("pinch", {})),
             fixed_mount=None if d.get("fixed_mount") is None else tuple(d.pop("fixed_mount")),
-            **{k: v for k, v in d.items() if k != "fixed_mount"},
+            nominal_mount=None if d.get("nominal_mount") is None else tuple(d.pop("nominal_mount")),
+            **{k: v for k, v in d.items() if k not in ("fixed_mount", "nominal_mount")},
         )
 
 
@@ -171,6 +178,16 @@ class FusedStream:
         return len(self.t)
 
 
+def _heading_only(q_meas: tuple, q_now: tuple) -> tuple:
+    """``q_now`` turned about world up (y) by the heading part of ``q_meas * conj(q_now)`` (its twist about
+    y): a measurement that moves only the heading, whatever tilt ``q_meas`` has."""
+    d = g.lq_mul(q_meas, g.lq_conj(q_now))
+    n = math.hypot(d[0], d[2])
+    if n < 1e-9:  # a half turn about a horizontal axis: no defined heading part
+        return q_now
+    return g.lq_mul((d[0] / n, 0.0, d[2] / n, 0.0), q_now)
+
+
 def _t4(q: Any) -> tuple:
     return tuple(float(v) for v in q)
 
@@ -226,7 +243,8 @@ class StreamingFusion:
         self._x_rows_c = None if mod is None else mod.x_rows
         self._delay = cfg.resample.delay
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
-        self._q_mount: tuple = self._fixed or (1.0, 0.0, 0.0, 0.0)
+        self._nominal = None if cfg.nominal_mount is None else g.lq_normalize(_t4(cfg.nominal_mount))
+        self._q_mount: tuple = self._fixed or self._nominal or (1.0, 0.0, 0.0, 0.0)
         self._pending: list[tuple] = []
         self._seq = 0
         # the EKF history (t, q) of the last ``cfg.history`` samples, oldest first: rows [hn - history, hn)
@@ -255,6 +273,7 @@ class StreamingFusion:
             "hand_frames_dropped": 0,
             "late_frames": 0,
             "orientation_updates": 0,
+            "heading_updates": 0,
             "mount_pairs": 0,
         }
 
@@ -311,9 +330,20 @@ class StreamingFusion:
         rows = hist[k : k + 2].tolist()
         q_then = _nlerp_at(rows, tf)  # EKF orientation at t_f
         if self._fixed is None:
-            self._q_mount = self.mount.update(qh, q_then)
+            # the estimator's axis pairs want gyro-only relative rotations: the orientation (and
+            # heading) updates accumulated up to t_f are taken off
+            q_prop = g.lq_mul(g.lq_conj(self._corr_at(tf)), q_then) if self._corr else q_then
+            est = self.mount.update(qh, q_prop)
             self.stats["mount_pairs"] += 1
-        if self.config.orientation_updates and (self._fixed is not None or self.mount.calibrated):
+            nom = self._nominal
+            if self.mount.calibrated or nom is None:
+                self._q_mount = est
+            elif mount_angle_deg(est, nom) <= self.config.mount_fallback_deg:
+                self._q_mount = est
+            else:
+                self._q_mount = nom
+        calibrated = self._fixed is not None or self.mount.calibrated
+        if self.config.orientation_updates and (calibrated or self._nominal is not None):
             q_now = self.ekf.q_lanes
             # the rotation since t_f by propagation only: the history rows with the corrections applied
             # up to their times taken off (the orientation updates since t_f are already in q_now)
@@ -324,8 +354,12 @@ class StreamingFusion:
             else:
                 d_now, u_then, u_now = (1.0, 0.0, 0.0, 0.0), q_then, q_now
             qm = g.lq_mul(g.lq_mul(qh, self._q_mount), g.lq_mul(g.lq_conj(u_then), u_now))
+            if calibrated:
+                self.stats["orientation_updates"] += 1
+            else:  # the fallback mount: align the heading to the headset's, leave the tilt to the EKF
+                qm = _heading_only(qm, q_now)
+                self.stats["heading_updates"] += 1
             self.ekf.ori_update_lanes(qm, self.config.orientation_sigma)
-            self.stats["orientation_updates"] += 1
             d = g.lq_mul(self.ekf.q_lanes, g.lq_conj(q_now))
             self._corr.append((t_imu, g.lq_normalize(g.lq_mul(d, d_now))))  # in the rows from t_imu on
             t_old = float(hist[0, 0])

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
+from hoov_edge.fusion.mount import NOMINAL_MOUNT
 
 F64 = NDArray[np.float64]
 
@@ -34,9 +35,9 @@ TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
 ACC_UNITS = {"m/s2": 1.0, "g": 9.80665}
 GYRO_UNITS = {"rad/s": 1.0, "deg/s": math.pi / 180.0}
 
-# the simulator's nominal mount (hoov_edge.sim.imu.sample_device without strap rotation / misalignment)
-_FOREARM = g.matrix_to_quat(np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]).T)
-MOUNTS: dict[str, F64] = {"box": g.quat_identity(), "forearm": g.quat_normalize(_FOREARM)}
+# forearm: the band's nominal wearing (hoov_edge.fusion.mount.NOMINAL_MOUNT; the simulator's devices are
+# it with a strap rotation and a misalignment)
+MOUNTS: dict[str, F64] = {"box": g.quat_identity(), "forearm": np.array(NOMINAL_MOUNT, np.float64)}
 
 
 def unit(table: dict[str, float], name: str, what: str) -> float:
