@@ -4,7 +4,7 @@ they meet error thresholds relative to the baselines that a broken model does no
 reference's heads re-initialised).
 
 Thresholds: mean position error on this set relative to the hold-last and the kinematic baselines' must be
-< 0.70 / 0.90 for both networks (the shipped ones score 0.622 / 0.798, reference, and 0.593 / 0.761, RMT).
+< 0.70 / 0.90 for both networks (the shipped ones score 0.547 / 0.878, reference, and 0.529 / 0.849, RMT).
 A reference with re-initialised heads (a random residual on its prior) must fail both bounds (asserted; it
 scores 0.877 / 1.125). The networks' own prior alone (residual zeroed) scores 0.734 / 0.943, so the bounds
 also fail a network that adds nothing to its prior."""

@@ -50,11 +50,12 @@ def test_shipped_recipe_parses_into_the_train_options(name: str, tmp_path: Path)
     assert ns.func.__name__ == "_train"
 
 
-def test_rmt_recipe_points_at_the_shipped_reference() -> None:
+def test_rmt_recipe_is_its_fine_tuning_stage() -> None:
+    """The RMT recipe is its last stage: the init (the previous RMT) is given on the command line, no
+    teacher, 256-token segments with 8 memory tokens, windows of 1024 tokens."""
     ns = _parse("--recipe", str(RECIPES / "hoov-rmt.toml"), "--windows", "W", "--out", "o.safetensors")
-    ref = models.checkpoint("hoov-reference").resolve()
-    assert Path(ns.init_from).resolve() == ref and Path(ns.distill).resolve() == ref
-    assert (ns.rmt_segment, ns.rmt_memory, ns.max_tokens, ns.minutes, ns.steps) == (256, 8, 1024, 75.0, None)
+    assert ns.init_from is None and ns.distill is None and ns.variant == "rmt"
+    assert (ns.rmt_segment, ns.rmt_memory, ns.max_tokens, ns.minutes, ns.steps) == (256, 8, 1024, 48.0, None)
 
 
 @pytest.mark.parametrize("before", [True, False])
