@@ -287,6 +287,12 @@ def lq_normalize(q: tuple) -> tuple:
     return (w / n, x / n, y / n, z / n)
 
 
+def lq_angle(a: tuple, b: tuple) -> float:
+    """:func:`quat_angle` on component tuples (unit quaternions, either sign), rad."""
+    d = abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
+    return 2.0 * math.acos(min(1.0, d))
+
+
 def lq_matrix(q: tuple) -> tuple:
     """Row-major 9-tuple of R(q) (q unit)."""
     w, x, y, z = q

@@ -157,7 +157,7 @@ def test_uncalibrated_mount_falls_back_to_the_nominal_wearing() -> None:
     estimate near it) and the hand frames align only the heading: a band worn 20 deg rotated about the
     forearm reads within ~20 deg of the truth from the first frames on, not with the estimator's
     unchecked first guess and an unaligned heading (tens of degrees off)."""
-    from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig, mount_angle_deg
+    from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig
 
     m = g.quat_mul(g.quat_from_axis_angle(np.array([0.0, 1.0, 0.0]), math.radians(20.0)), NOMINAL_MOUNT)
     s = synth_session(dur=20.0, seed=2, mount=m)
@@ -173,7 +173,7 @@ def test_uncalibrated_mount_falls_back_to_the_nominal_wearing() -> None:
     assert old.stats["heading_updates"] == 0
     # with the default calibration it completes, finds the true mount and the wrist is as accurate as ever
     cal = _batch(s, FusionConfig())
-    assert cal.mount_calibrated[-1] and mount_angle_deg(tuple(cal.mount_quat[-1]), tuple(m)) < 1.5
+    assert cal.mount_calibrated[-1] and math.degrees(g.quat_angle(cal.mount_quat[-1], m)) < 1.5
     lost = (tt >= 9.0) & (tt < 14.0)
     assert np.max(np.degrees(g.quat_angle(cal.wrist_quat, s["q_wrist"]))[lost]) < 3.0
 

@@ -44,12 +44,6 @@ def _nominal() -> tuple[float, float, float, float]:
 NOMINAL_MOUNT: tuple[float, float, float, float] = _nominal()
 
 
-def mount_angle_deg(a: tuple, b: tuple) -> float:
-    """Angle between two mounts (unit quaternions, either sign), degrees."""
-    d = abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
-    return math.degrees(2.0 * math.acos(min(1.0, d)))
-
-
 @dataclass(frozen=True)
 class MountConfig:
     cauchy_scale: float = 0.1  # residual (|v_imu - A v_wrist|, ~rad) where a pair's weight halves

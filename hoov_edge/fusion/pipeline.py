@@ -36,7 +36,7 @@ from hoov_edge import geometry as g
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
-from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig, MountEstimator, mount_angle_deg
+from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig, MountEstimator
 from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
 from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleConfig
 
@@ -336,12 +336,8 @@ class StreamingFusion:
             est = self.mount.update(qh, q_prop)
             self.stats["mount_pairs"] += 1
             nom = self._nominal
-            if self.mount.calibrated or nom is None:
-                self._q_mount = est
-            elif mount_angle_deg(est, nom) <= self.config.mount_fallback_deg:
-                self._q_mount = est
-            else:
-                self._q_mount = nom
+            near = nom is None or math.degrees(g.lq_angle(est, nom)) <= self.config.mount_fallback_deg
+            self._q_mount = est if (self.mount.calibrated or near) else nom
         calibrated = self._fixed is not None or self.mount.calibrated
         if self.config.orientation_updates and (calibrated or self._nominal is not None):
             q_now = self.ekf.q_lanes
