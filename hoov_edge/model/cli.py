@@ -284,7 +284,6 @@ def _train(args: argparse.Namespace) -> int:
             cache = args.cache
             if cache is None and args.data is not None:
                 cache = str(Path(args.data) / ".hoov-cache")
-            fusion = mount_fusion(args.mount)
             tr, va = training_windows(
                 srcs,
                 fusion=fusion,

@@ -553,17 +553,17 @@ def train(
         return header
 
     best_p = out_p.with_name(out_p.stem + ".best" + out_p.suffix) if out_p is not None else None
-    best = {"val_pos_cm": math.inf}
+    best = {"criterion": math.inf}  # the lowest best_criterion so far
     for rec0 in history:
         if (c0 := best_criterion(rec0)) is not None:
-            best["val_pos_cm"] = min(best["val_pos_cm"], c0)
+            best["criterion"] = min(best["criterion"], c0)
 
     def keep_if_best(rec: Mapping[str, float]) -> None:
         if not (cfg.keep_best and best_p is not None and out_p is not None and dctx.main):
             return
         v = best_criterion(rec)
-        if v is not None and v < best["val_pos_cm"]:
-            best["val_pos_cm"] = v
+        if v is not None and v < best["criterion"]:
+            best["criterion"] = v
             import shutil
 
             shutil.copyfile(out_p, best_p)

@@ -482,7 +482,7 @@ def write_recording(
     synth: SyntheticHeadset | None = None
     if mode == "synthetic":
         assert gt is not None
-        p, _ = world_pose(gt.v)
+        p, qw = world_pose(gt.v)
         fin = np.all(np.isfinite(p), axis=1)
         if not fin.any():
             raise ImportFailed(
@@ -493,7 +493,6 @@ def write_recording(
         behind = np.array([0.0, 0.0, 1.0])
         facing = "world"
         if opts.head_facing == "forearm":
-            _, qw = world_pose(gt.v)
             d = forearm_direction(_wrist_and_sensor(qw, mount, opts.gt_frame)[0])
             if d is not None:
                 behind, facing = d, "forearm"
