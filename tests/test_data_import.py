@@ -450,3 +450,54 @@ def test_mount_recorded_fuses_each_recording_with_its_stated_mount(tmp_path: Pat
     # the stated mount makes the fused wrist orientation that of the ground truth
     known, estimated = hold_rot("--mount", "recorded"), hold_rot()
     assert known < 2.0 and known < estimated
+
+
+def test_synthetic_hand_tracking_latency_and_noise(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``--hand-latency`` / ``--hand-noise``: the synthetic headset reports the ground-truth wrist pose that
+    long before each frame's stamp, with white noise of that size; the schedule and the frames stay
+    those of the ideal import (default). The meta states the model; bad values are one clear error."""
+    p = tmp_path / "trial.npz"
+    np.savez(p, **_broad_arrays())
+    runs = {"ideal": (), "late": ("--hand-latency", "0.05"), "noisy": ("--hand-noise", "0.004,2")}
+    s = {}
+    for name, extra in runs.items():
+        out = tmp_path / f"{name}.mcap"
+        assert _import("broad", str(p), "-o", str(out), "--user", "broad-10", *extra) == 0
+        s[name] = read_session(out)
+    ideal, late, noisy = s["ideal"], s["late"], s["noisy"]
+    assert ideal.meta["headset"]["hand_latency_s"] == 0.0
+    assert ideal.meta["headset"]["hand_noise_m_deg"] == [0, 0]
+    assert late.meta["headset"]["hand_latency_s"] == 0.05 and "latency" in late.meta["headset"]["hand"]
+    ivals = [(lab.t0, lab.t1) for lab in ideal.labels if lab.kind == "out_of_view"]
+    for other in (late, noisy):
+        assert np.array_equal(other.hand.t, ideal.hand.t)
+        assert [(lab.t0, lab.t1) for lab in other.labels if lab.kind == "out_of_view"] == ivals
+    assert np.array_equal(noisy.hand.tracked, ideal.hand.tracked)
+    # late: also untracked where the truth 50 ms earlier is missing (marker occlusion), nowhere else
+    assert not np.any(late.hand.tracked & ~ideal.hand.tracked)
+    assert 0 < np.sum(ideal.hand.tracked & ~late.hand.tracked) < 0.02 * len(ideal.hand.t)
+    tr = late.hand.tracked
+
+    def gt_at(t: np.ndarray) -> np.ndarray:
+        return np.stack([np.interp(t, ideal.gt.t, ideal.gt.wrist_pos[:, k]) for k in range(3)], axis=1)
+
+    step = 1.0 / 427.0  # the nearest resampled IMU row: within half a sample of the asked time
+    t = ideal.hand.t[tr]
+    ok = t > ideal.gt.t[0] + 0.1
+    for lag in (0.0, 0.05, 0.05 + step):
+        ok &= np.all(np.isfinite(gt_at(t - lag)), axis=1)
+
+    def err(h, lag):  # type: ignore[no-untyped-def]
+        return float(np.median(np.linalg.norm(h.hand.pos[tr][ok] - gt_at(t[ok] - lag), axis=1)))
+
+    assert err(ideal, 0.0) < 0.002 and err(late, 0.05) < 0.002
+    assert err(late, 0.0) > 3 * err(late, 0.05)  # the trial moves: 50 ms of lag shows
+    assert abs(err(late, 0.05 + step) - err(late, 0.05)) < 0.01
+    dp = noisy.hand.pos[tr] - ideal.hand.pos[tr]
+    assert 0.0035 < float(np.std(dp)) < 0.0045  # per axis (m)
+    ang = np.degrees(g.quat_angle(noisy.hand.quat[tr], ideal.hand.quat[tr]))
+    assert 2.0 * np.sqrt(3) * 0.85 < float(np.sqrt(np.mean(ang**2))) < 2.0 * np.sqrt(3) * 1.15
+    capsys.readouterr()
+    bad = ("broad", str(p), "-o", str(tmp_path / "bad.mcap"), "--user", "broad-10", "--hand-latency", "-1")
+    assert _import(*bad) == 2
+    assert "hand latency" in capsys.readouterr().err

@@ -88,7 +88,23 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="synthetic headset: BEHIND runs along the recording's mean forearm direction (wrist +y, "
         "towards the body; default) or along world +z",
     )
-    p.add_argument("--schedule-seed", type=int, default=0, help="imposed out-of-view schedule seed")
+    p.add_argument(
+        "--hand-latency",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="synthetic headset: each frame reports the ground-truth wrist pose this many seconds earlier "
+        "(default 0: ideal; the simulator's headset: 0.02-0.045)",
+    )
+    p.add_argument(
+        "--hand-noise",
+        type=lambda s: _floats(s, 2),
+        default=(0.0, 0.0),
+        metavar="POS_M,ROT_DEG",
+        help="synthetic headset: white noise on the reported wrist pose (default 0,0; the simulator's: "
+        "0.003,1.5)",
+    )
+    p.add_argument("--schedule-seed", type=int, default=0, help="imposed out-of-view schedule and noise seed")
     p.add_argument(
         "--block-rows", type=int, default=1 << 16, help="rows read and written per block (memory bound)"
     )
@@ -211,6 +227,8 @@ def _import(args: argparse.Namespace) -> int:
             headset=args.headset,
             head_offset=tuple(args.head_offset),
             head_facing=args.head_facing,
+            hand_latency_s=args.hand_latency,
+            hand_noise=tuple(args.hand_noise),
             schedule_seed=args.schedule_seed,
             foxglove_rate=args.foxglove_rate,
         )

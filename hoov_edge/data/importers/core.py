@@ -79,6 +79,10 @@ class ImportOptions:
     head_offset: tuple[float, float, float] = (0.0, 0.35, 0.45)  # m from the mean hand: right, up, behind
     head_facing: str = "forearm"  # "behind" is along the mean forearm (wrist +y, horizontal), or "world" +z
     headset_rate: float = 72.0
+    # synthetic headset's hand tracking: the pose it reports at a frame is the ground truth this many
+    # seconds earlier, with white noise (m, deg); 0, 0, 0: ideal tracking
+    hand_latency_s: float = 0.0
+    hand_noise: tuple[float, float] = (0.0, 0.0)
     schedule_seed: int = 0
     schedule_out_s: tuple[float, float] = (1.0, 5.0)
     schedule_in_s: tuple[float, float] = (2.0, 4.0)
@@ -307,8 +311,10 @@ class Schedule:
 @dataclass
 class SyntheticHeadset:
     """A static head ``offset`` (m: right, up, behind) from the mean hand position, looking at it, and a
-    hand stream at ``rate`` Hz that reports the ground-truth wrist pose (no latency, no noise) except
-    inside the imposed :class:`Schedule`.
+    hand stream at ``rate`` Hz that reports the ground-truth wrist pose except inside the imposed
+    :class:`Schedule`: by default ideal (no latency, no noise); with ``latency`` (s) the pose of each frame
+    is the ground truth that long before its time stamp, and ``noise`` (m, deg) adds white position and
+    rotation noise (the simulator's headset: 20-45 ms, 3 mm, 1.5 deg; ``hoov_edge.sim.headset``).
 
     ``behind`` is the horizontal unit vector the offset's third component runs along (world +z, or the
     mean forearm direction: see :func:`forearm_direction`); "right" is ``up x behind``."""
@@ -319,6 +325,8 @@ class SyntheticHeadset:
     schedule: Schedule
     behind: F64 = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
     facing: str = "world"
+    latency: float = 0.0
+    noise: tuple[float, float] = (0.0, 0.0)
 
     @property
     def head_pos(self) -> F64:
@@ -345,7 +353,13 @@ class SyntheticHeadset:
             "facing": self.facing,
             "behind_axis": [float(v) for v in self.behind],
             "rate_hz": self.rate,
-            "hand": "ground-truth wrist pose at frame times, no latency or noise",
+            "hand": (
+                "ground-truth wrist pose at frame times, no latency or noise"
+                if self.latency == 0.0 and self.noise == (0.0, 0.0)
+                else "ground-truth wrist pose at frame time - latency, plus white noise"
+            ),
+            "hand_latency_s": self.latency,
+            "hand_noise_m_deg": list(self.noise),
             "schedule": {
                 "seed": self.schedule.seed,
                 "out_s": list(self.schedule.out_s),
@@ -378,6 +392,14 @@ def _interp_gt(tg: F64, t: F64, v: F64, max_gap: float) -> F64:
         near = np.where(w < 0.5, a[:, 7], b[:, 7])
         out[:, 7] = np.where(ok, near, np.nan)
     return out
+
+
+def _noisy(rng: np.random.Generator, p: F64, q: F64, noise: tuple[float, float]) -> tuple[F64, F64]:
+    """White position (m) and rotation (deg, a random rotation vector per frame) noise on poses."""
+    n = len(p)
+    pn = p + rng.normal(0.0, noise[0], (n, 3))
+    dq = g.quat_from_rotvec(rng.normal(0.0, math.radians(noise[1]), (n, 3)))
+    return pn, g.quat_normalize(g.quat_mul(q, dq))
 
 
 def forearm_direction(q_wrist: F64) -> F64 | None:
@@ -480,6 +502,7 @@ def write_recording(
     if mode == "synthetic" and gt is None:
         raise ImportFailed("--headset synthetic needs ground truth")
     synth: SyntheticHeadset | None = None
+    noise_rng = np.random.default_rng([int(opts.schedule_seed), 7])  # the synthetic hand's noise
     if mode == "synthetic":
         assert gt is not None
         p, qw = world_pose(gt.v)
@@ -503,7 +526,11 @@ def write_recording(
             Schedule(opts.schedule_seed, opts.schedule_out_s, opts.schedule_in_s),
             behind,
             facing,
+            float(opts.hand_latency_s),
+            (float(opts.hand_noise[0]), float(opts.hand_noise[1])),
         )
+        if not (0.0 <= synth.latency <= 1.0 and all(0.0 <= v < 1e3 for v in synth.noise)):
+            raise ImportFailed("synthetic headset: hand latency must be 0-1 s and the noise >= 0")
     rep.headset = mode
 
     session_meta = {
@@ -587,10 +614,15 @@ def write_recording(
                         next_frame = float(ft[-1] + 1.0 / synth.rate)
                         p, q, gtv = gt_rows
                         j = np.clip(np.searchsorted(tg, ft), 0, len(tg) - 1)
-                        pj, qj = p[j], _wrist_and_sensor(q[j], mount, opts.gt_frame)[0]
-                        seen = np.all(np.isfinite(pj), axis=1) & np.all(np.isfinite(qj), axis=1)
+                        seen = np.all(np.isfinite(p[j]), axis=1) & np.all(np.isfinite(q[j]), axis=1)
                         may = seen & ((gtv[j, 7] > 0.5) if gtv.shape[1] > 7 else True)
-                        tracked = synth.schedule.tracked(ft, may) & seen
+                        tracked = synth.schedule.tracked(ft, may) & seen  # the schedule: frame times
+                        if synth.latency > 0.0:  # the reported pose: the truth `latency` earlier
+                            j = np.clip(np.searchsorted(tg, ft - synth.latency), 0, len(tg) - 1)
+                        pj, qj = p[j], _wrist_and_sensor(q[j], mount, opts.gt_frame)[0]
+                        if synth.noise != (0.0, 0.0):
+                            pj, qj = _noisy(noise_rng, pj, qj, synth.noise)
+                        tracked &= np.all(np.isfinite(pj), axis=1) & np.all(np.isfinite(qj), axis=1)
                         pj = np.where(tracked[:, None], pj, np.nan)
                         qj = np.where(tracked[:, None], qj, np.nan)
                         hp = np.repeat(synth.head_pos[None], len(ft), 0)
