@@ -481,6 +481,14 @@ def _register_evaluate(subparsers: argparse._SubParsersAction) -> None:
         help="also score each model behind a hand-off guard: clamp:GAIN,FLOOR or energy:E0 (repeatable)",
     )
     p.add_argument(
+        "--ablate",
+        action="append",
+        default=None,
+        metavar="SPEC",
+        help="also score each model with inputs changed: GROUP:zero or GROUP:freeze (the hand-off value), "
+        "GROUP one of acc, gyro, head_pos, head_rot, wrist_rot; comma-joined, repeatable",
+    )
+    p.add_argument(
         "--guard-sweep",
         action="store_true",
         help="score the guard grid for each model on the first FOV, print the choice rule's pick (JSON)",
@@ -558,6 +566,16 @@ def _evaluate(args: argparse.Namespace) -> int:
                 for name, pred in models.items():
                     gd = HandoffGuard(pred, spec, name=f"{name} + guard {spec}")
                     predictors[gd.name] = gd
+        if args.ablate:
+            from hoov_edge.evaluate.ablate import InputAblation
+
+            if not models:
+                raise ValueError("--ablate needs --checkpoint or --onnx")
+
+            for spec in args.ablate:
+                for pred in models.values():
+                    ab = InputAblation(pred, spec)
+                    predictors[ab.name] = ab
         baselines = {} if args.no_baselines else all_baselines()
         predictors.update(baselines)
         if not predictors:
