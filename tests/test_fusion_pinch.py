@@ -98,3 +98,65 @@ def test_broad_taps_and_motion_false_events() -> None:
     gat = evaluate(t, acc, mask, PinchConfig(mode="gated"), taps=False)
     assert ref.false_events > 100
     assert gat.false_events * 10 <= ref.false_events
+
+
+def _burst_trial(name: str, fs: float, bursts: list[tuple[float, float]], has_taps: bool, seed: int):  # type: ignore[no-untyped-def]
+    """30 s at ``fs`` of a still sensor (gravity + 0.05 m/s^2 noise), damped 60 Hz bursts (t, amplitude)."""
+    from hoov_edge.fusion.pinch_eval import Trial
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(int(30 * fs)) / fs
+    acc = np.tile([0.0, 0.0, 9.81], (len(t), 1)) + rng.normal(0, 0.05, (len(t), 3))
+    for t0, amp in bursts:
+        d = t - t0
+        on = (d >= 0) & (d < 0.08)
+        acc[on] += (
+            amp * np.exp(-d[on] / 0.015)[:, None] * np.sin(2 * np.pi * 60 * d[on])[:, None] * [0.6, 0.6, 1.0]
+        )
+    return Trial(name, t, acc, np.ones(len(t), bool), has_taps)
+
+
+def test_pinch_leave_one_out_chooses_on_the_other_trials() -> None:
+    """``pinch-eval --loo``: each trial is scored with the setting chosen on the others; a choice never
+    drops a tap of the tap trials it was fitted on; the held-out scores are the chosen setting's."""
+    from dataclasses import replace
+
+    from hoov_edge.fusion.pinch_eval import LOO_GRID, leave_one_out
+
+    fs = 286.0
+    taps = _burst_trial("24_taps", fs, [(2.0 + 2.5 * i, 60.0) for i in range(10)], True, 1)
+    # bursts that about half of the grid's settings fire on (4 m/s^2), and fewer (3 m/s^2)
+    weak = _burst_trial("02_weak", fs, [(1.0 + 3.0 * i, 3.0) for i in range(9)], False, 2)
+    strong = _burst_trial("03_strong", fs, [(1.5 + 3.0 * i, 4.0) for i in range(9)], False, 3)
+    trials = [taps, weak, strong]
+    out = leave_one_out(trials)
+    rows = out["rows"]
+    assert isinstance(rows, list) and [r["file"] for r in rows] == ["24_taps", "02_weak", "03_strong"]
+    names = list(LOO_GRID)
+    for h, r in enumerate(rows):
+        vals = dict(zip(names, (float(v) for v in r["chosen"].split(",")), strict=True))
+        for n, v in vals.items():
+            assert v in LOO_GRID[n]
+        cfg = replace(PinchConfig(mode="gated"), **vals)
+        tr = trials[h]
+        s = evaluate(tr.t, tr.acc, tr.mask, cfg, taps=tr.has_taps)
+        assert s.to_dict() == r["loo"]  # the held-out score is the chosen setting's on that trial
+    # fitted with the tap trial in: every one of its 10 taps is kept, and in-sample too
+    assert out["in_sample"]["hits"] == out["in_sample"]["taps"] == 10  # type: ignore[index]
+    for h in (1, 2):
+        chosen = dict(zip(names, (float(v) for v in rows[h]["chosen"].split(",")), strict=True))
+        s = evaluate(taps.t, taps.acc, taps.mask, replace(PinchConfig(mode="gated"), **chosen))
+        assert s.hits == s.taps == 10
+    # a trial's own data never enter its choice: change it and its chosen setting stays (not the others')
+    busy = _burst_trial("02_weak", fs, [(0.5 + 0.7 * i, 30.0) for i in range(40)], False, 4)
+    out2 = leave_one_out([taps, busy, strong])
+    rows2 = out2["rows"]
+    assert isinstance(rows2, list) and rows2[1]["chosen"] == rows[1]["chosen"]
+    assert rows2[1]["loo"]["false_events"] > rows[1]["loo"]["false_events"]
+    # and the choice does depend on the trials it is fitted on: fitted with "strong", a setting quiet on its
+    # 4 m/s^2 bursts (so on the weaker held-out ones too); fitted without it, one that fires on them
+    assert rows[2]["chosen"] != rows[1]["chosen"] and rows[1]["loo"]["false_events"] == 0
+    assert rows[2]["loo"]["false_events"] > 0
+    # held out, the tap trial is scored with a setting chosen without any taps: it may lose them, and the
+    # pooled LOO figure says so rather than the in-sample one
+    assert out["loo"]["taps"] == 10  # type: ignore[index]

@@ -57,6 +57,19 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="STEM_PREFIX",
         help="files whose stem starts with one of these contain reference taps (default: 24)",
     )
+    p.add_argument(
+        "--loo",
+        action="store_true",
+        help="leave-one-trial-out choice of the gated settings (threshold, adaptive gain, high-pass) "
+        "over the files: each file scored with the setting chosen on the others",
+    )
+    p.add_argument(
+        "--min-sim-recall",
+        type=float,
+        default=None,
+        metavar="R",
+        help="--loo with --simulate: choose only among settings with at least this recall (0-1) there",
+    )
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_pinch_eval)
 
@@ -187,6 +200,8 @@ def _pinch_eval(args: argparse.Namespace) -> int:
     from hoov_edge.fusion.pinch_eval import evaluate
 
     prefixes = tuple(args.taps) if args.taps is not None else ("24",)
+    if args.loo:
+        return _pinch_loo(args, prefixes)
     modes = ("reference", "gated") if args.mode == "both" else (args.mode,)
     if not args.files and args.simulate <= 0:
         print("error: give BROAD files and/or --simulate N", file=sys.stderr)
@@ -261,4 +276,60 @@ def _pinch_eval(args: argparse.Namespace) -> int:
             print(f"  simulated: {r['sessions']} sessions, {r['hits']}/{r['pinches']} pinches hit, recall "
                   f"{100 * r['recall']:.2f} %, precision {100 * r['precision']:.2f} % ({r['events']} events, "
                   f"{r['false_on_negatives']} false on hard negatives)")  # fmt: skip
+    return 0
+
+
+def _pinch_loo(args: argparse.Namespace, prefixes: tuple[str, ...]) -> int:
+    from hoov_edge.fusion import broad
+    from hoov_edge.fusion.pinch_eval import Trial, leave_one_out
+
+    if len(args.files) < 2:
+        print("error: --loo needs at least two files", file=sys.stderr)
+        return 1
+    trials = []
+    for f in args.files:
+        try:
+            t, _, acc, _, mask = broad.read_any(f)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+        trials.append(Trial(f.name, t, acc, mask, f.stem.startswith(prefixes)))
+    seeds = list(range(args.sim_seed, args.sim_seed + args.simulate)) if args.simulate > 0 else None
+    out = leave_one_out(
+        trials, sim_seeds=seeds, min_sim_recall=args.min_sim_recall, sim_duration=args.sim_duration
+    )
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return 0
+    order = "/".join(str(k) for k in out["order"])  # type: ignore[attr-defined]
+    print(f"gated detector, leave-one-trial-out over {len(trials)} files; setting = {order}")
+    print(f"  {'file':44s} {'chosen on the others':>20s} {'LOO':>14s} {'in-sample':>14s}")
+
+    def cell(s: dict[str, Any], tap_trial: bool) -> str:
+        if tap_trial:
+            return f"{s['hits']}/{s['taps']} +{s['false_events']}"
+        return f"{s['false_per_min']:.2f}/min"
+
+    rows: list[dict[str, Any]] = out["rows"]  # type: ignore[assignment]
+    for r in rows:
+        lo, ins = cell(r["loo"], r["tap_trial"]), cell(r["in_sample"], r["tap_trial"])
+        print(f"  {r['file']:44s} {r['chosen']:>20s} {lo:>14s} {ins:>14s}")
+    for which in ("loo", "in_sample"):
+        o: dict[str, Any] = out[which]  # type: ignore[assignment]
+        print(
+            f"  {which}: motion {o['motion_false_events']} false in {o['motion_minutes']:.1f} min = "
+            f"{o['motion_false_per_min']:.2f} /min; taps {o['hits']}/{o['taps']} "
+            f"(+{o['false_on_tap_trials']} false)"
+        )
+    print(f"  in-sample choice: {out['in_sample_choice']}")
+    sim: dict[str, Any] = out["simulated"]  # type: ignore[assignment]
+    if sim:
+        lim = out["min_sim_recall"]
+        by = f" by recall >= {100 * lim:.2f} %" if isinstance(lim, float) else ""
+        print(
+            f"  simulated ({args.simulate} sessions from seed {args.sim_seed}; "
+            f"{out['allowed']} settings allowed{by}):"
+        )
+        for k, r in sim.items():
+            print(f"    {k:>12s}: recall {100 * r['recall']:.2f} %, precision {100 * r['precision']:.2f} %")
     return 0

@@ -9,6 +9,7 @@ A detector event within +-0.15 s of a reference tap is a hit (one per tap); ever
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -132,3 +133,121 @@ def evaluate_simulated(
             c = tot[name]
             c[0], c[1], c[2], c[3] = c[0] + len(pin), c[1] + len(et), c[2] + hits, c[3] + fneg
     return {k: SimPinchScore(len(seeds), *v) for k, v in tot.items()}
+
+
+#: the gated detector's settings ``pinch-eval --loo`` chooses among: base threshold (m/s^2), adaptive gain,
+#: high-pass cut-off (Hz); the shipped default (6, 2, 30) is one of them
+LOO_GRID: dict[str, tuple[float, ...]] = {
+    "gated_threshold": (4.0, 5.0, 6.0, 8.0, 10.0),
+    "adapt_gain": (0.0, 1.0, 2.0, 3.0),
+    "hp_cutoff": (15.0, 30.0, 50.0),
+}
+
+
+@dataclass
+class Trial:
+    """One recording for :func:`leave_one_out`: its name, samples, motion mask and whether it has taps."""
+
+    name: str
+    t: NDArray
+    acc: NDArray
+    mask: NDArray
+    has_taps: bool
+
+
+def _choose(scores: dict[str, list[PinchScore]], fit: list[int], tap: list[bool], keys: list[str]) -> str:
+    """The setting with the fewest false events per minute of motion on the ``fit`` trials without taps,
+    among ``keys`` that hit every tap of the ``fit`` tap trials (ties: the earlier in ``keys``)."""
+
+    def taps_ok(k: str) -> bool:
+        return all(scores[k][i].hits == scores[k][i].taps for i in fit if tap[i])
+
+    def rate(k: str) -> float:
+        fe = sum(scores[k][i].false_events for i in fit if not tap[i])
+        mins = sum(scores[k][i].minutes for i in fit if not tap[i])
+        return fe / mins if mins > 0 else 0.0
+
+    ok = [k for k in keys if taps_ok(k)] or keys
+    return min(ok, key=rate)
+
+
+def leave_one_out(
+    trials: list[Trial],
+    base: PinchConfig | None = None,
+    sim_seeds: list[int] | None = None,
+    min_sim_recall: float | None = None,
+    sim_duration: float = 60.0,
+) -> dict[str, object]:
+    """Leave-one-trial-out choice of the gated detector's settings (:data:`LOO_GRID`): for each trial, the
+    setting is chosen on the others (:func:`_choose`) and the held-out trial is scored with it; the
+    in-sample choice uses all of them. With ``sim_seeds`` every setting is also scored on those simulated
+    sessions (recall, precision), and ``min_sim_recall`` keeps only the settings that reach it there (if
+    none does: the one with the highest recall). Returns the per-trial rows and the pooled figures (false
+    events per minute of motion over the trials without taps, taps hit on the tap trials), held-out and
+    in-sample, and each chosen setting's simulated scores."""
+    from dataclasses import replace
+
+    base = replace(base or PinchConfig(), mode="gated")
+    names = list(LOO_GRID)
+    combos = [dict(zip(names, vals, strict=True)) for vals in _product(*(LOO_GRID[n] for n in names))]
+    keys = [",".join(f"{c[n]:g}" for n in names) for c in combos]
+    cfgs = {key: replace(base, **c) for key, c in zip(keys, combos, strict=True)}  # type: ignore[arg-type]
+    scores = {
+        k: [evaluate(tr.t, tr.acc, tr.mask, c, taps=tr.has_taps) for tr in trials] for k, c in cfgs.items()
+    }
+    sim = evaluate_simulated(sim_seeds, cfgs, sim_duration) if sim_seeds else {}
+    allowed = keys
+    if sim and min_sim_recall is not None:
+        allowed = [k for k in keys if sim[k].recall >= min_sim_recall] or [
+            max(keys, key=lambda k: sim[k].recall)
+        ]
+    tap = [tr.has_taps for tr in trials]
+    n = len(trials)
+    chosen_all = _choose(scores, list(range(n)), tap, allowed)
+    rows: list[dict[str, Any]] = []
+    chosen = {chosen_all}
+    for h in range(n):
+        k = _choose(scores, [i for i in range(n) if i != h], tap, allowed)
+        s, s_in = scores[k][h], scores[chosen_all][h]
+        chosen.add(k)
+        rows.append(
+            {
+                "file": trials[h].name,
+                "tap_trial": tap[h],
+                "chosen": k,
+                "loo": s.to_dict(),
+                "in_sample": s_in.to_dict(),
+            }
+        )
+
+    def pooled(which: str) -> dict[str, float]:
+        motion = [r[which] for r in rows if not r["tap_trial"]]
+        taps = [r[which] for r in rows if r["tap_trial"]]
+        fe = sum(m["false_events"] for m in motion)
+        mins = sum(m["minutes"] for m in motion)
+        return {
+            "motion_false_events": fe,
+            "motion_minutes": mins,
+            "motion_false_per_min": fe / mins if mins > 0 else float("nan"),
+            "taps": sum(x["taps"] for x in taps),
+            "hits": sum(x["hits"] for x in taps),
+            "false_on_tap_trials": sum(x["false_events"] for x in taps),
+        }
+
+    return {
+        "grid": {k: list(v) for k, v in LOO_GRID.items()},
+        "order": names,
+        "min_sim_recall": min_sim_recall,
+        "allowed": len(allowed),
+        "simulated": {k: sim[k].to_dict() for k in sorted(chosen)} if sim else {},
+        "in_sample_choice": chosen_all,
+        "rows": rows,
+        "loo": pooled("loo"),
+        "in_sample": pooled("in_sample"),
+    }
+
+
+def _product(*seqs: tuple[float, ...]) -> list[tuple[float, ...]]:
+    import itertools
+
+    return list(itertools.product(*seqs))
