@@ -42,9 +42,10 @@ class PinchConfig:
     decay: float = 1.07  # D per sample at PAPER_RATE
     threshold: float = 4.9  # m/s^2
     refractory: float = 0.150  # s
-    hp_cutoff: float = 30.0  # Hz, gated mode: high-pass of |a| before differencing
+    # gated mode's three settings: chosen by `hoov-edge pinch-eval --loo` (docs/fusion.md)
+    hp_cutoff: float = 15.0  # Hz, gated mode: high-pass of |a| before differencing
     gated_threshold: float = 6.0  # m/s^2, base threshold of the gated score
-    adapt_gain: float = 2.0  # gated mode: threshold += adapt_gain * (score low-passed over adapt_tau)
+    adapt_gain: float = 3.0  # gated mode: threshold += adapt_gain * (score low-passed over adapt_tau)
     adapt_tau: float = 1.0  # s
 
     def with_mode(self, mode: str) -> PinchConfig:
