@@ -301,28 +301,26 @@ def _pinch_loo(args: argparse.Namespace, prefixes: tuple[str, ...]) -> int:
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
-    order = "/".join(str(k) for k in out["order"])  # type: ignore[attr-defined]
+    order = "/".join(str(k) for k in out["order"])
     print(f"gated detector, leave-one-trial-out over {len(trials)} files; setting = {order}")
     print(f"  {'file':44s} {'chosen on the others':>20s} {'LOO':>14s} {'in-sample':>14s}")
 
-    def cell(s: dict[str, Any], tap_trial: bool) -> str:
+    def cell(s: dict[str, float], tap_trial: bool) -> str:
         if tap_trial:
             return f"{s['hits']}/{s['taps']} +{s['false_events']}"
         return f"{s['false_per_min']:.2f}/min"
 
-    rows: list[dict[str, Any]] = out["rows"]  # type: ignore[assignment]
-    for r in rows:
+    for r in out["rows"]:
         lo, ins = cell(r["loo"], r["tap_trial"]), cell(r["in_sample"], r["tap_trial"])
         print(f"  {r['file']:44s} {r['chosen']:>20s} {lo:>14s} {ins:>14s}")
-    for which in ("loo", "in_sample"):
-        o: dict[str, Any] = out[which]  # type: ignore[assignment]
+    for which, o in (("loo", out["loo"]), ("in_sample", out["in_sample"])):
         print(
             f"  {which}: motion {o['motion_false_events']} false in {o['motion_minutes']:.1f} min = "
             f"{o['motion_false_per_min']:.2f} /min; taps {o['hits']}/{o['taps']} "
             f"(+{o['false_on_tap_trials']} false)"
         )
     print(f"  in-sample choice: {out['in_sample_choice']}")
-    sim: dict[str, Any] = out["simulated"]  # type: ignore[assignment]
+    sim = out["simulated"]
     if sim:
         lim = out["min_sim_recall"]
         by = f" by recall >= {100 * lim:.2f} %" if isinstance(lim, float) else ""

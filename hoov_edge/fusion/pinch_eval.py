@@ -9,7 +9,7 @@ A detector event within +-0.15 s of a reference tap is a hit (one per tap); ever
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
@@ -144,6 +144,35 @@ LOO_GRID: dict[str, tuple[float, ...]] = {
 }
 
 
+class LooRow(TypedDict):
+    file: str
+    tap_trial: bool
+    chosen: str  # the setting chosen on the other trials, "threshold,gain,high-pass"
+    loo: dict[str, float]  # PinchScore.to_dict of the held-out trial with it
+    in_sample: dict[str, float]  # ... with the setting chosen on all trials
+
+
+class LooPooled(TypedDict):
+    motion_false_events: float
+    motion_minutes: float
+    motion_false_per_min: float
+    taps: float
+    hits: float
+    false_on_tap_trials: float
+
+
+class LooResult(TypedDict):
+    grid: dict[str, list[float]]
+    order: list[str]
+    min_sim_recall: float | None
+    allowed: int
+    simulated: dict[str, dict[str, float]]
+    in_sample_choice: str
+    rows: list[LooRow]
+    loo: LooPooled
+    in_sample: LooPooled
+
+
 @dataclass
 class Trial:
     """One recording for :func:`leave_one_out`: its name, samples, motion mask and whether it has taps."""
@@ -177,7 +206,7 @@ def leave_one_out(
     sim_seeds: list[int] | None = None,
     min_sim_recall: float | None = None,
     sim_duration: float = 60.0,
-) -> dict[str, object]:
+) -> LooResult:
     """Leave-one-trial-out choice of the gated detector's settings (:data:`LOO_GRID`): for each trial, the
     setting is chosen on the others (:func:`_choose`) and the held-out trial is scored with it; the
     in-sample choice uses all of them. With ``sim_seeds`` every setting is also scored on those simulated
@@ -191,7 +220,12 @@ def leave_one_out(
     names = list(LOO_GRID)
     combos = [dict(zip(names, vals, strict=True)) for vals in _product(*(LOO_GRID[n] for n in names))]
     keys = [",".join(f"{c[n]:g}" for n in names) for c in combos]
-    cfgs = {key: replace(base, **c) for key, c in zip(keys, combos, strict=True)}  # type: ignore[arg-type]
+    cfgs = {
+        key: replace(
+            base, gated_threshold=c["gated_threshold"], adapt_gain=c["adapt_gain"], hp_cutoff=c["hp_cutoff"]
+        )
+        for key, c in zip(keys, combos, strict=True)
+    }
     scores = {
         k: [evaluate(tr.t, tr.acc, tr.mask, c, taps=tr.has_taps) for tr in trials] for k, c in cfgs.items()
     }
@@ -204,7 +238,7 @@ def leave_one_out(
     tap = [tr.has_taps for tr in trials]
     n = len(trials)
     chosen_all = _choose(scores, list(range(n)), tap, allowed)
-    rows: list[dict[str, Any]] = []
+    rows: list[LooRow] = []
     chosen = {chosen_all}
     for h in range(n):
         k = _choose(scores, [i for i in range(n) if i != h], tap, allowed)
@@ -220,9 +254,9 @@ def leave_one_out(
             }
         )
 
-    def pooled(which: str) -> dict[str, float]:
-        motion = [r[which] for r in rows if not r["tap_trial"]]
-        taps = [r[which] for r in rows if r["tap_trial"]]
+    def pooled(which: str) -> LooPooled:
+        motion = [r["loo"] if which == "loo" else r["in_sample"] for r in rows if not r["tap_trial"]]
+        taps = [r["loo"] if which == "loo" else r["in_sample"] for r in rows if r["tap_trial"]]
         fe = sum(m["false_events"] for m in motion)
         mins = sum(m["minutes"] for m in motion)
         return {
