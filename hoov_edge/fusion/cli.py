@@ -6,7 +6,10 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from hoov_edge.fusion.pinch_eval import Trial
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -195,7 +198,6 @@ def _stress_eval(args: argparse.Namespace) -> int:
 def _pinch_eval(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
-    from hoov_edge.fusion import broad
     from hoov_edge.fusion.pinch import PinchConfig
     from hoov_edge.fusion.pinch_eval import evaluate
 
@@ -209,19 +211,16 @@ def _pinch_eval(args: argparse.Namespace) -> int:
     names = ("gated_threshold", "adapt_gain", "hp_cutoff")
     over = {k: getattr(args, k) for k in names if getattr(args, k) is not None}
     cfgs = {mode: replace(PinchConfig(**over), mode=mode) for mode in modes}
+    trials = _read_trials(args.files, prefixes)
+    if trials is None:
+        return 1
     out: dict[str, Any] = {}
     for mode in modes:
         cfg = cfgs[mode]
         rows = []
-        for f in args.files:
-            try:
-                t, _, acc, _, mask = broad.read_any(f)
-            except ValueError as exc:
-                print(f"error: {exc}", file=sys.stderr)
-                return 1
-            has_taps = f.stem.startswith(prefixes)
-            s = evaluate(t, acc, mask, cfg, taps=has_taps)
-            rows.append({"file": f.name, "tap_trial": has_taps, **s.to_dict()})
+        for tr in trials:
+            s = evaluate(tr.t, tr.acc, tr.mask, cfg, taps=tr.has_taps)
+            rows.append({"file": tr.name, "tap_trial": tr.has_taps, **s.to_dict()})
         motion = [r for r in rows if not r["tap_trial"]]
         fe = sum(r["false_events"] for r in motion)
         mins = sum(r["minutes"] for r in motion)
@@ -279,21 +278,32 @@ def _pinch_eval(args: argparse.Namespace) -> int:
     return 0
 
 
-def _pinch_loo(args: argparse.Namespace, prefixes: tuple[str, ...]) -> int:
+def _read_trials(files: list[Path], prefixes: tuple[str, ...]) -> list[Trial] | None:
+    """The files as pinch-eval trials (taps where the stem starts with one of ``prefixes``); None after
+    printing the error of the first that cannot be read."""
     from hoov_edge.fusion import broad
-    from hoov_edge.fusion.pinch_eval import Trial, leave_one_out
+    from hoov_edge.fusion.pinch_eval import Trial
 
-    if len(args.files) < 2:
-        print("error: --loo needs at least two files", file=sys.stderr)
-        return 1
     trials = []
-    for f in args.files:
+    for f in files:
         try:
             t, _, acc, _, mask = broad.read_any(f)
         except ValueError as exc:
             print(f"error: {exc}", file=sys.stderr)
-            return 1
+            return None
         trials.append(Trial(f.name, t, acc, mask, f.stem.startswith(prefixes)))
+    return trials
+
+
+def _pinch_loo(args: argparse.Namespace, prefixes: tuple[str, ...]) -> int:
+    from hoov_edge.fusion.pinch_eval import leave_one_out
+
+    if len(args.files) < 2:
+        print("error: --loo needs at least two files", file=sys.stderr)
+        return 1
+    trials = _read_trials(args.files, prefixes)
+    if trials is None:
+        return 1
     seeds = list(range(args.sim_seed, args.sim_seed + args.simulate)) if args.simulate > 0 else None
     out = leave_one_out(
         trials, sim_seeds=seeds, min_sim_recall=args.min_sim_recall, sim_duration=args.sim_duration

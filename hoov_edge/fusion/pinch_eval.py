@@ -8,8 +8,9 @@ A detector event within +-0.15 s of a reference tap is a hit (one per tap); ever
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
-from typing import TypedDict
+from typing import Literal, TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
@@ -136,7 +137,7 @@ def evaluate_simulated(
 
 
 #: the gated detector's settings ``pinch-eval --loo`` chooses among: base threshold (m/s^2), adaptive gain,
-#: high-pass cut-off (Hz); the shipped default (6, 2, 30) is one of them
+#: high-pass cut-off (Hz); the shipped default (6, 3, 15) is the one it picks (docs/fusion.md)
 LOO_GRID: dict[str, tuple[float, ...]] = {
     "gated_threshold": (4.0, 5.0, 6.0, 8.0, 10.0),
     "adapt_gain": (0.0, 1.0, 2.0, 3.0),
@@ -218,7 +219,9 @@ def leave_one_out(
 
     base = replace(base or PinchConfig(), mode="gated")
     names = list(LOO_GRID)
-    combos = [dict(zip(names, vals, strict=True)) for vals in _product(*(LOO_GRID[n] for n in names))]
+    combos = [
+        dict(zip(names, vals, strict=True)) for vals in itertools.product(*(LOO_GRID[n] for n in names))
+    ]
     keys = [",".join(f"{c[n]:g}" for n in names) for c in combos]
     cfgs = {
         key: replace(
@@ -254,9 +257,9 @@ def leave_one_out(
             }
         )
 
-    def pooled(which: str) -> LooPooled:
-        motion = [r["loo"] if which == "loo" else r["in_sample"] for r in rows if not r["tap_trial"]]
-        taps = [r["loo"] if which == "loo" else r["in_sample"] for r in rows if r["tap_trial"]]
+    def pooled(which: Literal["loo", "in_sample"]) -> LooPooled:
+        motion = [r[which] for r in rows if not r["tap_trial"]]
+        taps = [r[which] for r in rows if r["tap_trial"]]
         fe = sum(m["false_events"] for m in motion)
         mins = sum(m["minutes"] for m in motion)
         return {
@@ -279,9 +282,3 @@ def leave_one_out(
         "loo": pooled("loo"),
         "in_sample": pooled("in_sample"),
     }
-
-
-def _product(*seqs: tuple[float, ...]) -> list[tuple[float, ...]]:
-    import itertools
-
-    return list(itertools.product(*seqs))
