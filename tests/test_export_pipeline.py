@@ -215,6 +215,46 @@ def test_int8_and_fp16_conversions_stay_accurate(work: dict, cal_feeds: list[dic
     assert {"QuantizeLinear", "DequantizeLinear"} <= ops
 
 
+def _activation_scales(path: Path) -> dict[str, float]:
+    """Scale of every activation QuantizeLinear (scalar, non-initialiser input) of a QDQ graph."""
+    m = onnx.load(str(path))
+    inits = {t.name: onnx.numpy_helper.to_array(t) for t in m.graph.initializer}
+    out = {}
+    for n in m.graph.node:
+        if n.op_type == "QuantizeLinear" and n.input[0] not in inits and n.input[1] in inits:
+            sc = inits[n.input[1]]
+            if sc.size == 1:
+                out[n.input[0]] = float(sc)
+    return out
+
+
+def test_percentile_calibration_narrows_activation_ranges(work: dict, cal_feeds: list[dict]) -> None:
+    out, tmp = work["out"], work["tmp"]
+    ws = work["windows"].windows
+    mm, pc = tmp / "step_mm.onnx", tmp / "step_pc.onnx"
+    quantize_qdq(out / "step.onnx", mm, cal_feeds, op_types=["Gemm", "MatMul", "Gather"])
+    quantize_qdq(
+        out / "step.onnx",
+        pc,
+        cal_feeds,
+        op_types=["Gemm", "MatMul", "Gather"],
+        calibration="percentile",
+        percentile=99.0,
+    )
+    a, b = _activation_scales(mm), _activation_scales(pc)
+    common = sorted(set(a) & set(b))
+    assert len(common) >= 5
+    # the central 99 % never spans more than the extremes, and cuts some tensor's outliers
+    assert all(b[k] <= a[k] * (1 + 1e-6) for k in common)
+    assert any(b[k] < 0.9 * a[k] for k in common)
+    net, _ = load_checkpoint(work["ckpt"])
+    ref = accuracy([torch_poses(net, w, net.cfg.window_tokens) for w in ws], ws)
+    acc = accuracy([ort_step_poses(out / "init.onnx", pc, w)[0] for w in ws], ws)
+    assert abs(acc["mean_pos_cm"] - ref["mean_pos_cm"]) < 2.0, (acc, ref)
+    with pytest.raises(ValueError, match="calibration must be one of"):
+        quantize_qdq(out / "step.onnx", tmp / "x.onnx", cal_feeds, calibration="entropy")
+
+
 def test_qnn_htp_accepts_whole_step_graph_and_matches_cpu(work: dict, cal_feeds: list[dict]) -> None:
     pytest.importorskip("onnxruntime_qnn")
     from hoov_edge.export.qnn import check_qnn_step, qnn_session

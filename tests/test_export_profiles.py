@@ -62,6 +62,9 @@ def test_profile_contents_follow_the_brief() -> None:
     assert resolve_profile("fp16").thresholds.mean_pos_delta_cm == pytest.approx(0.1)
     assert resolve_profile("cpu-fp32").converted_graphs() == ()
     assert "cpu-qdq" in available_profiles()
+    qdq = resolve_profile("cpu-qdq").quantization
+    assert (qdq.calibration_method, qdq.calibration_percentile) == ("percentile", 99.99)
+    assert qnn.quantization.calibration_method == "minmax"  # the default
     # the default LiteRT export passes on the shipped checkpoints; full INT8 is its own, opt-in profile
     assert resolve_profile("litert").litert.precisions == ("fp32", "int8-dynamic")
     full = resolve_profile("litert-int8")
@@ -122,6 +125,8 @@ def _base() -> dict:
         (lambda d: d.update(precision="qdq", quantization={"calibration_steps": 0}), "calibration_steps"),
         (lambda d: d.update(precision="qdq", quantization={"graphs": ["init", "step"]}), "step graph only"),
         (lambda d: d.update(quantization={"output_range": [0.1, 2.0]}), "output_range"),
+        (lambda d: d.update(quantization={"calibration_method": "entropy"}), "calibration_method must be in"),
+        (lambda d: d.update(quantization={"calibration_percentile": 50.0}), "calibration_percentile must be"),
     ],
 )
 def test_bad_profiles_raise_clear_errors(edit, needle: str) -> None:

@@ -41,6 +41,7 @@ MOBILE_EPS = ("nnapi", "coreml-neuralnetwork", "coreml-mlprogram")
 VARIANTS = ("reference", "rmt")
 GRAPH_NAMES = ("init", "step", "full")
 QUANT_TYPES = ("u8", "s8", "u16", "s16")
+CALIBRATION_METHODS = ("minmax", "percentile")  # QDQ activation ranges: extremes | central percentile
 
 
 class ProfileError(ValueError):
@@ -119,6 +120,10 @@ class QuantSection:
     # symmetric weights (u8: zero point 128); None = onnxruntime's default (symmetric for signed types)
     weight_symmetric: bool | None = None
     output_range: tuple[float, float] | None = None  # fixed range of the pose / head outputs
+    # activation ranges from the calibration feeds: "minmax" (their extremes) or "percentile" (the
+    # central ``calibration_percentile`` % of each tensor's values; the rare extremes are clipped)
+    calibration_method: str = "minmax"
+    calibration_percentile: float = 99.99
     calibration_steps: int = 300
     graphs: tuple[str, ...] = ("step",)  # graphs converted to the profile's precision (others stay fp32)
     op_types: tuple[
@@ -394,6 +399,14 @@ def validate(p: Profile) -> None:
             bad.append("the QNN HTP backend takes unsigned uint8/uint16 activations and weights")
     if q.output_range is not None and not (q.output_range[0] < 0.0 < q.output_range[1]):
         bad.append("quantization.output_range must be [low < 0, high > 0]")
+    if q.calibration_method not in CALIBRATION_METHODS:
+        bad.append(
+            f"quantization.calibration_method must be in {CALIBRATION_METHODS}, got {q.calibration_method!r}"
+        )
+    if not 90.0 <= q.calibration_percentile <= 100.0:
+        bad.append(
+            f"quantization.calibration_percentile must be in [90, 100], got {q.calibration_percentile:g}"
+        )
     if p.qnn.check:
         if p.precision != "qdq" or q.scheme != "qnn":
             bad.append(

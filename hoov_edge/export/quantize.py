@@ -29,6 +29,7 @@ import onnx
 import onnxruntime as ort
 from onnxruntime.quantization import CalibrationDataReader, QuantFormat, QuantType
 
+from hoov_edge.export.profiles import CALIBRATION_METHODS
 from hoov_edge.runtime.engine import session_options
 
 QUANT_TYPES: dict[str, QuantType] = {
@@ -227,8 +228,12 @@ def quantize_qdq(
     scheme: str = "generic",
     output_range: tuple[float, float] | None = None,
     op_types: list[str] | None = None,
+    calibration: str = "minmax",
+    percentile: float = 99.99,
 ) -> None:
-    """Static QDQ quantisation calibrated (MinMax) on ``feeds``.
+    """Static QDQ quantisation calibrated on ``feeds``: ``calibration="minmax"`` takes each activation's
+    range from the feeds' extremes, ``"percentile"`` from the central ``percentile`` % of its values
+    (onnxruntime's histogram calibrator; a few extreme values no longer widen the range for all others).
 
     ``scheme="qnn"`` uses the QNN execution-provider recipe (``qnn_preprocess_model`` +
     ``get_qnn_qdq_config``); ``"generic"`` uses ``quant_pre_process`` + ``quantize_static``.
@@ -243,6 +248,12 @@ def quantize_qdq(
 
     if activation not in QUANT_TYPES or weight not in QUANT_TYPES:
         raise ValueError(f"activation/weight types must be in {sorted(QUANT_TYPES)}")
+    if calibration not in CALIBRATION_METHODS:
+        raise ValueError(f"calibration must be one of {CALIBRATION_METHODS}, got {calibration!r}")
+    method = CalibrationMethod.Percentile if calibration == "percentile" else CalibrationMethod.MinMax
+    calib_extra: dict[str, float] = (
+        {"CalibPercentile": float(percentile)} if method == CalibrationMethod.Percentile else {}
+    )
     reader = FeedReader(feeds)
     with tempfile.TemporaryDirectory(prefix="hoov-quant-") as tmp, _quiet():
         pre = os.path.join(tmp, "pre.onnx")
@@ -271,16 +282,17 @@ def quantize_qdq(
             cfg = get_qnn_qdq_config(
                 model_in,
                 reader,
-                calibrate_method=CalibrationMethod.MinMax,
+                calibrate_method=method,
                 activation_type=QUANT_TYPES[activation],
                 weight_type=QUANT_TYPES[weight],
                 per_channel=per_channel,
                 weight_symmetric=weight_symmetric,
                 init_overrides=overrides or None,
             )
+            cfg.extra_options.update(calib_extra)
             quantize(model_in, str(dst), cfg)
         else:
-            extra: dict[str, Any] = {"CalibMovingAverage": False}
+            extra: dict[str, Any] = {"CalibMovingAverage": False, **calib_extra}
             if weight_symmetric is not None:
                 extra["WeightSymmetric"] = weight_symmetric
             if overrides:
@@ -297,7 +309,7 @@ def quantize_qdq(
                 per_channel=per_channel,
                 activation_type=QUANT_TYPES[activation],
                 weight_type=QUANT_TYPES[weight],
-                calibrate_method=CalibrationMethod.MinMax,
+                calibrate_method=method,
                 extra_options=extra,
             )
     # the quantiser drops metadata_props (and QNN preprocessing needs a metadata-free copy): restore the
@@ -352,6 +364,8 @@ def convert_precision(profile: Any, src: Path, dst: Path, feeds: list[dict[str, 
             scheme=q.scheme,
             output_range=q.output_range,
             op_types=list(q.op_types) or None,
+            calibration=q.calibration_method,
+            percentile=q.calibration_percentile,
         )
     else:
         raise ValueError(f"nothing to convert for precision {profile.precision}")
