@@ -93,23 +93,74 @@ def test_litert_profile_writes_fp32_and_dynamic_int8_that_track_the_onnx_step(tm
 
 @pytest.mark.slow
 @pytest.mark.timeout(2400)  # three litert-torch conversions, a calibration pass and interpreter runs
-def test_litert_int8_profile_runs_full_int8_and_reports_its_accuracy_miss(tmp_path: Path) -> None:
-    """Full INT8 runs end to end (calibrated, the interpreter accepts every step) but misses the 0.5 cm
-    limit, on this tiny network as on the shipped ones (docs/export.md): the export must say so, name the
-    precision and leave the graphs in OUT.failed. When full INT8 is fixed this test is the one to flip."""
-    from hoov_edge.export.report import ExportFailed
-
-    with pytest.raises(ExportFailed, match="LiteRT int8") as info:
-        _litert_export(tmp_path, "litert-int8")
-    lt = info.value.report["litert"]
-    assert isinstance(lt, dict)
-    assert set(lt["precisions"]) == {"fp32", "int8-dynamic", "int8"}
-    fp32, dyn, full = (lt["precisions"][p] for p in ("fp32", "int8-dynamic", "int8"))
-    assert abs(fp32["mean_pos_delta_cm"]) <= 0.5 and abs(dyn["mean_pos_delta_cm"]) <= 0.5
-    assert np.isfinite(full["mean_pos_delta_cm"]) and full["size_mb"] < fp32["size_mb"]
+def test_litert_int8_profile_writes_calibrated_integer_steps_that_track_fp32(tmp_path: Path) -> None:
+    """Full INT8 and int16x8 run end to end (calibrated on real and simulated windows, the interpreter
+    accepts every step) and, on this tiny network, stay within the 0.5 cm limit on simulated and real
+    windows, so the export passes. (On the shipped reference full INT8 misses it: docs/export.md.)"""
+    rep, out, _ = _litert_export(tmp_path, "litert-int8")
+    lt = rep["litert"]
+    assert set(lt["precisions"]) == {"fp32", "int8-dynamic", "int8", "int16x8"}
+    fp32, dyn, full, a16 = (lt["precisions"][p] for p in ("fp32", "int8-dynamic", "int8", "int16x8"))
+    for row in (fp32, dyn, full, a16):
+        assert (out / row["file"]).is_file()
+        assert abs(row["mean_pos_delta_cm"]) <= 0.5 and abs(row["mean_pos_delta_cm_real"]) <= 0.5
+    assert full["size_mb"] < fp32["size_mb"] and a16["size_mb"] < fp32["size_mb"]
     assert "QUANTIZE" in full["ops"] and lt["calibration"]["feeds"] > 0
-    failed = tmp_path / "litert-int8.failed"
-    assert (failed / "step_int8.tflite").is_file() and not (tmp_path / "litert-int8").exists()
+    # 16-bit activations: the same int8 weights, closer to the fp32 step than 8-bit activations
+    assert a16["max_abs_pose_vs_onnx_fp32"] < full["max_abs_pose_vs_onnx_fp32"]
+    assert rep["passed"]
+
+
+class _OutputAlsoRead(torch.nn.Module):
+    """``h`` is a graph output that a Concat also reads (with a wider-ranged tensor), like the step's deep
+    conv buffers, which the next conv's buffer Concat reads."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        torch.manual_seed(1)
+        self.a, self.b = torch.nn.Linear(8, 16), torch.nn.Linear(24, 4)
+
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        h = torch.relu(self.a(x))
+        return self.b(torch.cat([5.0 * x, h], dim=1)), h
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(600)
+def test_full_int8_signature_returns_outputs_that_other_ops_also_read(tmp_path: Path) -> None:
+    pytest.importorskip(
+        "litert_torch", reason="litert-torch is not installed (pip install 'hoov-edge[litert]')"
+    )
+    pytest.importorskip("ai_edge_quantizer", reason="ai-edge-quantizer is not installed")
+    from ai_edge_quantizer import quantizer
+
+    from hoov_edge.export import litert
+
+    m = _OutputAlsoRead().eval()
+    fp32 = litert.convert_module(m, (torch.zeros(1, 8),), tmp_path / "m.tflite")
+    rng = np.random.default_rng(0)
+    feeds = [{"args_0": rng.normal(size=(1, 8)).astype(np.float32)} for _ in range(64)]
+    rec = litert._static_int8_recipe()
+    raw = tmp_path / "raw.tflite"
+    with litert._quiet():
+        q = quantizer.Quantizer(str(fp32), rec)
+        q.quantize(litert._calibrate_extremes(fp32, rec, feeds)).export_model(str(raw), overwrite=True)
+    # the quantiser left the signature naming the inner tensor of the output that ``b`` also reads
+    assert litert.repair_signature_outputs(raw) == ["output_1"]
+    assert litert.repair_signature_outputs(raw) == []  # repaired: nothing left to re-point
+    _, run = litert._interpreter(raw, xnnpack=False)
+    qin = litert._qparams(run.get_input_details()["args_0"])
+    qout = {k: litert._qparams(v) for k, v in run.get_output_details().items()}
+    for f in feeds[:4]:  # every call: the values of h for this input, not the bytes of another tensor
+        got = run(args_0=litert._quantise(f["args_0"], qin))
+        h = litert._dequantise(got["output_1"], qout["output_1"])
+        with torch.no_grad():
+            want = m(torch.from_numpy(f["args_0"]))[1].numpy()
+        # within half a step of the Concat's int8 grid (0.137 here; another tensor's bytes are off by > 1)
+        assert np.abs(h - want).max() <= 0.1
+    # quantize_tflite repairs its own output
+    full = litert.quantize_tflite(fp32, tmp_path / "full.tflite", "int8", feeds)
+    assert litert.repair_signature_outputs(full) == []
 
 
 def test_coreml_profile_writes_an_ml_program_with_the_step_contract(tmp_path: Path) -> None:

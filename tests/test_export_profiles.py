@@ -69,6 +69,7 @@ def test_profile_contents_follow_the_brief() -> None:
     assert resolve_profile("litert").litert.precisions == ("fp32", "int8-dynamic")
     full = resolve_profile("litert-int8")
     assert full.target == "litert" and "int8" in full.litert.precisions and full.litert.calibration_steps > 0
+    assert "int16x8" in full.litert.precisions
 
 
 def test_resolve_by_path(tmp_path: Path) -> None:

@@ -11,7 +11,9 @@ paper-size network. Precisions (``[litert] precisions``):
 * ``int8-dynamic``: dynamic-range INT8 (``ai_edge_quantizer.recipe.dynamic_wi8_afp32``: int8 per-channel
   weights, activations quantised on the fly);
 * ``int8``: full INT8 (``recipe.static_wi8_ai8``: int8 weights and activations) calibrated on closed-loop
-  step states of real recorded motion (BROAD trials, :func:`evalset.broad_windows`).
+  step states of real recorded motion (BROAD trials, :func:`evalset.broad_windows`);
+* ``int16x8``: the same with 16-bit activations (int8 weights, int16 activations and I/O: LiteRT's
+  "16x8" integer mode, for NPUs that run it), calibrated the same way.
 
 Everything runs here with ``ai-edge-litert``'s interpreter (x86 CPU kernels): parity (max abs pose
 difference against the fp32 ONNX step, closed loop) and accuracy in cm. On-device latency and NPU
@@ -110,13 +112,18 @@ def convert_module(module: torch.nn.Module, args: tuple[torch.Tensor, ...], dst:
 FLOAT_OPS_IN_FULL_INT8 = ("SQRT", "MAXIMUM", "DIV")
 
 
-def _static_int8_recipe() -> object:
-    """ai-edge-quantizer's ``static_wi8_ai8`` (int8 weights and activations, per-channel weights) with
-    :data:`FLOAT_OPS_IN_FULL_INT8` kept in float."""
+STATIC_PRECISIONS = ("int8", "int16x8")  # calibrated (static) builds: their activation bits 8 / 16
+
+
+def _static_int8_recipe(activation_bits: int = 8) -> object:
+    """ai-edge-quantizer's ``static_wi8_ai8`` (``activation_bits`` 16: ``static_wi8_ai16``; int8
+    per-channel weights) with :data:`FLOAT_OPS_IN_FULL_INT8` kept in float."""
     from ai_edge_quantizer import algorithm_manager, qtyping, recipe, recipe_manager
 
     rm = recipe_manager.RecipeManager()
-    rm.load_quantization_recipe(recipe.static_wi8_ai8())
+    rm.load_quantization_recipe(
+        recipe.static_wi8_ai16() if activation_bits == 16 else recipe.static_wi8_ai8()
+    )
     for op in FLOAT_OPS_IN_FULL_INT8:
         rm.add_quantization_config(
             regex=".*",
@@ -136,22 +143,78 @@ def quantize_tflite(
 
     if precision == "int8-dynamic":
         rec = recipe.dynamic_wi8_afp32()
-    elif precision == "int8":
+    elif precision in STATIC_PRECISIONS:
         if not calibration:
-            raise ExportError("full INT8 LiteRT needs calibration feeds (none were given)")
-        rec = _static_int8_recipe()
+            raise ExportError(f"{precision} LiteRT needs calibration feeds (none were given)")
+        rec = _static_int8_recipe(16 if precision == "int16x8" else 8)
     else:
         raise ValueError(f"no LiteRT quantisation for precision {precision!r}")
     try:
         with _quiet():
             q = quantizer.Quantizer(str(src), rec)
-            cal = q.calibrate({SIGNATURE: list(calibration)}) if q.need_calibration else None
+            cal = _calibrate_extremes(src, rec, calibration) if q.need_calibration else None
             q.quantize(cal, enable_progress_bar=False, enable_progress_report=False).export_model(
                 str(dst), overwrite=True
             )
     except Exception as exc:
         raise ExportError(f"ai-edge-quantizer ({precision}) failed: {type(exc).__name__}: {exc}") from exc
+    repair_signature_outputs(dst)
     return dst
+
+
+def _calibrate_extremes(
+    src: Path, rec: object, calibration: Sequence[dict[str, np.ndarray]]
+) -> dict[str, object]:
+    """Each tensor's range over all the calibration feeds (their min and max). ``Quantizer.calibrate``
+    keeps a moving average of the per-feed ranges instead (smoothing 0.95), which clipped the carried
+    elbow to +-0.41 m and the pose to +-0.81 m while real windows reach 0.92 and 1.02 m."""
+    from ai_edge_quantizer import calibrator, recipe_manager
+    from ai_edge_quantizer.utils import qsv_utils
+
+    rm = recipe_manager.RecipeManager()
+    rm.load_quantization_recipe(rec)
+    c = calibrator.Calibrator(str(src), num_threads=1, qsv_update_func=qsv_utils.min_max_update)
+    c.calibrate({SIGNATURE: list(calibration)}, rm)
+    return dict(c.get_model_qsvs())
+
+
+def repair_signature_outputs(path: Path) -> list[str]:
+    """Point every signature output at a tensor the subgraph keeps; returns the outputs re-pointed.
+
+    ai-edge-quantizer (0.10) re-points a signature output to the (de)quantised copy it inserts before a
+    graph output only when nothing else reads that output (``consumers == [-1]``). An output that another
+    op also reads - the step's deep conv buffers, which the next conv consumes - keeps naming the inner
+    tensor, which is no longer a subgraph output: the interpreter's arena reuses its memory and the
+    signature returns another tensor's bytes. The subgraph's own output is the QUANTIZE/DEQUANTIZE of
+    that tensor; the signature is pointed at it."""
+    from ai_edge_litert import schema_py_generated as schema
+    from ai_edge_litert.tools import flatbuffer_utils as fb
+
+    model = fb.read_model(str(path))
+    codes = [max(c.builtinCode, c.deprecatedBuiltinCode) for c in model.operatorCodes]
+    copy_ops = (schema.BuiltinOperator.QUANTIZE, schema.BuiltinOperator.DEQUANTIZE)
+    fixed: list[str] = []
+    for sig in model.signatureDefs or []:
+        sg = model.subgraphs[sig.subgraphIndex]
+        outs = {int(i) for i in sg.outputs}
+        for item in sig.outputs or []:
+            if item.tensorIndex in outs:
+                continue
+            copies = [
+                int(op.outputs[0])
+                for op in sg.operators
+                if codes[op.opcodeIndex] in copy_ops
+                and int(op.inputs[0]) == item.tensorIndex
+                and int(op.outputs[0]) in outs
+            ]
+            name = item.name.decode() if isinstance(item.name, bytes) else str(item.name)
+            if len(copies) != 1:
+                raise ExportError(f"{path.name}: signature output {name!r} names no subgraph output")
+            item.tensorIndex = copies[0]
+            fixed.append(name)
+    if fixed:
+        path.write_bytes(bytes(fb.convert_object_to_bytearray(model)))
+    return fixed
 
 
 def _interpreter(path: Path, xnnpack: bool = True) -> tuple[Interpreter, SignatureRunner]:
@@ -176,12 +239,14 @@ def tflite_ops(path: Path) -> dict[str, int]:
 
 
 def _qparams(detail: dict[str, Any]) -> _QParams | None:
-    """(scale, zero point, dtype) of an int8 signature tensor, else None."""
+    """(scale, zero point, dtype) of a quantised (int8 / int16) signature tensor, else None."""
     dt = np.dtype(detail["dtype"])
-    if dt not in (np.int8, np.uint8):
+    if dt not in (np.int8, np.uint8, np.int16):
         return None
     q = detail.get("quantization_parameters") or {}
     scales, zps = q.get("scales", []), q.get("zero_points", [])
+    if dt == np.int16 and len(scales) == 0:
+        return None  # a plain integer tensor
     if len(scales) != 1:
         raise ExportError(f"a .tflite input/output quantised with {len(scales)} scales is not supported")
     return float(scales[0]), int(zps[0]), dt
@@ -371,7 +436,7 @@ def litert_export(
         "precisions": {},
     }
     feeds: list[dict[str, np.ndarray]] = []
-    if "int8" in lp.precisions:
+    if any(p in STATIC_PRECISIONS for p in lp.precisions):
         seed = profile.calibration.seed
         stepper = TfliteStepper(init_onnx, fp32)
         n_real = lp.calibration_steps if not sim_calib_windows else lp.calibration_steps // 2
@@ -392,7 +457,7 @@ def litert_export(
             quantize_tflite(fp32, path, prec, feeds)
         # full INT8: XNNPACK's delegate returns no data for some state outputs of the step ("Tensor data
         # is null"; ai-edge-litert 2.3), the builtin int8 kernels run it
-        xnn = prec != "int8"
+        xnn = prec not in STATIC_PRECISIONS
         stp = TfliteStepper(init_onnx, path, xnnpack=xnn)
         par = max(float(np.abs(stp.poses(w) - r).max()) for w, r in zip(par_ws, onnx_ref, strict=True))
         acc = accuracy([stp.poses(w) for w in eval_windows], list(eval_windows))

@@ -36,7 +36,7 @@ DEVICE_TARGETS = ("nnapi", "coreml-onnx", "qnn-htp", "litert", "coreml")
 PRECISIONS = ("fp32", "fp16", "int8-dynamic", "qdq")
 #: the LiteRT precisions: float32, dynamic-range INT8 (int8 weights, float activations), full INT8
 #: (int8 weights and activations, calibrated)
-LITERT_PRECISIONS = ("fp32", "int8-dynamic", "int8")
+LITERT_PRECISIONS = ("fp32", "int8-dynamic", "int8", "int16x8")
 MOBILE_EPS = ("nnapi", "coreml-neuralnetwork", "coreml-mlprogram")
 VARIANTS = ("reference", "rmt")
 GRAPH_NAMES = ("init", "step", "full")
@@ -103,7 +103,7 @@ class MobileSection:
 class LitertSection:
     """LiteRT (.tflite through litert-torch): the precisions written and the accuracy gate per precision."""
 
-    precisions: tuple[str, ...] = LITERT_PRECISIONS
+    precisions: tuple[str, ...] = ("fp32", "int8-dynamic", "int8")
     calibration_steps: int = 400  # full INT8: closed-loop step feeds from the calibration trials
     # real recorded motion: BROAD trials (data/broad/*.npz of the repository, CC BY 4.0); the first
     # ``calibration_trials`` (sorted by name) calibrate full INT8, the others score every precision
