@@ -455,8 +455,7 @@ def litert_export(
         path = fp32 if prec == "fp32" else out / f"step_{prec}.tflite"
         if prec != "fp32":
             quantize_tflite(fp32, path, prec, feeds)
-        # full INT8: XNNPACK's delegate returns no data for some state outputs of the step ("Tensor data
-        # is null"; ai-edge-litert 2.3), the builtin int8 kernels run it
+        # the integer builds on the builtin kernels: TFLite's reference integer arithmetic
         xnn = prec not in STATIC_PRECISIONS
         stp = TfliteStepper(init_onnx, path, xnnpack=xnn)
         par = max(float(np.abs(stp.poses(w) - r).max()) for w, r in zip(par_ws, onnx_ref, strict=True))
@@ -469,7 +468,7 @@ def litert_export(
             "accuracy": acc,
             "mean_pos_delta_cm": acc["mean_pos_cm"] - acc_t["mean_pos_cm"],
             "rot_delta_deg": acc["mean_rot_deg"] - acc_t["mean_rot_deg"],
-            "kernels": "XNNPACK" if xnn else "builtin (XNNPACK loses state outputs of the full-INT8 step)",
+            "kernels": "XNNPACK" if xnn else "builtin (reference integer kernels)",
             "x86_step_ms": time_tflite_step(stp, par_ws[0]),
         }
         if acc_t_real is not None:
