@@ -140,7 +140,7 @@ def test_full_int8_signature_returns_outputs_that_other_ops_also_read(tmp_path: 
     fp32 = litert.convert_module(m, (torch.zeros(1, 8),), tmp_path / "m.tflite")
     rng = np.random.default_rng(0)
     feeds = [{"args_0": rng.normal(size=(1, 8)).astype(np.float32)} for _ in range(64)]
-    rec = litert._static_int8_recipe()
+    rec = litert._static_recipe()
     raw = tmp_path / "raw.tflite"
     with litert._quiet():
         q = quantizer.Quantizer(str(fp32), rec)

@@ -112,10 +112,11 @@ def convert_module(module: torch.nn.Module, args: tuple[torch.Tensor, ...], dst:
 FLOAT_OPS_IN_FULL_INT8 = ("SQRT", "MAXIMUM", "DIV")
 
 
-STATIC_PRECISIONS = ("int8", "int16x8")  # calibrated (static) builds: their activation bits 8 / 16
+#: the calibrated (static) builds and their activation bits (weights int8 per channel in both)
+STATIC_PRECISIONS = {"int8": 8, "int16x8": 16}
 
 
-def _static_int8_recipe(activation_bits: int = 8) -> object:
+def _static_recipe(activation_bits: int = 8) -> object:
     """ai-edge-quantizer's ``static_wi8_ai8`` (``activation_bits`` 16: ``static_wi8_ai16``; int8
     per-channel weights) with :data:`FLOAT_OPS_IN_FULL_INT8` kept in float."""
     from ai_edge_quantizer import algorithm_manager, qtyping, recipe, recipe_manager
@@ -146,7 +147,7 @@ def quantize_tflite(
     elif precision in STATIC_PRECISIONS:
         if not calibration:
             raise ExportError(f"{precision} LiteRT needs calibration feeds (none were given)")
-        rec = _static_int8_recipe(16 if precision == "int16x8" else 8)
+        rec = _static_recipe(STATIC_PRECISIONS[precision])
     else:
         raise ValueError(f"no LiteRT quantisation for precision {precision!r}")
     try:

@@ -35,7 +35,7 @@ TARGETS = ("cpu", "gpu", "nnapi", "coreml-onnx", "qnn-htp", "litert", "coreml")
 DEVICE_TARGETS = ("nnapi", "coreml-onnx", "qnn-htp", "litert", "coreml")
 PRECISIONS = ("fp32", "fp16", "int8-dynamic", "qdq")
 #: the LiteRT precisions: float32, dynamic-range INT8 (int8 weights, float activations), full INT8
-#: (int8 weights and activations, calibrated)
+#: (int8 weights and activations, calibrated), int16x8 (int8 weights, int16 activations, calibrated)
 LITERT_PRECISIONS = ("fp32", "int8-dynamic", "int8", "int16x8")
 MOBILE_EPS = ("nnapi", "coreml-neuralnetwork", "coreml-mlprogram")
 VARIANTS = ("reference", "rmt")
