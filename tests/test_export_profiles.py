@@ -148,3 +148,19 @@ def test_missing_and_broken_files(tmp_path: Path) -> None:
         load_profile(bad)
     with pytest.raises(ProfileError, match="unknown target profile 'gpu-int3'"):
         resolve_profile("gpu-int3")
+
+
+def test_every_calibrated_litert_build_gets_the_calibration_sessions() -> None:
+    """The simulated calibration sessions are built for QDQ and for every calibrated LiteRT build: an
+    int16x8-only profile needs them as much as a full-INT8 one (BROAD has no head motion)."""
+    from hoov_edge.export.report import needs_calibration
+
+    def litert(precisions: list[str]) -> bool:
+        d = tomllib.loads((PACKAGE_PROFILES / "litert.toml").read_text())
+        d["litert"]["precisions"] = precisions
+        return needs_calibration(parse_profile(d))
+
+    assert not litert(["fp32", "int8-dynamic"])
+    assert litert(["fp32", "int16x8"]) and litert(["int8"])
+    assert needs_calibration(resolve_profile("cpu-qdq"))
+    assert not needs_calibration(resolve_profile("cpu-int8"))

@@ -40,6 +40,7 @@ import numpy as np
 import torch
 
 from hoov_edge.export.onnx_export import ExportError
+from hoov_edge.export.profiles import LITERT_STATIC_PRECISIONS
 
 if TYPE_CHECKING:
     from ai_edge_litert.interpreter import Interpreter, SignatureRunner
@@ -112,8 +113,7 @@ def convert_module(module: torch.nn.Module, args: tuple[torch.Tensor, ...], dst:
 FLOAT_OPS_IN_FULL_INT8 = ("SQRT", "MAXIMUM", "DIV")
 
 
-#: the calibrated (static) builds and their activation bits (weights int8 per channel in both)
-STATIC_PRECISIONS = {"int8": 8, "int16x8": 16}
+STATIC_PRECISIONS = LITERT_STATIC_PRECISIONS  # the calibrated builds -> their activation bits
 
 
 def _static_recipe(activation_bits: int = 8) -> object:

@@ -37,6 +37,8 @@ PRECISIONS = ("fp32", "fp16", "int8-dynamic", "qdq")
 #: the LiteRT precisions: float32, dynamic-range INT8 (int8 weights, float activations), full INT8
 #: (int8 weights and activations, calibrated), int16x8 (int8 weights, int16 activations, calibrated)
 LITERT_PRECISIONS = ("fp32", "int8-dynamic", "int8", "int16x8")
+#: the calibrated (static) LiteRT builds and their activation bits (weights int8 per channel in both)
+LITERT_STATIC_PRECISIONS = {"int8": 8, "int16x8": 16}
 MOBILE_EPS = ("nnapi", "coreml-neuralnetwork", "coreml-mlprogram")
 VARIANTS = ("reference", "rmt")
 GRAPH_NAMES = ("init", "step", "full")

@@ -32,7 +32,7 @@ from hoov_edge import __version__
 from hoov_edge.export.evalset import Window, WindowSet, accuracy, simulated_windows
 from hoov_edge.export.graphs import to_model_state
 from hoov_edge.export.onnx_export import ExportError, count_macs, export_graph, op_counts
-from hoov_edge.export.profiles import DataSection, Profile
+from hoov_edge.export.profiles import LITERT_STATIC_PRECISIONS, DataSection, Profile
 from hoov_edge.export.quantize import (
     CalibrationError,
     collect_step_feeds,
@@ -182,6 +182,13 @@ def _clean(o: object) -> object:
     return o
 
 
+def needs_calibration(p: Profile) -> bool:
+    """Whether an export with profile ``p`` calibrates on the profile's ``[calibration]`` sessions: QDQ
+    graphs, the QNN check's feeds, and every calibrated LiteRT build (int8 and int16x8 alike)."""
+    litert_static = p.target == "litert" and any(x in LITERT_STATIC_PRECISIONS for x in p.litert.precisions)
+    return p.precision == "qdq" or p.qnn.check or litert_static
+
+
 def _simulated_set(d: DataSection) -> WindowSet:
     """The out-of-view windows a profile's ``[evaluation]`` / ``[calibration]`` section describes."""
     return simulated_windows(
@@ -263,7 +270,7 @@ def run_export(
             "fov": ev.fov,
         }
 
-        if p.precision == "qdq" or p.qnn.check or (p.target == "litert" and "int8" in p.litert.precisions):
+        if needs_calibration(p):
             cal = p.calibration
             if calib_windows is None:
                 calib_windows = _simulated_set(cal)
