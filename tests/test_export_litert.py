@@ -163,6 +163,36 @@ def test_full_int8_signature_returns_outputs_that_other_ops_also_read(tmp_path: 
     assert litert.repair_signature_outputs(full) == []
 
 
+@pytest.mark.slow
+@pytest.mark.timeout(600)
+def test_int16x8_ranges_keep_headroom_beyond_the_calibration_extremes(tmp_path: Path) -> None:
+    """int16x8 quantises with twice the calibrated ranges, full INT8 with the ranges themselves: an input
+    twice as large as any calibration feed enters the int16x8 step unclipped and is clipped by int8."""
+    pytest.importorskip(
+        "litert_torch", reason="litert-torch is not installed (pip install 'hoov-edge[litert]')"
+    )
+    pytest.importorskip("ai_edge_quantizer", reason="ai-edge-quantizer is not installed")
+    from hoov_edge.export import litert
+
+    assert litert.RANGE_HEADROOM == {"int8": 1.0, "int16x8": 2.0}
+    m = _OutputAlsoRead().eval()
+    fp32 = litert.convert_module(m, (torch.zeros(1, 8),), tmp_path / "m.tflite")
+    rng = np.random.default_rng(0)
+    feeds = [{"args_0": rng.uniform(-1, 1, size=(1, 8)).astype(np.float32)} for _ in range(64)]
+    big = np.linspace(-1.9, 1.9, 8, dtype=np.float32).reshape(1, 8)  # beyond every feed (|x| < 1)
+    seen = {}
+    for prec in ("int8", "int16x8"):
+        path = litert.quantize_tflite(fp32, tmp_path / f"{prec}.tflite", prec, feeds)
+        _, run = litert._interpreter(path, xnnpack=False)
+        qin = litert._qparams(run.get_input_details()["args_0"])
+        assert qin is not None
+        seen[prec] = litert._dequantise(litert._quantise(big, qin), qin)
+        run(args_0=litert._quantise(big, qin))  # the interpreter takes it
+    # int8: clipped at about the feeds' extremes; int16x8: every value within a few of its fine steps
+    assert np.abs(seen["int8"]).max() <= 1.05 and np.abs(seen["int8"] - big).max() > 0.8
+    assert np.abs(seen["int16x8"] - big).max() <= 1e-3
+
+
 def test_coreml_profile_writes_an_ml_program_with_the_step_contract(tmp_path: Path) -> None:
     pytest.importorskip(
         "coremltools", reason="coremltools is not installed (pip install 'hoov-edge[coreml]')"

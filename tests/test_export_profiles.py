@@ -70,6 +70,9 @@ def test_profile_contents_follow_the_brief() -> None:
     full = resolve_profile("litert-int8")
     assert full.target == "litert" and "int8" in full.litert.precisions and full.litert.calibration_steps > 0
     assert "int16x8" in full.litert.precisions
+    # the integer LiteRT build that passes on the shipped reference, without full INT8 failing the export
+    a16 = resolve_profile("litert-int16x8")
+    assert a16.litert.precisions == ("fp32", "int16x8") and a16.litert.calibration_trials == 5
 
 
 def test_resolve_by_path(tmp_path: Path) -> None:

@@ -13,7 +13,8 @@ paper-size network. Precisions (``[litert] precisions``):
 * ``int8``: full INT8 (``recipe.static_wi8_ai8``: int8 weights and activations) calibrated on closed-loop
   step states of real recorded motion (BROAD trials, :func:`evalset.broad_windows`);
 * ``int16x8``: the same with 16-bit activations (int8 weights, int16 activations and I/O: LiteRT's
-  "16x8" integer mode, for NPUs that run it), calibrated the same way.
+  "16x8" integer mode, for NPUs that run it), calibrated the same way, its ranges with the headroom of
+  :data:`RANGE_HEADROOM`.
 
 Everything runs here with ``ai-edge-litert``'s interpreter (x86 CPU kernels): parity (max abs pose
 difference against the fp32 ONNX step, closed loop) and accuracy in cm. On-device latency and NPU
@@ -115,6 +116,14 @@ FLOAT_OPS_IN_FULL_INT8 = ("SQRT", "MAXIMUM", "DIV")
 
 STATIC_PRECISIONS = LITERT_STATIC_PRECISIONS  # the calibrated builds -> their activation bits
 
+#: each calibrated build's activation ranges are the calibration extremes times this factor. The closed-loop
+#: step carries its own pose and elbow as states, and a range cut at the calibration set's extremes clamps
+#: a prediction that runs further on other motion. On the held-out BROAD trials (11, 14, 15, 24, 27) the
+#: shipped reference's int16x8 step was 0.53 cm "better" than fp32 in the mean, the median window +0.006 cm:
+#: six windows whose fp32 poses run 0.92-1.31 m from the hand-off origin, clamped to 0.59-0.99 m. 16-bit
+#: activations can spare one bit of resolution: 2x. Full INT8 cannot (docs/export.md): 1x.
+RANGE_HEADROOM = {"int8": 1.0, "int16x8": 2.0}
+
 
 def _static_recipe(activation_bits: int = 8) -> object:
     """ai-edge-quantizer's ``static_wi8_ai8`` (``activation_bits`` 16: ``static_wi8_ai16``; int8
@@ -153,7 +162,9 @@ def quantize_tflite(
     try:
         with _quiet():
             q = quantizer.Quantizer(str(src), rec)
-            cal = _calibrate_extremes(src, rec, calibration) if q.need_calibration else None
+            cal = None
+            if q.need_calibration:
+                cal = _calibrate_extremes(src, rec, calibration, RANGE_HEADROOM.get(precision, 1.0))
             q.quantize(cal, enable_progress_bar=False, enable_progress_report=False).export_model(
                 str(dst), overwrite=True
             )
@@ -164,11 +175,12 @@ def quantize_tflite(
 
 
 def _calibrate_extremes(
-    src: Path, rec: object, calibration: Sequence[dict[str, np.ndarray]]
+    src: Path, rec: object, calibration: Sequence[dict[str, np.ndarray]], headroom: float = 1.0
 ) -> dict[str, object]:
-    """Each tensor's range over all the calibration feeds (their min and max). ``Quantizer.calibrate``
-    keeps a moving average of the per-feed ranges instead (smoothing 0.95), which clipped the carried
-    elbow to +-0.41 m and the pose to +-0.81 m while real windows reach 0.92 and 1.02 m."""
+    """Each tensor's range over all the calibration feeds (their min and max), times ``headroom``.
+    ``Quantizer.calibrate`` keeps a moving average of the per-feed ranges instead (smoothing 0.95), which
+    clipped the carried elbow to +-0.41 m and the pose to +-0.81 m while real windows reach 0.92 and
+    1.02 m."""
     from ai_edge_quantizer import calibrator, recipe_manager
     from ai_edge_quantizer.utils import qsv_utils
 
@@ -176,7 +188,16 @@ def _calibrate_extremes(
     rm.load_quantization_recipe(rec)
     c = calibrator.Calibrator(str(src), num_threads=1, qsv_update_func=qsv_utils.min_max_update)
     c.calibrate({SIGNATURE: list(calibration)}, rm)
-    return dict(c.get_model_qsvs())
+    qsvs = dict(c.get_model_qsvs())
+    if headroom != 1.0:
+        for name, qsv in qsvs.items():
+            if isinstance(qsv, dict) and "min" in qsv and "max" in qsv:
+                qsvs[name] = {
+                    **qsv,
+                    "min": np.asarray(qsv["min"]) * headroom,
+                    "max": np.asarray(qsv["max"]) * headroom,
+                }
+    return qsvs
 
 
 def repair_signature_outputs(path: Path) -> list[str]:
