@@ -165,7 +165,9 @@ def test_full_int8_signature_returns_outputs_that_other_ops_also_read(tmp_path: 
 
 @pytest.mark.slow
 @pytest.mark.timeout(600)
-def test_int16x8_ranges_keep_headroom_beyond_the_calibration_extremes(tmp_path: Path) -> None:
+def test_int16x8_ranges_keep_headroom_beyond_the_calibration_extremes(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     """int16x8 quantises with twice the calibrated ranges, full INT8 with the ranges themselves: an input
     twice as large as any calibration feed enters the int16x8 step unclipped and is clipped by int8."""
     pytest.importorskip(
@@ -188,6 +190,8 @@ def test_int16x8_ranges_keep_headroom_beyond_the_calibration_extremes(tmp_path: 
         assert qin is not None
         seen[prec] = litert._dequantise(litert._quantise(big, qin), qin)
         run(args_0=litert._quantise(big, qin))  # the interpreter takes it
+    # the calibrator's progress bar (it forces tqdm on for larger models) stays out of the export's output
+    assert "Calibration" not in capsys.readouterr().err
     # int8: clipped at about the feeds' extremes; int16x8: every value within a few of its fine steps
     assert np.abs(seen["int8"]).max() <= 1.05 and np.abs(seen["int8"] - big).max() > 0.8
     assert np.abs(seen["int16x8"] - big).max() <= 1e-3

@@ -85,8 +85,10 @@ def _require() -> None:
 def _quiet() -> Iterator[None]:
     """litert-torch prints a progress tree and TensorFlow-style logs; keep them out of the export's."""
     buf = io.StringIO()
-    os.environ["TQDM_DISABLE"] = "1"  # ai-edge-quantizer's progress bars
-    with contextlib.redirect_stdout(buf), warnings.catch_warnings():
+    os.environ["TQDM_DISABLE"] = "1"  # ai-edge-quantizer's progress bars where it leaves `disable` unset
+    # its calibrator passes `disable=False` for large models, so its bar goes to sys.stderr: taken here too
+    # (errors still arrive as exceptions, which the callers turn into ExportError)
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf), warnings.catch_warnings():
         warnings.simplefilter("ignore")
         for name in ("litert_torch", "absl", "torch.export"):
             logging.getLogger(name).setLevel(logging.ERROR)
