@@ -116,8 +116,6 @@ def convert_module(module: torch.nn.Module, args: tuple[torch.Tensor, ...], dst:
 FLOAT_OPS_IN_FULL_INT8 = ("SQRT", "MAXIMUM", "DIV")
 
 
-STATIC_PRECISIONS = LITERT_STATIC_PRECISIONS  # the calibrated builds -> their activation bits
-
 #: each calibrated build's activation ranges are the calibration extremes times this factor. The closed-loop
 #: step carries its own pose and elbow as states, and a range cut at the calibration set's extremes clamps
 #: a prediction that runs further on other motion. On the held-out BROAD trials (11, 14, 15, 24, 27) the
@@ -155,10 +153,10 @@ def quantize_tflite(
 
     if precision == "int8-dynamic":
         rec = recipe.dynamic_wi8_afp32()
-    elif precision in STATIC_PRECISIONS:
+    elif precision in LITERT_STATIC_PRECISIONS:
         if not calibration:
             raise ExportError(f"{precision} LiteRT needs calibration feeds (none were given)")
-        rec = _static_recipe(STATIC_PRECISIONS[precision])
+        rec = _static_recipe(LITERT_STATIC_PRECISIONS[precision])
     else:
         raise ValueError(f"no LiteRT quantisation for precision {precision!r}")
     try:
@@ -166,7 +164,7 @@ def quantize_tflite(
             q = quantizer.Quantizer(str(src), rec)
             cal = None
             if q.need_calibration:
-                cal = _calibrate_extremes(src, rec, calibration, RANGE_HEADROOM.get(precision, 1.0))
+                cal = _calibrate_extremes(src, rec, calibration, RANGE_HEADROOM[precision])
             q.quantize(cal, enable_progress_bar=False, enable_progress_report=False).export_model(
                 str(dst), overwrite=True
             )
@@ -460,7 +458,7 @@ def litert_export(
         "precisions": {},
     }
     feeds: list[dict[str, np.ndarray]] = []
-    if any(p in STATIC_PRECISIONS for p in lp.precisions):
+    if lp.calibrated:
         seed = profile.calibration.seed
         stepper = TfliteStepper(init_onnx, fp32)
         n_real = lp.calibration_steps if not sim_calib_windows else lp.calibration_steps // 2
@@ -480,7 +478,7 @@ def litert_export(
         if prec != "fp32":
             quantize_tflite(fp32, path, prec, feeds)
         # the integer builds on the builtin kernels: TFLite's reference integer arithmetic
-        xnn = prec not in STATIC_PRECISIONS
+        xnn = prec not in LITERT_STATIC_PRECISIONS
         stp = TfliteStepper(init_onnx, path, xnnpack=xnn)
         par = max(float(np.abs(stp.poses(w) - r).max()) for w, r in zip(par_ws, onnx_ref, strict=True))
         acc = accuracy([stp.poses(w) for w in eval_windows], list(eval_windows))

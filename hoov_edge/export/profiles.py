@@ -112,6 +112,11 @@ class LitertSection:
     broad_dir: str = "data/broad"
     calibration_trials: int = 5
 
+    @property
+    def calibrated(self) -> bool:
+        """Whether any precision written is a calibrated build (:data:`LITERT_STATIC_PRECISIONS`)."""
+        return any(x in LITERT_STATIC_PRECISIONS for x in self.precisions)
+
 
 @dataclass(frozen=True)
 class QuantSection:

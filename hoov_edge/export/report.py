@@ -32,7 +32,7 @@ from hoov_edge import __version__
 from hoov_edge.export.evalset import Window, WindowSet, accuracy, simulated_windows
 from hoov_edge.export.graphs import to_model_state
 from hoov_edge.export.onnx_export import ExportError, count_macs, export_graph, op_counts
-from hoov_edge.export.profiles import LITERT_STATIC_PRECISIONS, DataSection, Profile
+from hoov_edge.export.profiles import DataSection, Profile
 from hoov_edge.export.quantize import (
     CalibrationError,
     collect_step_feeds,
@@ -185,8 +185,7 @@ def _clean(o: object) -> object:
 def needs_calibration(p: Profile) -> bool:
     """Whether an export with profile ``p`` calibrates on the profile's ``[calibration]`` sessions: QDQ
     graphs, the QNN check's feeds, and every calibrated LiteRT build (int8 and int16x8 alike)."""
-    litert_static = p.target == "litert" and any(x in LITERT_STATIC_PRECISIONS for x in p.litert.precisions)
-    return p.precision == "qdq" or p.qnn.check or litert_static
+    return p.precision == "qdq" or p.qnn.check or (p.target == "litert" and p.litert.calibrated)
 
 
 def _simulated_set(d: DataSection) -> WindowSet:
