@@ -63,9 +63,21 @@ def test_orientation_eval_bad_file(tmp_path: Path, capsys: pytest.CaptureFixture
 def test_pinch_eval_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["pinch-eval", str(TRIAL), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"reference", "gated"}
+    assert set(out) == {"reference", "gated", "transient"}
     assert out["gated"]["motion_false_events"] <= out["reference"]["motion_false_events"]
+    assert out["transient"]["motion_false_events"] <= out["reference"]["motion_false_events"]
     assert out["reference"]["motion_minutes"] > 1.5
+
+
+def test_pinch_eval_overrides_and_bad_values(capsys: pytest.CaptureFixture[str]) -> None:
+    # a threshold no transient reaches: no event; a stage count the detector cannot run: one clear error
+    assert main(["pinch-eval", str(TRIAL), "--mode", "transient", "--tr-threshold", "1e9", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) == {"transient"} and out["transient"]["motion_false_events"] == 0
+    assert main(["pinch-eval", str(TRIAL), "--mode", "transient", "--tr-stages", "9"]) == 1
+    assert "tr_stages" in capsys.readouterr().err
+    assert main(["pinch-eval", str(TRIAL), str(TRIAL), "--loo", "--mode", "reference"]) == 1
+    assert "no settings" in capsys.readouterr().err
 
 
 def test_bench_fusion_prints_figures(capsys: pytest.CaptureFixture[str]) -> None:

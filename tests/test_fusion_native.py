@@ -153,13 +153,17 @@ def test_ekf_state_round_trip_continues_identically() -> None:
 
 
 @pytest.mark.skipif(MOD is None, reason="compiled kernels not built")
-@pytest.mark.parametrize("mode", ["gated", "reference"])
+@pytest.mark.parametrize("mode", ["gated", "reference", "transient"])
 def test_pinch_compiled_equals_python(mode: str) -> None:
     rng = np.random.default_rng(3)
     cfg = PinchConfig(mode=mode)
     py, c = PinchDetector(cfg, native=False), PinchDetector(cfg)
     for t, _gyro, acc in _random_imu(rng, 4000):
         assert _bits(py.push_acc(t, acc)) == _bits(c.push_acc(t, acc))
+        if mode == "transient":  # the vector only: a second sample 0.1 ms later
+            a2 = tuple(float(v) for v in rng.normal(0.0, 6.0, 3))
+            assert _bits(py.push_acc(t + 1e-4, a2)) == _bits(c.push_acc(t + 1e-4, a2))
+            continue
         m = float(rng.normal(9.8, 3.0))
         assert _bits(py.push_norm(t + 1e-4, m)) == _bits(c.push_norm(t + 1e-4, m))
     assert py.events == c.events > 0

@@ -39,7 +39,7 @@ def _tap_signal(
     return t, acc
 
 
-@pytest.mark.parametrize("mode", ["reference", "gated"])
+@pytest.mark.parametrize("mode", ["reference", "gated", "transient"])
 def test_one_event_per_tap_and_refractory(mode: str) -> None:
     t, acc = _tap_signal(427.0, [1.0, 1.1, 2.0])  # 1.1 s is inside the 150 ms refractory of 1.0 s
     _, ev = detect_pinches(t, acc, PinchConfig(mode=mode))
@@ -60,7 +60,7 @@ def test_rate_conversion_keeps_the_score_comparable() -> None:
     assert peaks[0] == pytest.approx(peaks[1], rel=0.05)
 
 
-@pytest.mark.parametrize("mode", ["reference", "gated"])
+@pytest.mark.parametrize("mode", ["reference", "gated", "transient"])
 def test_streaming_equals_batch_and_vector(mode: str) -> None:
     rng = np.random.default_rng(1)
     b, n = 3, 3000
@@ -83,6 +83,38 @@ def test_streaming_equals_batch_and_vector(mode: str) -> None:
 def test_bad_mode() -> None:
     with pytest.raises(ValueError, match="mode"):
         PinchDetector(PinchConfig(mode="fancy"))
+    bad: dict[str, float]
+    for bad in (
+        {"tr_stages": 0},
+        {"tr_stages": 7},
+        {"tr_stages": 2.0},
+        {"tr_cutoff": 0.0},
+        {"tr_tau": np.nan},
+    ):
+        with pytest.raises(ValueError, match="PinchConfig"):
+            PinchConfig(**bad)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="push_acc"):
+        PinchDetector(PinchConfig(mode="transient")).push_norm(0.0, 9.8)
+    with pytest.raises(ValueError, match="push_acc"):
+        PinchDetector(PinchConfig(mode="transient"), native=False).push_norm(0.0, 9.8)
+
+
+def test_transient_mode_sees_a_pinch_across_gravity_and_not_a_flick() -> None:
+    """The transient mode high-passes the vector: a ringing across gravity (x, where |a| barely moves) is
+    kept, and a large 8 Hz swing (the band of wrist flicks and fast reaches) is not an event; the gated
+    mode's first-order high-pass of |a| misses the first and fires on the second."""
+    fs = 427.0
+    t = np.arange(int(3 * fs)) / fs
+    rest = np.tile([0.0, G, 0.0], (len(t), 1))
+    across = rest.copy()
+    k = t >= 1.0
+    across[k, 0] += 12.0 * np.exp(-(t[k] - 1.0) / 0.006) * np.sin(2 * np.pi * 55 * (t[k] - 1.0))
+    flick = rest.copy()
+    w = (t >= 1.0) & (t < 1.0 + 1 / 8)
+    flick[w, 1] += 25.0 * np.sin(2 * np.pi * 8 * (t[w] - 1.0))
+    tr, gt = PinchConfig(mode="transient"), PinchConfig(mode="gated")
+    assert detect_pinches(t, across, tr)[1].sum() == 1 and detect_pinches(t, across, gt)[1].sum() == 0
+    assert detect_pinches(t, flick, tr)[1].sum() == 0 and detect_pinches(t, flick, gt)[1].sum() >= 1
 
 
 @pytest.mark.skipif(not (BROAD / "24_disturbed_tapping_A.npz").exists(), reason="BROAD data missing")
@@ -160,3 +192,41 @@ def test_pinch_leave_one_out_chooses_on_the_other_trials() -> None:
     # held out, the tap trial is scored with a setting chosen without any taps: it may lose them, and the
     # pooled LOO figure says so rather than the in-sample one
     assert out["loo"]["taps"] == 10  # type: ignore[index]
+
+
+def test_transient_leave_one_out_and_the_simulated_floors() -> None:
+    """``pinch-eval --loo --mode transient``: the same procedure over the transient mode's settings (a small
+    grid here); with simulated sessions, a precision floor keeps only the settings that reach it there."""
+    from hoov_edge.fusion.pinch_eval import evaluate_simulated, grid_config, leave_one_out
+
+    fs = 286.0
+    taps = _burst_trial("24_taps", fs, [(2.0 + 2.5 * i, 60.0) for i in range(10)], True, 1)
+    weak = _burst_trial("02_weak", fs, [(1.0 + 3.0 * i, 3.0) for i in range(9)], False, 2)
+    strong = _burst_trial("03_strong", fs, [(1.5 + 3.0 * i, 6.0) for i in range(9)], False, 3)
+    trials = [taps, weak, strong]
+    grid = {"tr_stages": (2.0, 4.0), "tr_threshold": (0.05, 1.0, 4.0)}
+    out = leave_one_out(trials, mode="transient", grid=grid)
+    assert out["mode"] == "transient" and out["order"] == ["tr_stages", "tr_threshold"]
+    base = PinchConfig(mode="transient")
+    for h, r in enumerate(out["rows"]):
+        vals = dict(zip(out["order"], (float(v) for v in r["chosen"].split(",")), strict=True))
+        assert all(v in grid[n] for n, v in vals.items())
+        cfg = grid_config(base, vals)
+        assert isinstance(cfg.tr_stages, int)
+        tr = trials[h]
+        assert evaluate(tr.t, tr.acc, tr.mask, cfg, taps=tr.has_taps).to_dict() == r["loo"]
+    assert out["in_sample"]["hits"] == out["in_sample"]["taps"] == 10
+    # the floors: one short simulated session; every chosen setting meets the precision floor where any does
+    seeds = [30]
+    cfgs = {f"{s:g},{th:g}": grid_config(base, {"tr_stages": s, "tr_threshold": th}) for s in (2.0, 4.0)
+            for th in (0.05, 1.0, 4.0)}  # fmt: skip
+    sim = evaluate_simulated(seeds, cfgs, duration=20.0)
+    assert all(v.events > 0 for v in sim.values())  # every precision defined
+    pmin = sorted(v.precision for v in sim.values())[2]  # some settings below it, some at or above
+    out2 = leave_one_out(trials, mode="transient", grid=grid, sim_seeds=seeds, sim_duration=20.0,
+                         min_sim_precision=pmin)  # fmt: skip
+    assert out2["allowed"] == sum(v.precision >= pmin for v in sim.values()) < len(sim)
+    for k, v in out2["simulated"].items():
+        assert v["precision"] >= pmin and v == sim[k].to_dict()
+    with pytest.raises(ValueError, match="no grid"):
+        leave_one_out(trials, mode="reference")

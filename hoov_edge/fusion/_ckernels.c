@@ -825,16 +825,23 @@ static PyTypeObject EkfType = {
 };
 
 /* ================================================================================== the pinch */
-/* configuration: reference (0/1), leak_k = PAPER_RATE * log(D) / 16, hp_tau = 1 / (2 pi f_c), adapt_tau,
- * threshold, gated_threshold, adapt_gain, refractory, first_dt = 1 / PAPER_RATE */
-enum { P_REFERENCE, P_LEAK_K, P_HP_TAU, P_ADAPT_TAU, P_THRESHOLD, P_GATED_THRESHOLD, P_ADAPT_GAIN,
-       P_REFRACTORY, P_FIRST_DT, P_NCFG };
+/* configuration: mode (0 gated, 1 reference, 2 transient), leak_k = PAPER_RATE * log(D) / 16,
+ * hp_tau = 1 / (2 pi f_c), adapt_tau, threshold, gated_threshold, adapt_gain, refractory,
+ * first_dt = 1 / PAPER_RATE; transient mode: tr_tau_h = 1 / (2 pi tr_cutoff), tr_tau_b (the band's
+ * corner, same form), tr_tau (envelope, s), band_gain, tr_threshold, tr_adapt_gain, stages, paper_rate */
+enum { P_MODE, P_LEAK_K, P_HP_TAU, P_ADAPT_TAU, P_THRESHOLD, P_GATED_THRESHOLD, P_ADAPT_GAIN,
+       P_REFRACTORY, P_FIRST_DT, P_TR_TAU_H, P_TR_TAU_B, P_TR_TAU, P_TR_BAND_GAIN, P_TR_THRESHOLD,
+       P_TR_ADAPT_GAIN, P_TR_STAGES, P_PAPER_RATE, P_NCFG };
+enum { PINCH_GATED = 0, PINCH_REFERENCE = 1, PINCH_TRANSIENT = 2, PINCH_MAX_STAGES = 6 };
 
 typedef struct {
     PyObject_HEAD
     double c[P_NCFG];
     double sc, clp, m_prev, x_prev, lp_hp, t, t_event;
-    int armed, init;
+    double e_hf, e_band;                /* transient mode: the two envelopes (m/s^2) */
+    double hf[3 * PINCH_MAX_STAGES];    /* low-pass state of high-pass stage k, axis i at [3 k + i] (m/s^2) */
+    double band[6];                     /* the motion band's two stages, same layout (m/s^2) */
+    int armed, init, mode, stages;
     long long events; /* events fired since construction (PinchDetector.events) */
 } PinchObject;
 
@@ -858,6 +865,10 @@ static void pinch_reset(PinchObject *p)
     p->lp_hp = GRAVITY;
     p->t = 0.0;
     p->t_event = -1e9;
+    p->e_hf = 0.0;
+    p->e_band = 0.0;
+    memset(p->hf, 0, sizeof p->hf);
+    memset(p->band, 0, sizeof p->band);
     p->armed = 1;
     p->init = 0;
 }
@@ -866,16 +877,93 @@ static int Pinch_init(PinchObject *self, PyObject *args, PyObject *kwds)
 {
     if (init_config(args, kwds, self->c, P_NCFG, "Pinch", "Pinch config") < 0)
         return -1;
+    double md = self->c[P_MODE], ns = self->c[P_TR_STAGES];
+    if (!(md == 0.0 || md == 1.0 || md == 2.0) || !(ns >= 1.0 && ns <= PINCH_MAX_STAGES && ns == (int)ns)) {
+        PyErr_SetString(PyExc_ValueError, "Pinch config: bad mode or stage count");
+        return -1;
+    }
+    self->mode = (int)md;
+    self->stages = (int)ns;
     pinch_reset(self);
     self->events = 0;
     return 0;
 }
 
-/* one sample of |a| (pinch._pinch_scalar): returns the event flag, *score the score */
+/* one accelerometer sample of the transient mode (pinch._transient_scalar); m = |a|. Returns the event
+ * flag, *score the score */
+static int pinch_transient(PinchObject *s, double t, const double *a, double m, double *score)
+{
+    const double *c = s->c;
+    if (!(isfinite(t) && isfinite(m)) || (s->init && !(t > s->t))) {
+        *score = s->sc;
+        return 0;
+    }
+    double dt, a_lp, e_hf, e_band;
+    if (s->init) {
+        dt = t - s->t;
+        if (!(dt <= 0.1))
+            dt = 0.1;
+        double a_h = dt / (c[P_TR_TAU_H] + dt), a_b = dt / (c[P_TR_TAU_B] + dt);
+        double b_env = dt / (c[P_TR_TAU] + dt);
+        a_lp = dt / (c[P_ADAPT_TAU] + dt);
+        double w = c[P_PAPER_RATE] * dt;
+        double yh[3], yb[3];
+        for (int i = 0; i < 3; i++) {
+            double x = a[i];
+            for (int k = 0; k < s->stages; k++) {
+                double *h = s->hf + 3 * k + i;
+                *h = *h + a_h * (x - *h);
+                x = x - *h;
+            }
+            yh[i] = x;
+            x = a[i];
+            for (int k = 0; k < 2; k++) {
+                double *b = s->band + 3 * k + i;
+                *b = *b + a_b * (x - *b);
+                x = x - *b;
+            }
+            yb[i] = x - yh[i];
+        }
+        double nh = sqrt(yh[0] * yh[0] + yh[1] * yh[1] + yh[2] * yh[2]);
+        double nb = sqrt(yb[0] * yb[0] + yb[1] * yb[1] + yb[2] * yb[2]);
+        e_hf = s->e_hf * (1.0 - b_env) + w * nh;
+        e_band = s->e_band * (1.0 - b_env) + w * nb;
+    } else {
+        dt = c[P_FIRST_DT];
+        a_lp = dt / (c[P_ADAPT_TAU] + dt);
+        for (int i = 0; i < 3; i++) {
+            s->hf[i] = a[i];
+            s->band[i] = a[i];
+        }
+        e_hf = e_band = 0.0;
+    }
+    double sc = e_hf - c[P_TR_BAND_GAIN] * e_band;
+    double prev = s->sc > 0.0 ? s->sc : 0.0;
+    double clp = s->clp + a_lp * (prev - s->clp);
+    int above = sc > c[P_TR_THRESHOLD] + c[P_TR_ADAPT_GAIN] * clp;
+    int ev = above && s->armed && t - s->t_event >= c[P_REFRACTORY];
+    s->e_hf = e_hf;
+    s->e_band = e_band;
+    s->sc = sc;
+    s->clp = clp;
+    s->m_prev = m;
+    s->t = t;
+    s->init = 1;
+    if (ev) {
+        s->t_event = t;
+        s->events += 1;
+    }
+    s->armed = !above;
+    *score = sc;
+    return ev;
+}
+
+/* one sample of |a| (pinch._pinch_scalar; reference and gated modes): returns the event flag, *score the
+ * score */
 static int pinch_step(PinchObject *s, double t, double m, double *score)
 {
     const double *c = s->c;
-    int ref = c[P_REFERENCE] != 0.0;
+    int ref = s->mode == PINCH_REFERENCE;
     if (!(isfinite(t) && isfinite(m)) || (s->init && !(t > s->t))) {
         *score = s->sc;
         return 0;
@@ -920,21 +1008,33 @@ static int pinch_step(PinchObject *s, double t, double m, double *score)
     return ev;
 }
 
+/* one accelerometer sample (m/s^2) in any mode */
+static int pinch_acc(PinchObject *s, double t, const double *a, double *score)
+{
+    double m = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (s->mode == PINCH_TRANSIENT)
+        return pinch_transient(s, t, a, m, score);
+    return pinch_step(s, t, m, score);
+}
+
 static PyObject *Pinch_push_acc(PinchObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     double t, a[3];
     if (nargs_is(nargs, 2, "Pinch.push_acc") < 0 || float_arg(args[0], &t) < 0 ||
         vec_arg(args[1], a, 3, "Pinch.push_acc acc") < 0)
         return NULL;
-    double m = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
     double sc;
-    int ev = pinch_step(self, t, m, &sc);
+    int ev = pinch_acc(self, t, a, &sc);
     return Py_BuildValue("(dO)", sc, ev ? Py_True : Py_False);
 }
 
 static PyObject *Pinch_push_norm(PinchObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     double v[2];
+    if (self->mode == PINCH_TRANSIENT) {
+        PyErr_SetString(PyExc_ValueError, "the transient pinch mode takes the accelerometer vector: use push_acc");
+        return NULL;
+    }
     if (parse_doubles(args, nargs, v, "Pinch.push_norm", 2) < 0)
         return NULL;
     double sc;
@@ -942,21 +1042,47 @@ static PyObject *Pinch_push_norm(PinchObject *self, PyObject *const *args, Py_ss
     return Py_BuildValue("(dO)", sc, ev ? Py_True : Py_False);
 }
 
-/* state: (c, clp, m_prev, x_prev, lp_hp, t, t_event, armed, init) as pinch.PinchState's slots */
+static PyObject *doubles_tuple(const double *v, int n)
+{
+    PyObject *t = PyTuple_New(n);
+    if (t == NULL)
+        return NULL;
+    for (int i = 0; i < n; i++) {
+        PyObject *f = PyFloat_FromDouble(v[i]);
+        if (f == NULL) {
+            Py_DECREF(t);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(t, i, f);
+    }
+    return t;
+}
+
+/* state: (c, clp, m_prev, x_prev, lp_hp, t, t_event, armed, init, e_hf, e_band, hf, band) as
+ * pinch.PinchState's slots (pinch._NATIVE_FIELDS) */
 static PyObject *Pinch_export(PinchObject *self, PyObject *Py_UNUSED(ignored))
 {
-    return Py_BuildValue("(dddddddOO)", self->sc, self->clp, self->m_prev, self->x_prev, self->lp_hp, self->t,
-                         self->t_event, self->armed ? Py_True : Py_False, self->init ? Py_True : Py_False);
+    PyObject *hf = doubles_tuple(self->hf, 3 * PINCH_MAX_STAGES);
+    PyObject *band = hf ? doubles_tuple(self->band, 6) : NULL;
+    if (band == NULL) {
+        Py_XDECREF(hf);
+        return NULL;
+    }
+    return Py_BuildValue("(dddddddOOddNN)", self->sc, self->clp, self->m_prev, self->x_prev, self->lp_hp,
+                         self->t, self->t_event, self->armed ? Py_True : Py_False,
+                         self->init ? Py_True : Py_False, self->e_hf, self->e_band, hf, band);
 }
 
 static PyObject *Pinch_load(PinchObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
-    double v[7];
-    if (nargs != 9) {
-        PyErr_SetString(PyExc_TypeError, "Pinch.load takes 9 arguments");
+    double v[7], e[2], hf[3 * PINCH_MAX_STAGES], band[6];
+    if (nargs != 13) {
+        PyErr_SetString(PyExc_TypeError, "Pinch.load takes 13 arguments");
         return NULL;
     }
-    if (parse_doubles(args, 7, v, "Pinch.load", 7) < 0)
+    if (parse_doubles(args, 7, v, "Pinch.load", 7) < 0 || parse_doubles(args + 9, 2, e, "Pinch.load", 2) < 0 ||
+        vec_arg(args[11], hf, 3 * PINCH_MAX_STAGES, "Pinch.load hf") < 0 ||
+        vec_arg(args[12], band, 6, "Pinch.load band") < 0)
         return NULL;
     int armed = PyObject_IsTrue(args[7]), init = PyObject_IsTrue(args[8]);
     if (armed < 0 || init < 0)
@@ -970,6 +1096,10 @@ static PyObject *Pinch_load(PinchObject *self, PyObject *const *args, Py_ssize_t
     self->t_event = v[6];
     self->armed = armed;
     self->init = init;
+    self->e_hf = e[0];
+    self->e_band = e[1];
+    memcpy(self->hf, hf, sizeof hf);
+    memcpy(self->band, band, sizeof band);
     Py_RETURN_NONE;
 }
 
@@ -1077,7 +1207,7 @@ static PyObject *x_row(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize
 }
 
 /* ==================================================================== the head-pose spline */
-#define KERNEL_ABI 4 /* hoov_edge.fusion.native.KERNEL_ABI */
+#define KERNEL_ABI 5 /* hoov_edge.fusion.native.KERNEL_ABI */
 #define HEAD_MAX 256 /* frames; ResampleConfig.buffer must not exceed it (checked at construction) */
 enum { H_OK = 0, H_EXTRAPOLATED = 1, H_HELD = 2, H_NONE = 3 };
 
@@ -1354,9 +1484,8 @@ static PyObject *fuse_block(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_
         }
         q_mul(o, qc, o + 4);
         int flag = head_query(h, tk - delay, o + 8, o + 11);
-        double m = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
         double sc;
-        int ev = pinch_step(pn, tk, m, &sc);
+        int ev = pinch_acc(pn, tk, a, &sc);
         o[15] = sc;
         o[16] = (double)flag;
         o[17] = ev ? 1.0 : 0.0;

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from hoov_edge.fusion.pinch import PinchConfig
     from hoov_edge.fusion.pinch_eval import Trial
 
 
@@ -46,13 +47,28 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="pinch detector on BROAD: tap recall on the tapping trial, false events per minute elsewhere",
     )
     p.add_argument("files", nargs="*", type=Path, metavar="FILE")
-    p.add_argument("--mode", choices=("reference", "gated", "both"), default="both")
+    p.add_argument(
+        "--mode",
+        choices=("reference", "gated", "transient", "all"),
+        default="all",
+        help="detector(s) to score (default all three; --loo: the mode whose settings are chosen, "
+        "'all' = the default mode)",
+    )
     p.add_argument("--simulate", type=int, default=0, metavar="N", help="also score N simulated sessions")
     p.add_argument("--sim-seed", type=int, default=30, help="first seed of --simulate (default 30)")
     p.add_argument("--sim-duration", type=float, default=60.0, help="s per simulated session")
     p.add_argument("--gated-threshold", type=float, default=None, help="override the gated base threshold")
     p.add_argument("--adapt-gain", type=float, default=None, help="override the gated adaptive gain")
     p.add_argument("--hp-cutoff", type=float, default=None, help="override the gated high-pass (Hz)")
+    for flag, kind, what in (
+        ("--tr-cutoff", float, "the transient stages' corner (Hz)"),
+        ("--tr-stages", int, "the transient high-pass stages"),
+        ("--tr-tau", float, "the transient envelope time constant (s)"),
+        ("--tr-band-gain", float, "the transient motion-band gain"),
+        ("--tr-adapt-gain", float, "the transient adaptive gain"),
+        ("--tr-threshold", float, "the transient threshold"),
+    ):
+        p.add_argument(flag, type=kind, default=None, help=f"override {what}")
     p.add_argument(
         "--taps",
         nargs="*",
@@ -63,7 +79,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--loo",
         action="store_true",
-        help="leave-one-trial-out choice of the gated settings (threshold, adaptive gain, high-pass) "
+        help="leave-one-trial-out choice of the --mode detector's settings (pinch_eval.LOO_GRIDS) "
         "over the files: each file scored with the setting chosen on the others",
     )
     p.add_argument(
@@ -72,6 +88,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         default=None,
         metavar="R",
         help="--loo with --simulate: choose only among settings with at least this recall (0-1) there",
+    )
+    p.add_argument(
+        "--min-sim-precision",
+        type=float,
+        default=None,
+        metavar="P",
+        help="--loo with --simulate: ... and at least this precision (0-1) there",
     )
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_pinch_eval)
@@ -198,19 +221,20 @@ def _stress_eval(args: argparse.Namespace) -> int:
 def _pinch_eval(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
-    from hoov_edge.fusion.pinch import PinchConfig
     from hoov_edge.fusion.pinch_eval import evaluate
 
     prefixes = tuple(args.taps) if args.taps is not None else ("24",)
     if args.loo:
         return _pinch_loo(args, prefixes)
-    modes = ("reference", "gated") if args.mode == "both" else (args.mode,)
+    modes = ("reference", "gated", "transient") if args.mode == "all" else (args.mode,)
     if not args.files and args.simulate <= 0:
         print("error: give BROAD files and/or --simulate N", file=sys.stderr)
         return 1
-    names = ("gated_threshold", "adapt_gain", "hp_cutoff")
-    over = {k: getattr(args, k) for k in names if getattr(args, k) is not None}
-    cfgs = {mode: replace(PinchConfig(**over), mode=mode) for mode in modes}
+    try:
+        cfgs = {mode: replace(_pinch_overrides(args), mode=mode) for mode in modes}
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     trials = _read_trials(args.files, prefixes)
     if trials is None:
         return 1
@@ -253,9 +277,19 @@ def _pinch_eval(args: argparse.Namespace) -> int:
         return 0
     for mode, o in out.items():
         c = cfgs[mode]
-        th = c.threshold if mode == "reference" else c.gated_threshold
-        extra = "" if mode == "reference" else f", high-pass {c.hp_cutoff:g} Hz"
-        print(f"mode {mode} (threshold {th:g} m/s^2{extra}, refractory {c.refractory * 1e3:.0f} ms)")
+        if mode == "reference":
+            what = f"threshold {c.threshold:g} m/s^2"
+        elif mode == "gated":
+            what = (
+                f"threshold {c.gated_threshold:g} m/s^2, adaptive gain {c.adapt_gain:g}, "
+                f"high-pass {c.hp_cutoff:g} Hz"
+            )
+        else:
+            what = (
+                f"{c.tr_stages} stages at {c.tr_cutoff:g} Hz, envelope {c.tr_tau * 1e3:g} ms, band gain "
+                f"{c.tr_band_gain:g}, threshold {c.tr_threshold:g}, adaptive gain {c.tr_adapt_gain:g}"
+            )
+        print(f"mode {mode} ({what}, refractory {c.refractory * 1e3:.0f} ms)")
         print(f"  {'file':44s} {'taps':>5s} {'hits':>5s} {'false':>6s} {'min':>6s} {'false/min':>9s}")
         for r in o["files"]:
             cols = f"{r['taps']:5d} {r['hits']:5d} {r['false_events']:6d} {r['minutes']:6.2f}"
@@ -276,6 +310,19 @@ def _pinch_eval(args: argparse.Namespace) -> int:
                   f"{100 * r['recall']:.2f} %, precision {100 * r['precision']:.2f} % ({r['events']} events, "
                   f"{r['false_on_negatives']} false on hard negatives)")  # fmt: skip
     return 0
+
+
+_PINCH_OVERRIDES = (
+    "gated_threshold", "adapt_gain", "hp_cutoff",
+    "tr_cutoff", "tr_stages", "tr_tau", "tr_band_gain", "tr_adapt_gain", "tr_threshold",
+)  # fmt: skip
+
+
+def _pinch_overrides(args: argparse.Namespace) -> PinchConfig:
+    """The default ``PinchConfig`` with the command line's overrides (ValueError: a bad value)."""
+    from hoov_edge.fusion.pinch import PinchConfig
+
+    return PinchConfig(**{k: getattr(args, k) for k in _PINCH_OVERRIDES if getattr(args, k) is not None})
 
 
 def _read_trials(files: list[Path], prefixes: tuple[str, ...]) -> list[Trial] | None:
@@ -304,16 +351,27 @@ def _pinch_loo(args: argparse.Namespace, prefixes: tuple[str, ...]) -> int:
     trials = _read_trials(args.files, prefixes)
     if trials is None:
         return 1
+    from hoov_edge.fusion.pinch import PinchConfig
+
     seeds = list(range(args.sim_seed, args.sim_seed + args.simulate)) if args.simulate > 0 else None
+    mode = PinchConfig().mode if args.mode == "all" else args.mode
+    if mode == "reference":
+        print("error: the reference mode has no settings to choose (--mode gated|transient)", file=sys.stderr)
+        return 1
     out = leave_one_out(
-        trials, sim_seeds=seeds, min_sim_recall=args.min_sim_recall, sim_duration=args.sim_duration
+        trials,
+        sim_seeds=seeds,
+        min_sim_recall=args.min_sim_recall,
+        min_sim_precision=args.min_sim_precision,
+        sim_duration=args.sim_duration,
+        mode=mode,
     )
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
     order = "/".join(str(k) for k in out["order"])
-    print(f"gated detector, leave-one-trial-out over {len(trials)} files; setting = {order}")
-    print(f"  {'file':44s} {'chosen on the others':>20s} {'LOO':>14s} {'in-sample':>14s}")
+    print(f"{mode} detector, leave-one-trial-out over {len(trials)} files; setting = {order}")
+    print(f"  {'file':44s} {'chosen on the others':>28s} {'LOO':>14s} {'in-sample':>14s}")
 
     def cell(s: dict[str, float], tap_trial: bool) -> str:
         if tap_trial:
@@ -322,7 +380,7 @@ def _pinch_loo(args: argparse.Namespace, prefixes: tuple[str, ...]) -> int:
 
     for r in out["rows"]:
         lo, ins = cell(r["loo"], r["tap_trial"]), cell(r["in_sample"], r["tap_trial"])
-        print(f"  {r['file']:44s} {r['chosen']:>20s} {lo:>14s} {ins:>14s}")
+        print(f"  {r['file']:44s} {r['chosen']:>28s} {lo:>14s} {ins:>14s}")
     for which, o in (("loo", out["loo"]), ("in_sample", out["in_sample"])):
         print(
             f"  {which}: motion {o['motion_false_events']} false in {o['motion_minutes']:.1f} min = "
@@ -332,12 +390,16 @@ def _pinch_loo(args: argparse.Namespace, prefixes: tuple[str, ...]) -> int:
     print(f"  in-sample choice: {out['in_sample_choice']}")
     sim = out["simulated"]
     if sim:
-        lim = out["min_sim_recall"]
-        by = f" by recall >= {100 * lim:.2f} %" if isinstance(lim, float) else ""
+        lims = [
+            f"{name} >= {100 * v:.2f} %"
+            for name, v in (("recall", out["min_sim_recall"]), ("precision", out["min_sim_precision"]))
+            if isinstance(v, float)
+        ]
+        by = f" by {' and '.join(lims)}" if lims else ""
         print(
             f"  simulated ({args.simulate} sessions from seed {args.sim_seed}; "
             f"{out['allowed']} settings allowed{by}):"
         )
         for k, r in sim.items():
-            print(f"    {k:>12s}: recall {100 * r['recall']:.2f} %, precision {100 * r['precision']:.2f} %")
+            print(f"    {k:>28s}: recall {100 * r['recall']:.2f} %, precision {100 * r['precision']:.2f} %")
     return 0

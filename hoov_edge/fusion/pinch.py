@@ -10,11 +10,20 @@ one pinch (or a double tap within 150 ms) gives one event.
 
 Gated mode: the same leaky score on the *high-passed* magnitude ``h_t = |a_t| - lp(|a|)_t`` (first-order
 low-pass with cut-off ``hp_cutoff``): reach and arm motion live below a few Hz, a pinch/tap impact is a
-sharp transient. (A veto on the low-passed magnitude was tried and lost taps.) See docs/fusion.md for
-the measured comparison and the chosen default.
+sharp transient. (A veto on the low-passed magnitude was tried and lost taps.)
 
-One kernel (:func:`_pinch_step` on :mod:`lanes` ops) for the streaming :class:`PinchDetector` and the
-batch :func:`detect_pinches`; decisions are identical.
+Transient mode: the accelerometer *vector* through ``tr_stages`` first-order high-pass
+stages at ``tr_cutoff`` (each stage ``y = x - lp(x)``), per axis; the envelope of its magnitude
+``e_t = e_{t-1} (1 - b) + 427 dt |y_t|`` (``b = dt / (tr_tau + dt)``, so the score does not depend on the
+rate); minus ``tr_band_gain`` times the same envelope of the motion band (two stages at
+``tr_band_cutoff`` minus the transient part: what fast arm and wrist motion leave between the two
+corners). Threshold ``tr_threshold + tr_adapt_gain x`` the 1 s low-pass of the (non-negative) score.
+The vector keeps a transient whatever its direction relative to gravity, where ``|a|`` sees only its
+projection; the stages cut the 5-20 Hz content of wrist flicks and fast reaches that a first-order
+high-pass of ``|a|`` lets through. See docs/fusion.md for the measured comparison and the chosen default.
+
+The streaming :class:`PinchDetector` (scalar kernels) and the batch :func:`detect_pinches` (numpy lanes
+over B streams) evaluate the same expressions; decisions and scores are identical.
 """
 
 from __future__ import annotations
@@ -28,7 +37,7 @@ from types import ModuleType
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hoov_edge._types import Lane, Mask
+from hoov_edge._types import F64, Lane, Mask
 from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.lanes import VECTOR, Ops
 
@@ -36,9 +45,13 @@ PAPER_RATE = 427.0  # Hz at which D and the threshold were defined
 GRAVITY = 9.80665
 
 
+MODES = ("reference", "gated", "transient")
+MAX_STAGES = 6  # transient mode: most high-pass stages (the compiled kernel's state has room for these)
+
+
 @dataclass(frozen=True)
 class PinchConfig:
-    mode: str = "gated"  # "reference" | "gated"
+    mode: str = "gated"  # "reference" | "gated" | "transient"
     decay: float = 1.07  # D per sample at PAPER_RATE
     threshold: float = 4.9  # m/s^2
     refractory: float = 0.150  # s
@@ -47,13 +60,34 @@ class PinchConfig:
     gated_threshold: float = 6.0  # m/s^2, base threshold of the gated score
     adapt_gain: float = 3.0  # gated mode: threshold += adapt_gain * (score low-passed over adapt_tau)
     adapt_tau: float = 1.0  # s
+    # transient mode's settings: chosen by `hoov-edge pinch-eval --loo --mode transient` (docs/fusion.md)
+    tr_cutoff: float = 60.0  # Hz, corner of each high-pass stage
+    tr_stages: int = 5  # first-order stages (1 .. MAX_STAGES)
+    tr_tau: float = 0.010  # s, envelope time constant
+    tr_band_cutoff: float = 8.0  # Hz, lower corner of the motion band
+    tr_band_gain: float = 0.0  # score -= gain x the motion band's envelope
+    tr_threshold: float = 0.75  # m/s^2 (envelope units: 427 dt |y| summed with leak b)
+    tr_adapt_gain: float = 3.0  # threshold += gain x (score low-passed over adapt_tau)
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise ValueError(f"PinchConfig.mode must be one of {MODES}, not {self.mode!r}")
+        if not (isinstance(self.tr_stages, int) and 1 <= self.tr_stages <= MAX_STAGES):
+            raise ValueError(f"PinchConfig.tr_stages must be an int in 1..{MAX_STAGES}: {self.tr_stages!r}")
+        for k in ("tr_cutoff", "tr_tau", "tr_band_cutoff", "hp_cutoff", "adapt_tau"):
+            v = getattr(self, k)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"PinchConfig.{k} must be finite and > 0, not {v!r}")
 
     def with_mode(self, mode: str) -> PinchConfig:
         return replace(self, mode=mode)
 
 
 class PinchState:
-    __slots__ = ("armed", "c", "clp", "init", "lp_hp", "m_prev", "t", "t_event", "x_prev")
+    __slots__ = (
+        "armed", "band", "c", "clp", "e_band", "e_hf", "hf", "init",
+        "lp_hp", "m_prev", "t", "t_event", "x_prev",
+    )  # fmt: skip
 
     def __init__(self) -> None:
         self.c: Lane = 0.0
@@ -65,6 +99,12 @@ class PinchState:
         self.t_event: Lane = -1e9
         self.armed: Mask = True
         self.init: Mask = False
+        # transient mode: the low-pass state of high-pass stage k, axis i at [3 k + i] (MAX_STAGES stages),
+        # of the motion band's two stages, and the two envelopes
+        self.hf: tuple[Lane, ...] = (0.0,) * (3 * MAX_STAGES)
+        self.band: tuple[Lane, ...] = (0.0,) * 6
+        self.e_hf: Lane = 0.0
+        self.e_band: Lane = 0.0
 
 
 def _pinch_step(s: PinchState, t: Lane, m: Lane, cfg: PinchConfig, ops: Ops) -> tuple[PinchState, Lane, Mask]:
@@ -136,6 +176,123 @@ def _pinch_scalar(s: PinchState, t: float, m: float, cfg: PinchConfig) -> tuple[
     return c, ev
 
 
+def _transient_scalar(s: PinchState, t: float, a: tuple, cfg: PinchConfig) -> tuple[float, bool]:
+    """One accelerometer sample (m/s^2 3-tuple) of the transient mode; ``s`` updated in place."""
+    ax, ay, az = a
+    m = math.sqrt(ax * ax + ay * ay + az * az)
+    if not (math.isfinite(t) and math.isfinite(m)) or (s.init and not t > s.t):
+        return s.c, False
+    n = cfg.tr_stages
+    hf, band = list(s.hf), list(s.band)
+    if s.init:
+        dt = t - s.t
+        if not dt <= 0.1:
+            dt = 0.1
+        a_h, a_b, b_env, a_lp = _tr_coeffs(cfg.tr_cutoff, cfg.tr_band_cutoff, cfg.tr_tau, cfg.adapt_tau, dt)
+        w = PAPER_RATE * dt
+        yh, yb = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        for i, x0 in enumerate((ax, ay, az)):
+            x = x0
+            for k in range(n):
+                j = 3 * k + i
+                hf[j] = hf[j] + a_h * (x - hf[j])
+                x = x - hf[j]
+            yh[i] = x
+            x = x0
+            for k in range(2):
+                j = 3 * k + i
+                band[j] = band[j] + a_b * (x - band[j])
+                x = x - band[j]
+            yb[i] = x - yh[i]
+        nh = math.sqrt(yh[0] * yh[0] + yh[1] * yh[1] + yh[2] * yh[2])
+        nb = math.sqrt(yb[0] * yb[0] + yb[1] * yb[1] + yb[2] * yb[2])
+        e_hf = s.e_hf * (1.0 - b_env) + w * nh
+        e_band = s.e_band * (1.0 - b_env) + w * nb
+    else:
+        dt = 1.0 / PAPER_RATE
+        a_lp = dt / (cfg.adapt_tau + dt)
+        hf[0:3] = [ax, ay, az]  # the first stage starts at the first sample: every output starts at 0
+        band[0:3] = [ax, ay, az]
+        e_hf = e_band = 0.0
+    c = e_hf - cfg.tr_band_gain * e_band
+    prev = s.c if s.c > 0.0 else 0.0
+    clp = s.clp + a_lp * (prev - s.clp)
+    above = c > cfg.tr_threshold + cfg.tr_adapt_gain * clp
+    ev = above and s.armed and t - s.t_event >= cfg.refractory
+    s.hf, s.band, s.e_hf, s.e_band = tuple(hf), tuple(band), e_hf, e_band
+    s.c, s.clp, s.m_prev, s.t, s.init = c, clp, m, t, True
+    if ev:
+        s.t_event = t
+    s.armed = not above
+    return c, ev
+
+
+def _transient_step(
+    s: PinchState, t: F64, a: F64, cfg: PinchConfig
+) -> tuple[PinchState, F64, NDArray[np.bool_]]:
+    """:func:`_transient_scalar` on B streams at once: ``t`` (B,), ``a`` (B, 3); the same expressions."""
+    ax, ay, az = a[:, 0], a[:, 1], a[:, 2]
+    m = np.sqrt(ax * ax + ay * ay + az * az)
+    ok = np.isfinite(t) & np.isfinite(m) & (~s.init | (t > s.t))
+    init = np.asarray(s.init, bool)
+    dt = np.where(init, t - s.t, 1.0 / PAPER_RATE)
+    dt = np.where(dt <= 0.1, dt, 0.1)
+    a_h, a_b = _alpha(cfg.tr_cutoff, dt), _alpha(cfg.tr_band_cutoff, dt)
+    b_env = dt / (cfg.tr_tau + dt)
+    a_lp = dt / (cfg.adapt_tau + dt)
+    w = PAPER_RATE * dt
+    n = cfg.tr_stages
+    hf, band = list(s.hf), list(s.band)
+    yh, yb = [], []
+    for i, x0 in enumerate((ax, ay, az)):
+        x = x0
+        for k in range(n):
+            j = 3 * k + i
+            start = x0 if k == 0 else 0.0
+            hf[j] = np.where(init, hf[j] + a_h * (x - hf[j]), start)
+            x = x - hf[j]
+        yh.append(x)
+        x = x0
+        for k in range(2):
+            j = 3 * k + i
+            start = x0 if k == 0 else 0.0
+            band[j] = np.where(init, band[j] + a_b * (x - band[j]), start)
+            x = x - band[j]
+        yb.append(x - yh[i])
+    nh = np.sqrt(yh[0] * yh[0] + yh[1] * yh[1] + yh[2] * yh[2])
+    nb = np.sqrt(yb[0] * yb[0] + yb[1] * yb[1] + yb[2] * yb[2])
+    e_hf = np.where(init, s.e_hf * (1.0 - b_env) + w * nh, 0.0)
+    e_band = np.where(init, s.e_band * (1.0 - b_env) + w * nb, 0.0)
+    c = e_hf - cfg.tr_band_gain * e_band
+    prev = np.where(s.c > 0.0, s.c, 0.0)
+    clp = s.clp + a_lp * (prev - s.clp)
+    above = c > cfg.tr_threshold + cfg.tr_adapt_gain * clp
+    ev = above & s.armed & (t - s.t_event >= cfg.refractory) & ok
+    out = PinchState()
+    out.hf = tuple(np.where(ok, h1, h0) for h1, h0 in zip(hf, s.hf, strict=True))
+    out.band = tuple(np.where(ok, b1, b0) for b1, b0 in zip(band, s.band, strict=True))
+    out.e_hf = np.where(ok, e_hf, s.e_hf)
+    out.e_band = np.where(ok, e_band, s.e_band)
+    out.c = np.where(ok, c, s.c)
+    out.clp = np.where(ok, clp, s.clp)
+    out.m_prev = np.where(ok, m, s.m_prev)
+    out.x_prev, out.lp_hp = s.x_prev, s.lp_hp
+    out.t = np.where(ok, t, s.t)
+    out.t_event = np.where(ev, t, s.t_event)
+    out.armed = np.where(ok, ~above, s.armed)
+    out.init = s.init | ok
+    return out, out.c, ev
+
+
+@functools.lru_cache(maxsize=1024)
+def _tr_coeffs(
+    fc: float, fb: float, tau: float, adapt_tau: float, dt: float
+) -> tuple[float, float, float, float]:
+    """Per-``dt`` factors of the transient step (stage alpha, band alpha, envelope leak, adaptive alpha),
+    memoised as :func:`_coeffs`."""
+    return _alpha(fc, dt), _alpha(fb, dt), dt / (tau + dt), dt / (adapt_tau + dt)
+
+
 @functools.lru_cache(maxsize=1024)
 def _coeffs(decay: float, hp_cutoff: float, adapt_tau: float, dt: float) -> tuple[float, float, float]:
     """Per-``dt`` factors of the scalar step (leak, high-pass alpha, adaptive low-pass alpha), memoised:
@@ -180,14 +337,17 @@ def _alpha(fc: float, dt: Lane) -> Lane:
 
 
 # PinchState's fields in the order of ``_ckernels.Pinch.export`` / ``load``
-_NATIVE_FIELDS = ("c", "clp", "m_prev", "x_prev", "lp_hp", "t", "t_event", "armed", "init")
+_NATIVE_FIELDS = (
+    "c", "clp", "m_prev", "x_prev", "lp_hp", "t", "t_event", "armed", "init", "e_hf", "e_band", "hf", "band"
+)  # fmt: skip
+_MODE_CODE = {"gated": 0.0, "reference": 1.0, "transient": 2.0}
 
 
 def native_config(cfg: PinchConfig) -> tuple[float, ...]:
     """``PinchConfig`` as ``_ckernels.Pinch`` takes it: the per-``dt`` factors' constants from the
     functions ``_leak`` / ``_alpha`` use."""
     return (
-        1.0 if cfg.mode == "reference" else 0.0,
+        _MODE_CODE[cfg.mode],
         _leak_rate(cfg.decay),
         _lp_tau(cfg.hp_cutoff),
         float(cfg.adapt_tau),
@@ -196,6 +356,14 @@ def native_config(cfg: PinchConfig) -> tuple[float, ...]:
         float(cfg.adapt_gain),
         float(cfg.refractory),
         1.0 / PAPER_RATE,
+        _lp_tau(cfg.tr_cutoff),
+        _lp_tau(cfg.tr_band_cutoff),
+        float(cfg.tr_tau),
+        float(cfg.tr_band_gain),
+        float(cfg.tr_threshold),
+        float(cfg.tr_adapt_gain),
+        float(cfg.tr_stages),
+        PAPER_RATE,
     )
 
 
@@ -208,8 +376,7 @@ class PinchDetector(_native.CompiledBacked):
 
     def __init__(self, config: PinchConfig | None = None, native: bool = True) -> None:
         self.config = config or PinchConfig()
-        if self.config.mode not in ("reference", "gated"):
-            raise ValueError(f"PinchConfig.mode must be 'reference' or 'gated', not {self.config.mode!r}")
+        self._vector_mode = self.config.mode == "transient"
         self._state = PinchState()
         self._events = 0
         self._attach_default(native)
@@ -252,9 +419,17 @@ class PinchDetector(_native.CompiledBacked):
         """One sample from a float 3-tuple (m/s^2): the score of ``|a|``."""
         if self._c is not None:
             return self._c.push_acc(t, acc)
+        if self._vector_mode:
+            c, ev = _transient_scalar(self._state, t, acc, self.config)
+            if ev:
+                self._events += 1
+            return c, ev
         return self.push_norm(t, math.sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]))
 
     def push_norm(self, t: float, m: float) -> tuple[float, bool]:
+        """One sample of ``|a|`` (reference and gated modes; the transient mode needs the vector)."""
+        if self._vector_mode:
+            raise ValueError("the transient pinch mode takes the accelerometer vector: use push_acc")
         if self._c is not None:
             return self._c.push_norm(t, m)
         c, ev = _pinch_scalar(self._state, t, m, self.config)
@@ -275,6 +450,8 @@ def detect_pinches(
     """Batch form over one stream (N,) or B streams (B, N): (score, event) arrays, equal to streaming."""
     cfg = config or PinchConfig()
     t = np.asarray(t, np.float64)
+    if cfg.mode == "transient":
+        return _detect_transient(t, np.asarray(acc, np.float64), cfg)
     m = acc_norm(acc)
     one = t.ndim == 1
     if one:
@@ -296,4 +473,32 @@ def detect_pinches(
         s.t_event, s.armed, s.init = z - 1e9, np.ones(bsz, bool), np.zeros(bsz, bool)
         for i in range(n):
             s, score[:, i], event[:, i] = _pinch_step(s, t[:, i], m[:, i], cfg, VECTOR)
+    return (score[0], event[0]) if one else (score, event)
+
+
+def _detect_transient(
+    t: NDArray[np.float64], acc: NDArray[np.float64], cfg: PinchConfig
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    one = t.ndim == 1
+    if one:
+        t, acc = t[None], acc[None]
+    if acc.shape != (*t.shape, 3):
+        raise ValueError(f"detect_pinches: t {t.shape} and acc {acc.shape} do not match")
+    bsz, n = t.shape
+    score = np.zeros((bsz, n))
+    event = np.zeros((bsz, n), bool)
+    if bsz == 1:
+        det = PinchDetector(cfg)
+        tl, al = t[0].tolist(), acc[0].tolist()
+        for i in range(n):
+            score[0, i], event[0, i] = det.push_acc(tl[i], tuple(al[i]))
+    else:
+        s = PinchState()
+        z = np.zeros(bsz)
+        s.c, s.clp, s.m_prev, s.x_prev, s.lp_hp, s.t = z, z, z, z, z + GRAVITY, z
+        s.t_event, s.armed, s.init = z - 1e9, np.ones(bsz, bool), np.zeros(bsz, bool)
+        s.hf, s.band = (z,) * (3 * MAX_STAGES), (z,) * 6
+        s.e_hf, s.e_band = z, z
+        for i in range(n):
+            s, score[:, i], event[:, i] = _transient_step(s, t[:, i], acc[:, i], cfg)
     return (score[0], event[0]) if one else (score, event)

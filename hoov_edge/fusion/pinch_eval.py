@@ -136,13 +136,35 @@ def evaluate_simulated(
     return {k: SimPinchScore(len(seeds), *v) for k, v in tot.items()}
 
 
-#: the gated detector's settings ``pinch-eval --loo`` chooses among: base threshold (m/s^2), adaptive gain,
-#: high-pass cut-off (Hz); the shipped default (6, 3, 15) is the one it picks (docs/fusion.md)
-LOO_GRID: dict[str, tuple[float, ...]] = {
-    "gated_threshold": (4.0, 5.0, 6.0, 8.0, 10.0),
-    "adapt_gain": (0.0, 1.0, 2.0, 3.0),
-    "hp_cutoff": (15.0, 30.0, 50.0),
+#: the settings ``pinch-eval --loo`` chooses among, per mode. Gated: base threshold (m/s^2), adaptive gain,
+#: high-pass cut-off (Hz); transient: stage corner (Hz), stages, envelope time constant (s), motion-band
+#: gain, adaptive gain, threshold. The shipped defaults are the in-sample choices (docs/fusion.md).
+LOO_GRIDS: dict[str, dict[str, tuple[float, ...]]] = {
+    "gated": {
+        "gated_threshold": (4.0, 5.0, 6.0, 8.0, 10.0),
+        "adapt_gain": (0.0, 1.0, 2.0, 3.0),
+        "hp_cutoff": (15.0, 30.0, 50.0),
+    },
+    "transient": {
+        "tr_cutoff": (40.0, 50.0, 60.0),
+        "tr_stages": (4.0, 5.0),
+        "tr_tau": (0.01, 0.02),
+        "tr_band_gain": (0.0, 0.1, 0.25),
+        "tr_adapt_gain": (2.0, 3.0),
+        "tr_threshold": (0.5, 0.75, 1.0),
+    },
 }
+LOO_GRID = LOO_GRIDS["gated"]
+_INT_FIELDS = {"tr_stages"}
+
+
+def grid_config(base: PinchConfig, values: dict[str, float]) -> PinchConfig:
+    """``base`` with one grid point's values (integer fields as ints)."""
+    from dataclasses import asdict
+
+    fields = asdict(base)
+    fields.update({k: int(v) if k in _INT_FIELDS else float(v) for k, v in values.items()})
+    return PinchConfig(**fields)
 
 
 class LooRow(TypedDict):
@@ -163,9 +185,11 @@ class LooPooled(TypedDict):
 
 
 class LooResult(TypedDict):
+    mode: str
     grid: dict[str, list[float]]
     order: list[str]
     min_sim_recall: float | None
+    min_sim_precision: float | None
     allowed: int
     simulated: dict[str, dict[str, float]]
     in_sample_choice: str
@@ -207,37 +231,38 @@ def leave_one_out(
     sim_seeds: list[int] | None = None,
     min_sim_recall: float | None = None,
     sim_duration: float = 60.0,
+    mode: str = "gated",
+    min_sim_precision: float | None = None,
+    grid: dict[str, tuple[float, ...]] | None = None,
 ) -> LooResult:
-    """Leave-one-trial-out choice of the gated detector's settings (:data:`LOO_GRID`): for each trial, the
-    setting is chosen on the others (:func:`_choose`) and the held-out trial is scored with it; the
-    in-sample choice uses all of them. With ``sim_seeds`` every setting is also scored on those simulated
-    sessions (recall, precision), and ``min_sim_recall`` keeps only the settings that reach it there (if
-    none does: the one with the highest recall). Returns the per-trial rows and the pooled figures (false
-    events per minute of motion over the trials without taps, taps hit on the tap trials), held-out and
-    in-sample, and each chosen setting's simulated scores."""
+    """Leave-one-trial-out choice of the ``mode`` detector's settings (``grid``, default
+    :data:`LOO_GRIDS` [mode]): for each trial, the setting is chosen on the others (:func:`_choose`) and the
+    held-out trial is scored with it; the in-sample choice uses all of them. With ``sim_seeds`` every
+    setting is also scored on those simulated sessions (recall, precision), and ``min_sim_recall`` /
+    ``min_sim_precision`` keep only the settings that reach them there (if none does: the one with the
+    highest recall among those meeting the precision, or among all). Returns the per-trial rows and the
+    pooled figures (false events per minute of motion over the trials without taps, taps hit on the tap
+    trials), held-out and in-sample, and each chosen setting's simulated scores."""
     from dataclasses import replace
 
-    base = replace(base or PinchConfig(), mode="gated")
-    names = list(LOO_GRID)
-    combos = [
-        dict(zip(names, vals, strict=True)) for vals in itertools.product(*(LOO_GRID[n] for n in names))
-    ]
+    if mode not in LOO_GRIDS:
+        raise ValueError(f"leave_one_out: no grid for mode {mode!r} (known: {sorted(LOO_GRIDS)})")
+    base = replace(base or PinchConfig(), mode=mode)
+    table = grid if grid is not None else LOO_GRIDS[mode]
+    names = list(table)
+    combos = [dict(zip(names, vals, strict=True)) for vals in itertools.product(*(table[n] for n in names))]
     keys = [",".join(f"{c[n]:g}" for n in names) for c in combos]
-    cfgs = {
-        key: replace(
-            base, gated_threshold=c["gated_threshold"], adapt_gain=c["adapt_gain"], hp_cutoff=c["hp_cutoff"]
-        )
-        for key, c in zip(keys, combos, strict=True)
-    }
+    cfgs = {key: grid_config(base, c) for key, c in zip(keys, combos, strict=True)}
     scores = {
         k: [evaluate(tr.t, tr.acc, tr.mask, c, taps=tr.has_taps) for tr in trials] for k, c in cfgs.items()
     }
     sim = evaluate_simulated(sim_seeds, cfgs, sim_duration) if sim_seeds else {}
     allowed = keys
-    if sim and min_sim_recall is not None:
-        allowed = [k for k in keys if sim[k].recall >= min_sim_recall] or [
-            max(keys, key=lambda k: sim[k].recall)
-        ]
+    if sim and (min_sim_recall is not None or min_sim_precision is not None):
+        rmin = -1.0 if min_sim_recall is None else min_sim_recall
+        pmin = -1.0 if min_sim_precision is None else min_sim_precision
+        precise = [k for k in keys if sim[k].precision >= pmin] or keys
+        allowed = [k for k in precise if sim[k].recall >= rmin] or [max(precise, key=lambda k: sim[k].recall)]
     tap = [tr.has_taps for tr in trials]
     n = len(trials)
     chosen_all = _choose(scores, list(range(n)), tap, allowed)
@@ -272,9 +297,11 @@ def leave_one_out(
         }
 
     return {
-        "grid": {k: list(v) for k, v in LOO_GRID.items()},
+        "mode": mode,
+        "grid": {k: list(v) for k, v in table.items()},
         "order": names,
         "min_sim_recall": min_sim_recall,
+        "min_sim_precision": min_sim_precision,
         "allowed": len(allowed),
         "simulated": {k: sim[k].to_dict() for k in sorted(chosen)} if sim else {},
         "in_sample_choice": chosen_all,

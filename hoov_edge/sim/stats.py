@@ -213,7 +213,7 @@ def report(sessions: Sequence[Session], broad: Sequence[Path] = (), ekf: bool = 
             + " ".join(f"{h:7.3f}" for h in hist)
             + f"  {np.mean(d < 3.0):5.3f}  {_pct(d, 50):5.2f}"
         )
-    for mode in ("reference", "gated"):
+    for mode in ("reference", "gated", "transient"):
         pc = PinchCounts()
         for s in sessions:
             pinch_counts(s, counts=pc, mode=mode)
