@@ -108,11 +108,12 @@ def test_transient_mode_sees_a_pinch_across_gravity_and_not_a_flick() -> None:
     rest = np.tile([0.0, G, 0.0], (len(t), 1))
     across = rest.copy()
     k = t >= 1.0
-    across[k, 0] += 12.0 * np.exp(-(t[k] - 1.0) / 0.006) * np.sin(2 * np.pi * 55 * (t[k] - 1.0))
+    across[k, 0] += 16.0 * np.exp(-(t[k] - 1.0) / 0.006) * np.sin(2 * np.pi * 55 * (t[k] - 1.0))
     flick = rest.copy()
     w = (t >= 1.0) & (t < 1.0 + 1 / 8)
     flick[w, 1] += 25.0 * np.sin(2 * np.pi * 8 * (t[w] - 1.0))
     tr, gt = PinchConfig(mode="transient"), PinchConfig(mode="gated")
+    # peaks 1.03 against 0.75 (transient) and 4.5 against 6 m/s^2 (gated): neither is a near miss
     assert detect_pinches(t, across, tr)[1].sum() == 1 and detect_pinches(t, across, gt)[1].sum() == 0
     assert detect_pinches(t, flick, tr)[1].sum() == 0 and detect_pinches(t, flick, gt)[1].sum() >= 1
 

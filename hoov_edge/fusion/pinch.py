@@ -12,7 +12,7 @@ Gated mode: the same leaky score on the *high-passed* magnitude ``h_t = |a_t| - 
 low-pass with cut-off ``hp_cutoff``): reach and arm motion live below a few Hz, a pinch/tap impact is a
 sharp transient. (A veto on the low-passed magnitude was tried and lost taps.)
 
-Transient mode: the accelerometer *vector* through ``tr_stages`` first-order high-pass
+Transient mode (the default): the accelerometer *vector* through ``tr_stages`` first-order high-pass
 stages at ``tr_cutoff`` (each stage ``y = x - lp(x)``), per axis; the envelope of its magnitude
 ``e_t = e_{t-1} (1 - b) + 427 dt |y_t|`` (``b = dt / (tr_tau + dt)``, so the score does not depend on the
 rate); minus ``tr_band_gain`` times the same envelope of the motion band (two stages at
@@ -51,7 +51,7 @@ MAX_STAGES = 6  # transient mode: most high-pass stages (the compiled kernel's s
 
 @dataclass(frozen=True)
 class PinchConfig:
-    mode: str = "gated"  # "reference" | "gated" | "transient"
+    mode: str = "transient"  # "reference" | "gated" | "transient"
     decay: float = 1.07  # D per sample at PAPER_RATE
     threshold: float = 4.9  # m/s^2
     refractory: float = 0.150  # s
