@@ -167,3 +167,25 @@ def test_every_calibrated_litert_build_gets_the_calibration_sessions() -> None:
     assert litert(["fp32", "int16x8"]) and litert(["int8"])
     assert needs_calibration(resolve_profile("cpu-qdq"))
     assert not needs_calibration(resolve_profile("cpu-int8"))
+
+
+def test_accuracy_changes_are_judged_by_their_size() -> None:
+    """A quantised build more than the limit *better* than PyTorch deviates as much as one that is worse:
+    every accuracy-change check (ONNX, LiteRT simulated and real) fails it, either sign."""
+    from hoov_edge.export.report import evaluate_thresholds
+
+    p = resolve_profile("litert")
+    lim = p.thresholds.mean_pos_delta_cm or 0.5
+
+    def failed(delta: float) -> set[str]:
+        rep = {
+            "graphs": {},
+            "accuracy": {"mean_pos_delta_cm": delta},
+            "litert": {"precisions": {"int8": {"mean_pos_delta_cm": delta, "mean_pos_delta_cm_real": delta}}},
+        }
+        checks = [c for c in evaluate_thresholds(rep, p) if "change" in c["name"]]
+        assert len(checks) == 3
+        return {c["name"] for c in checks if not c["passed"]}
+
+    assert failed(0.5 * lim) == failed(-0.5 * lim) == set()
+    assert len(failed(1.2 * lim)) == len(failed(-1.2 * lim)) == 3

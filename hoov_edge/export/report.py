@@ -169,6 +169,13 @@ def _check(name: str, value: float | None, limit: float | None, cmp: str = "<=")
     return {"name": name, "value": value, "limit": limit, "passed": bool(ok)}
 
 
+def _check_change(name: str, value: float | None, limit: float | None) -> ThresholdCheck | None:
+    """A change against the reference (PyTorch, fp32) judged by its size: a quantised build that is
+    more than ``limit`` *better* deviates as much as one that is worse (the sign stays in the report's
+    accuracy section)."""
+    return _check(name, None if value is None else abs(value), limit)
+
+
 def _clean(o: object) -> object:
     """Strict JSON: NaN/inf -> None, numpy -> python."""
     if isinstance(o, dict):
@@ -616,10 +623,12 @@ def evaluate_thresholds(report: dict[str, Any], p: Profile) -> list[ThresholdChe
             )
         )
     checks.append(
-        _check("mean position error change (cm)", acc.get("mean_pos_delta_cm"), th.mean_pos_delta_cm)
+        _check_change("mean position error change (cm)", acc.get("mean_pos_delta_cm"), th.mean_pos_delta_cm)
     )
     if th.rot_delta_deg is not None:
-        checks.append(_check("rotation error change (deg)", acc.get("rot_delta_deg"), th.rot_delta_deg))
+        checks.append(
+            _check_change("rotation error change (deg)", acc.get("rot_delta_deg"), th.rot_delta_deg)
+        )
     if "step" in report["graphs"]:
         checks.append(_check("step graph size (MB)", report["graphs"]["step"]["size_mb"], th.step_size_mb))
         lat = report.get("latency", {}).get("step", {})
@@ -629,7 +638,7 @@ def evaluate_thresholds(report: dict[str, Any], p: Profile) -> list[ThresholdChe
             )
     for prec, row in report.get("litert", {}).get("precisions", {}).items():
         checks.append(
-            _check(
+            _check_change(
                 f"LiteRT {prec}: mean position error change (cm)",
                 row.get("mean_pos_delta_cm"),
                 th.mean_pos_delta_cm or 0.5,
@@ -637,9 +646,9 @@ def evaluate_thresholds(report: dict[str, Any], p: Profile) -> list[ThresholdChe
         )
         if "mean_pos_delta_cm_real" in row:
             checks.append(
-                _check(
+                _check_change(
                     f"LiteRT {prec}: mean position error change on real BROAD motion (cm)",
-                    abs(row["mean_pos_delta_cm_real"]),
+                    row["mean_pos_delta_cm_real"],
                     th.mean_pos_delta_cm or 0.5,
                 )
             )
