@@ -889,6 +889,26 @@ static int Pinch_init(PinchObject *self, PyObject *args, PyObject *kwds)
     return 0;
 }
 
+/* every mode's end of a sample: the score ``sc`` against the threshold ``th``, the refractory period and
+ * the re-arming (an event needs a rise above ``th``); stores the score, its low-pass ``clp`` and ``t``.
+ * Returns the event flag, *score the score */
+static int pinch_fire(PinchObject *s, double t, double sc, double clp, double th, double *score)
+{
+    int above = sc > th;
+    int ev = above && s->armed && t - s->t_event >= s->c[P_REFRACTORY];
+    s->sc = sc;
+    s->clp = clp;
+    s->t = t;
+    s->init = 1;
+    if (ev) {
+        s->t_event = t;
+        s->events += 1;
+    }
+    s->armed = !above;
+    *score = sc;
+    return ev;
+}
+
 /* one accelerometer sample of the transient mode (pinch._transient_scalar); m = |a|. Returns the event
  * flag, *score the score */
 static int pinch_transient(PinchObject *s, double t, const double *a, double m, double *score)
@@ -940,22 +960,10 @@ static int pinch_transient(PinchObject *s, double t, const double *a, double m, 
     double sc = e_hf - c[P_TR_BAND_GAIN] * e_band;
     double prev = s->sc > 0.0 ? s->sc : 0.0;
     double clp = s->clp + a_lp * (prev - s->clp);
-    int above = sc > c[P_TR_THRESHOLD] + c[P_TR_ADAPT_GAIN] * clp;
-    int ev = above && s->armed && t - s->t_event >= c[P_REFRACTORY];
     s->e_hf = e_hf;
     s->e_band = e_band;
-    s->sc = sc;
-    s->clp = clp;
     s->m_prev = m;
-    s->t = t;
-    s->init = 1;
-    if (ev) {
-        s->t_event = t;
-        s->events += 1;
-    }
-    s->armed = !above;
-    *score = sc;
-    return ev;
+    return pinch_fire(s, t, sc, clp, c[P_TR_THRESHOLD] + c[P_TR_ADAPT_GAIN] * clp, score);
 }
 
 /* one sample of |a| (pinch._pinch_scalar; reference and gated modes): returns the event flag, *score the
@@ -989,23 +997,11 @@ static int pinch_step(PinchObject *s, double t, double m, double *score)
     }
     double sc = s->sc * leak + d;
     double clp = s->clp + a_lp * (s->sc - s->clp);
-    double th = ref ? c[P_THRESHOLD] : c[P_GATED_THRESHOLD] + c[P_ADAPT_GAIN] * clp;
-    int above = sc > th;
-    int ev = above && s->armed && t - s->t_event >= c[P_REFRACTORY];
-    s->clp = clp;
-    s->sc = sc;
     s->m_prev = m;
     s->x_prev = x;
     s->lp_hp = lp_hp;
-    s->t = t;
-    s->init = 1;
-    if (ev) {
-        s->t_event = t;
-        s->events += 1;
-    }
-    s->armed = !above;
-    *score = sc;
-    return ev;
+    double th = ref ? c[P_THRESHOLD] : c[P_GATED_THRESHOLD] + c[P_ADAPT_GAIN] * clp;
+    return pinch_fire(s, t, sc, clp, th, score);
 }
 
 /* one accelerometer sample (m/s^2) in any mode */

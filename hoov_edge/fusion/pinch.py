@@ -416,7 +416,8 @@ class PinchDetector(_native.CompiledBacked):
         return self.push_acc(float(t), (ax, ay, az))
 
     def push_acc(self, t: float, acc: tuple) -> tuple[float, bool]:
-        """One sample from a float 3-tuple (m/s^2): the score of ``|a|``."""
+        """One sample from a float 3-tuple (m/s^2): the score of ``|a|`` (reference, gated) or of the vector
+        (transient)."""
         if self._c is not None:
             return self._c.push_acc(t, acc)
         if self._vector_mode:
@@ -450,55 +451,34 @@ def detect_pinches(
     """Batch form over one stream (N,) or B streams (B, N): (score, event) arrays, equal to streaming."""
     cfg = config or PinchConfig()
     t = np.asarray(t, np.float64)
-    if cfg.mode == "transient":
-        return _detect_transient(t, np.asarray(acc, np.float64), cfg)
-    m = acc_norm(acc)
+    vec = cfg.mode == "transient"  # the vector, else |a|
+    x = np.asarray(acc, np.float64) if vec else acc_norm(acc)
     one = t.ndim == 1
     if one:
-        t, m = t[None], m[None]
-    if m.shape != t.shape:
+        t, x = t[None], x[None]
+    if x.shape != ((*t.shape, 3) if vec else t.shape):
         raise ValueError(f"detect_pinches: t {t.shape} and acc {np.shape(acc)} do not match")
     bsz, n = t.shape
     score = np.zeros((bsz, n))
     event = np.zeros((bsz, n), bool)
     if bsz == 1:
         det = PinchDetector(cfg)
-        tl, ml = t[0].tolist(), m[0].tolist()
-        for i in range(n):
-            score[0, i], event[0, i] = det.push_norm(tl[i], ml[i])
+        tl, xl = t[0].tolist(), x[0].tolist()
+        if vec:
+            for i in range(n):
+                score[0, i], event[0, i] = det.push_acc(tl[i], tuple(xl[i]))
+        else:
+            for i in range(n):
+                score[0, i], event[0, i] = det.push_norm(tl[i], xl[i])
     else:
         s = PinchState()
         z = np.zeros(bsz)
         s.c, s.clp, s.m_prev, s.x_prev, s.lp_hp, s.t = z, z, z, z, z + GRAVITY, z
         s.t_event, s.armed, s.init = z - 1e9, np.ones(bsz, bool), np.zeros(bsz, bool)
+        s.hf, s.band, s.e_hf, s.e_band = (z,) * (3 * MAX_STAGES), (z,) * 6, z, z
         for i in range(n):
-            s, score[:, i], event[:, i] = _pinch_step(s, t[:, i], m[:, i], cfg, VECTOR)
-    return (score[0], event[0]) if one else (score, event)
-
-
-def _detect_transient(
-    t: NDArray[np.float64], acc: NDArray[np.float64], cfg: PinchConfig
-) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    one = t.ndim == 1
-    if one:
-        t, acc = t[None], acc[None]
-    if acc.shape != (*t.shape, 3):
-        raise ValueError(f"detect_pinches: t {t.shape} and acc {acc.shape} do not match")
-    bsz, n = t.shape
-    score = np.zeros((bsz, n))
-    event = np.zeros((bsz, n), bool)
-    if bsz == 1:
-        det = PinchDetector(cfg)
-        tl, al = t[0].tolist(), acc[0].tolist()
-        for i in range(n):
-            score[0, i], event[0, i] = det.push_acc(tl[i], tuple(al[i]))
-    else:
-        s = PinchState()
-        z = np.zeros(bsz)
-        s.c, s.clp, s.m_prev, s.x_prev, s.lp_hp, s.t = z, z, z, z, z + GRAVITY, z
-        s.t_event, s.armed, s.init = z - 1e9, np.ones(bsz, bool), np.zeros(bsz, bool)
-        s.hf, s.band = (z,) * (3 * MAX_STAGES), (z,) * 6
-        s.e_hf, s.e_band = z, z
-        for i in range(n):
-            s, score[:, i], event[:, i] = _transient_step(s, t[:, i], acc[:, i], cfg)
+            if vec:
+                s, score[:, i], event[:, i] = _transient_step(s, t[:, i], x[:, i], cfg)
+            else:
+                s, score[:, i], event[:, i] = _pinch_step(s, t[:, i], x[:, i], cfg, VECTOR)
     return (score[0], event[0]) if one else (score, event)
