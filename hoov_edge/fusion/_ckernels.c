@@ -1038,28 +1038,12 @@ static PyObject *Pinch_push_norm(PinchObject *self, PyObject *const *args, Py_ss
     return Py_BuildValue("(dO)", sc, ev ? Py_True : Py_False);
 }
 
-static PyObject *doubles_tuple(const double *v, int n)
-{
-    PyObject *t = PyTuple_New(n);
-    if (t == NULL)
-        return NULL;
-    for (int i = 0; i < n; i++) {
-        PyObject *f = PyFloat_FromDouble(v[i]);
-        if (f == NULL) {
-            Py_DECREF(t);
-            return NULL;
-        }
-        PyTuple_SET_ITEM(t, i, f);
-    }
-    return t;
-}
-
 /* state: (c, clp, m_prev, x_prev, lp_hp, t, t_event, armed, init, e_hf, e_band, hf, band) as
  * pinch.PinchState's slots (pinch._NATIVE_FIELDS) */
 static PyObject *Pinch_export(PinchObject *self, PyObject *Py_UNUSED(ignored))
 {
-    PyObject *hf = doubles_tuple(self->hf, 3 * PINCH_MAX_STAGES);
-    PyObject *band = hf ? doubles_tuple(self->band, 6) : NULL;
+    PyObject *hf = tuple_of(self->hf, 3 * PINCH_MAX_STAGES);
+    PyObject *band = hf ? tuple_of(self->band, 6) : NULL;
     if (band == NULL) {
         Py_XDECREF(hf);
         return NULL;
