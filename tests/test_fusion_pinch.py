@@ -231,3 +231,18 @@ def test_transient_leave_one_out_and_the_simulated_floors() -> None:
         assert v["precision"] >= pmin and v == sim[k].to_dict()
     with pytest.raises(ValueError, match="no grid"):
         leave_one_out(trials, mode="reference")
+
+
+def test_rate_warning_names_the_streams_the_transient_mode_cannot_see() -> None:
+    from hoov_edge.fusion.pinch import rate_warning
+
+    tr = PinchConfig(mode="transient")
+    assert (
+        rate_warning(tr, 427.0) is None
+        and rate_warning(tr, 285.7) is None
+        and rate_warning(tr, 200.0) is None
+    )
+    w = rate_warning(tr, 100.0)
+    assert w is not None and "100 Hz" in w and "gated" in w
+    assert rate_warning(PinchConfig(mode="gated"), 100.0) is None
+    assert rate_warning(PinchConfig(mode="transient", tr_cutoff=30.0), 100.0) is None  # 100 >= 10/3 x 30

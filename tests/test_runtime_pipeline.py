@@ -184,3 +184,25 @@ def test_headset_that_vanishes_mid_replay_does_not_stall_the_runtime(engine: Ste
     pipe = asyncio.run(body())
     assert pipe.stats.imu_samples == len(short.imu)
     assert pipe.stats.headset_frames > 0
+
+
+def test_a_slow_wristband_gets_the_pinch_rate_warning(
+    engine: StepEngine, caplog: pytest.LogCaptureFixture
+) -> None:
+    """A 100 Hz wristband: the transient pinch detector cannot see its band, so the runtime says so (log
+    and ``stats.pinch_warning``) and names the gated mode; with ``--pinch-mode gated`` it does not. (No
+    model here: the shipped 427 Hz networks refuse a 100 Hz stream; a network trained at 100 Hz would
+    not.)"""
+    from hoov_edge.runtime.cli import pipeline_config
+
+    slow = simulate_session(5, SimConfig(duration=3.0, imu_rate=100.0))
+    for mode, warned in ((None, True), ("gated", False)):
+        caplog.clear()
+        cfg = pipeline_config(mode)
+        assert cfg.tracker.fusion.pinch.mode == (mode or "transient")
+        res = asyncio.run(replay_through_runtime(slow, None, speed=None, config=cfg))
+        w = res.pipeline.stats.pinch_warning
+        assert (w is not None) == warned
+        assert any("pinch-mode gated" in r.getMessage() for r in caplog.records) == warned
+    fast = simulate_session(5, SimConfig(duration=2.0))
+    assert asyncio.run(replay_through_runtime(fast, engine, speed=None)).pipeline.stats.pinch_warning is None

@@ -46,6 +46,9 @@ GRAVITY = 9.80665
 
 
 MODES = ("reference", "gated", "transient")
+#: the transient mode needs the stream's Nyquist frequency at least 5/3 of its stages' corner (60 Hz: a
+#: stream of >= 200 Hz; the LSM6DSOX band at 417 Hz and BROAD's 286 Hz pass, a watch's 100 Hz does not)
+TRANSIENT_MIN_RATE_PER_HZ = 10.0 / 3.0
 MAX_STAGES = 6  # transient mode: most high-pass stages (the compiled kernel's state has room for these)
 
 
@@ -81,6 +84,18 @@ class PinchConfig:
 
     def with_mode(self, mode: str) -> PinchConfig:
         return replace(self, mode=mode)
+
+
+def rate_warning(cfg: PinchConfig, rate_hz: float) -> str | None:
+    """Why ``cfg`` cannot detect pinches in a stream sampled at ``rate_hz`` (None: it can)."""
+    if cfg.mode != "transient" or not rate_hz < TRANSIENT_MIN_RATE_PER_HZ * cfg.tr_cutoff:
+        return None
+    need = TRANSIENT_MIN_RATE_PER_HZ * cfg.tr_cutoff
+    return (
+        f"the wristband samples at {rate_hz:.0f} Hz: the transient pinch detector's {cfg.tr_cutoff:g} Hz "
+        f"stages need >= {need:.0f} Hz and will miss pinches; use the gated mode (hoov-edge run "
+        "--pinch-mode gated)"
+    )
 
 
 class PinchState:

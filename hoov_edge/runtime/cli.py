@@ -19,7 +19,7 @@ if TYPE_CHECKING:
     from hoov_edge.data.session import Session
     from hoov_edge.headset.server import HeadsetServer
     from hoov_edge.runtime.engine import StepEngine
-    from hoov_edge.runtime.pipeline import Pipeline
+    from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
     from hoov_edge.runtime.recorder import Recorder
     from hoov_edge.transport.base import Transport
 
@@ -56,6 +56,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     run.add_argument("--duration", type=float, default=60.0, help="--simulate: session length (s)")
     run.add_argument("--seed", type=int, default=0, help="--simulate: session seed")
     run.add_argument("--quiet", action="store_true", help="no status line")
+    run.add_argument(
+        "--pinch-mode",
+        choices=("transient", "gated", "reference"),
+        default=None,
+        help="pinch detector (default transient; gated for a wristband below 200 Hz: docs/fusion.md)",
+    )
     run.set_defaults(func=_cmd_run)
 
     rec = subparsers.add_parser("record", help="record raw wristband + headset streams to a session file")
@@ -215,7 +221,13 @@ async def _run_live(
 
     transport, session, cleanup = _transport(args)
     server = make_server(args, say=lambda m: print(m, file=sys.stderr))
-    rt = Runtime(transport, engine if engine is not None else False, server=server, recorder=recorder)
+    rt = Runtime(
+        transport,
+        engine if engine is not None else False,
+        server=server,
+        recorder=recorder,
+        config=pipeline_config(getattr(args, "pinch_mode", None)),
+    )
     try:
         await rt.start()
     except OSError as exc:
@@ -275,6 +287,19 @@ async def _run_live(
 
 
 # ---------------------------------------------------------------------------------------------- commands
+def pipeline_config(pinch_mode: str | None = None) -> PipelineConfig:
+    """The runtime's configuration with the command line's pinch mode (None: the default)."""
+    from dataclasses import replace
+
+    from hoov_edge.runtime.pipeline import PipelineConfig
+
+    cfg = PipelineConfig()
+    if pinch_mode is not None:
+        fusion = cfg.tracker.fusion
+        cfg.tracker.fusion = replace(fusion, pinch=replace(fusion.pinch, mode=pinch_mode))
+    return cfg
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     engine = load_engine(args.model)
     return event_loop.run(_run_live(args, engine))

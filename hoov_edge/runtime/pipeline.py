@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from hoov_edge.fusion.pinch import rate_warning
 from hoov_edge.fusion.pipeline import ImuBlock
 from hoov_edge.headset.protocol import (
     SOURCE_HOOV,
@@ -104,6 +105,7 @@ class PipelineStats:
     haptics_sent: int = 0
     haptic_acks: int = 0
     device_status: dict[str, Any] = field(default_factory=dict)
+    pinch_warning: str | None = None  # why the pinch detector cannot work at the wristband's rate
     # per block of samples handed to the tracker: blocks that complete a model step (their whole time),
     # the others (their time per sample); e2e: a step block's frame receive -> its poses handed over
     step_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
@@ -359,6 +361,10 @@ class Pipeline:
             if self.device_hello is None or msg.tick_ns != self.device_hello.tick_ns:
                 self.timeline.set_tick_ns(msg.tick_ns)
             self.device_hello = msg
+            why = rate_warning(self.tracker.config.fusion.pinch, msg.sample_rate_hz)
+            if why is not None and why != self.stats.pinch_warning:
+                log.warning("%s", why)
+            self.stats.pinch_warning = why
             self.tracker.set_stream_rate(msg.sample_rate_hz)
             self._configure_resampling(msg.sample_rate_hz)
             if self.recorder is not None:
