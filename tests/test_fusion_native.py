@@ -159,6 +159,9 @@ def test_pinch_compiled_equals_python(mode: str) -> None:
     cfg = PinchConfig(mode=mode)
     py, c = PinchDetector(cfg, native=False), PinchDetector(cfg)
     for t, _gyro, acc in _random_imu(rng, 4000):
+        if rng.random() < 0.05:  # the band's actuator on / off (HAPTIC_ACTIVE)
+            py.inhibit = c.inhibit = not py.inhibit
+        assert py.inhibit == c.inhibit
         assert _bits(py.push_acc(t, acc)) == _bits(c.push_acc(t, acc))
         if mode == "transient":  # the vector only: a second sample 0.1 ms later
             a2 = tuple(float(v) for v in rng.normal(0.0, 6.0, 3))
@@ -166,7 +169,9 @@ def test_pinch_compiled_equals_python(mode: str) -> None:
             continue
         m = float(rng.normal(9.8, 3.0))
         assert _bits(py.push_norm(t + 1e-4, m)) == _bits(c.push_norm(t + 1e-4, m))
-    assert py.events == c.events > 0
+    assert py.events == c.events > 0 and py.suppressed == c.suppressed
+    # (the paper's score stays above its threshold through this stream after the first event)
+    assert py.suppressed > 0 or mode == "reference"
     ps, cs = py.state, c.state
     assert all(_bits(getattr(ps, k)) == _bits(getattr(cs, k)) for k in type(ps).__slots__)
     c.state = ps  # load a Python state, continue identically

@@ -246,3 +246,47 @@ def test_rate_warning_names_the_streams_the_transient_mode_cannot_see() -> None:
     assert w is not None and "100 Hz" in w and "gated" in w
     assert rate_warning(PinchConfig(mode="gated"), 100.0) is None
     assert rate_warning(PinchConfig(mode="transient", tr_cutoff=30.0), 100.0) is None  # 100 >= 10/3 x 30
+
+
+@pytest.mark.parametrize("mode", ["transient", "gated"])
+@pytest.mark.parametrize("native", [True, False])
+def test_inhibit_keeps_the_bands_own_knock_from_firing(mode: str, native: bool) -> None:
+    """The MAX98357A knock (170 Hz, 4 cycles) shakes the accelerometer: it fires the detector unless the
+    samples are inhibited (HAPTIC_ACTIVE); inhibited, it is counted as suppressed, and a pinch 300 ms
+    later still fires."""
+    fs = 427.0
+    t = np.arange(int(1.5 * fs)) / fs
+    acc = np.tile([0.0, G, 0.0], (len(t), 1))
+    knock = (t >= 0.5) & (t < 0.5 + 4 / 170)
+    acc[knock, 2] += 30.0 * np.sin(2 * np.pi * 170 * (t[knock] - 0.5))
+    k = t >= 0.8
+    acc[k, 1] += 30.0 * np.exp(-(t[k] - 0.8) / 0.01) * np.sin(2 * np.pi * 60 * (t[k] - 0.8))
+    flagged = (t >= 0.49) & (t < 0.5 + 4 / 170 + 0.02)  # the knock + the firmware's 20 ms ring-down
+
+    def run(inhibit: bool) -> tuple[list[float], int]:
+        det = PinchDetector(PinchConfig(mode=mode), native=native)
+        times = []
+        for ti, a, f in zip(t.tolist(), acc.tolist(), flagged.tolist(), strict=True):
+            det.inhibit = inhibit and f
+            if det.push(ti, a)[1]:
+                times.append(ti)
+        return times, det.suppressed
+
+    fired, held = run(False)
+    assert held == 0 and len(fired) == 2 and abs(fired[0] - 0.5) < 0.03 and abs(fired[1] - 0.8) < 0.02
+    fired, held = run(True)
+    assert held == 1 and len(fired) == 1 and abs(fired[0] - 0.8) < 0.02
+
+
+def test_inhibit_and_suppressed_survive_copy_and_pickle() -> None:
+    import copy
+    import pickle
+
+    det = PinchDetector(PinchConfig())
+    det.inhibit = True
+    t, acc = _tap_signal(427.0, [1.0])
+    for ti, a in zip(t.tolist(), acc.tolist(), strict=True):
+        det.push(ti, a)
+    assert det.suppressed == 1 and det.events == 0
+    for clone in (copy.deepcopy(det), pickle.loads(pickle.dumps(det))):
+        assert clone.inhibit and clone.suppressed == 1 and clone.events == 0

@@ -206,3 +206,36 @@ def test_a_slow_wristband_gets_the_pinch_rate_warning(
         assert any("pinch-mode gated" in r.getMessage() for r in caplog.records) == warned
     fast = simulate_session(5, SimConfig(duration=2.0))
     assert asyncio.run(replay_through_runtime(fast, engine, speed=None)).pipeline.stats.pinch_warning is None
+
+
+def test_haptic_active_batches_fire_no_pinch() -> None:
+    """The wristband flags the IMU batches its own actuator shook (HAPTIC_ACTIVE): no pinch event fires on
+    them, so a knock cannot confirm itself; the others still fire, and each one held back is counted."""
+    from dataclasses import replace
+
+    from hoov_edge.runtime.pipeline import Pipeline
+    from hoov_edge.transport.codec import IMU_FLAG_HAPTIC_ACTIVE
+    from hoov_edge.transport.replay import ReplayTransport, wire_schedule
+
+    s = simulate_session(31, SimConfig(duration=20.0))
+    t = np.asarray(s.imu.t)
+
+    async def run(flag_at: list[float]) -> Pipeline:
+        tr = ReplayTransport(s, speed=None)
+        for te in flag_at:  # the batches within 20 ms of each time
+            for b in range(len(tr.batches)):
+                if abs(float(t[min(4 * b, len(t) - 1)]) - te) < 0.02:
+                    tr.batches[b] = replace(tr.batches[b], flags=tr.batches[b].flags | IMU_FLAG_HAPTIC_ACTIVE)
+        tr.schedule = wire_schedule(tr.hello, tr.batches, tr.hello_every_s)
+        pipe = Pipeline(tr, engine=None, config=PipelineConfig(keep_outputs=True))
+        await pipe.run()
+        return pipe
+
+    clean = event_loop.run(run([]))
+    times = [e.t - clean.transport.stream_offset for e in clean.pinch_events]  # type: ignore[attr-defined]
+    assert len(times) >= 2 and clean.tracker.fusion.pinch.suppressed == 0
+    one = event_loop.run(run(times[:1]))
+    assert one.stats.pinches == len(times) - 1 and one.tracker.fusion.pinch.suppressed == 1
+    assert [round(e.t, 6) for e in one.pinch_events] == [round(e.t, 6) for e in clean.pinch_events[1:]]
+    every = event_loop.run(run(times))
+    assert every.stats.pinches == 0 and every.tracker.fusion.pinch.suppressed == len(times)

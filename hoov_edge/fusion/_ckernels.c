@@ -15,6 +15,7 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #if defined(__clang__)
@@ -842,7 +843,9 @@ typedef struct {
     double hf[3 * PINCH_MAX_STAGES];    /* low-pass state of high-pass stage k, axis i at [3 k + i] (m/s^2) */
     double band[6];                     /* the motion band's two stages, same layout (m/s^2) */
     int armed, init, mode, stages;
-    long long events; /* events fired since construction (PinchDetector.events) */
+    int inhibit;          /* the wristband's actuator is on (HAPTIC_ACTIVE): no event fires */
+    long long events;     /* events fired since construction (PinchDetector.events) */
+    long long suppressed; /* events held back by inhibit (PinchDetector.suppressed) */
 } PinchObject;
 
 /* (1/D) ** (PAPER_RATE dt) by the Taylor series of exp(-x/16) squared four times (pinch._leak) */
@@ -886,16 +889,21 @@ static int Pinch_init(PinchObject *self, PyObject *args, PyObject *kwds)
     self->stages = (int)ns;
     pinch_reset(self);
     self->events = 0;
+    self->suppressed = 0;
+    self->inhibit = 0;
     return 0;
 }
 
-/* every mode's end of a sample: the score ``sc`` against the threshold ``th``, the refractory period and
- * the re-arming (an event needs a rise above ``th``); stores the score, its low-pass ``clp`` and ``t``.
- * Returns the event flag, *score the score */
+/* every mode's end of a sample (pinch._fire): the score ``sc`` against the threshold ``th``, the
+ * refractory period, the re-arming (an event needs a rise above ``th``) and the inhibit; stores the score,
+ * its low-pass ``clp`` and ``t``. Returns the event flag, *score the score */
 static int pinch_fire(PinchObject *s, double t, double sc, double clp, double th, double *score)
 {
     int above = sc > th;
-    int ev = above && s->armed && t - s->t_event >= s->c[P_REFRACTORY];
+    int cand = above && s->armed && t - s->t_event >= s->c[P_REFRACTORY];
+    int ev = cand && !s->inhibit;
+    if (cand && s->inhibit)
+        s->suppressed += 1;
     s->sc = sc;
     s->clp = clp;
     s->t = t;
@@ -1093,26 +1101,49 @@ static PyMethodDef Pinch_methods[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static PyObject *Pinch_get_events(PinchObject *self, void *Py_UNUSED(closure))
+/* the event counters (events, suppressed): the closure is the field's offset in PinchObject */
+static PyObject *Pinch_get_count(PinchObject *self, void *closure)
 {
-    return PyLong_FromLongLong(self->events);
+    return PyLong_FromLongLong(*(long long *)((char *)self + (size_t)closure));
 }
 
-static int Pinch_set_events(PinchObject *self, PyObject *v, void *Py_UNUSED(closure))
+static int Pinch_set_count(PinchObject *self, PyObject *v, void *closure)
 {
     if (v == NULL) {
-        PyErr_SetString(PyExc_AttributeError, "events cannot be deleted");
+        PyErr_SetString(PyExc_AttributeError, "a pinch counter cannot be deleted");
         return -1;
     }
     long long n = PyLong_AsLongLong(v);
     if (n == -1 && PyErr_Occurred())
         return -1;
-    self->events = n;
+    *(long long *)((char *)self + (size_t)closure) = n;
+    return 0;
+}
+
+static PyObject *Pinch_get_inhibit(PinchObject *self, void *Py_UNUSED(closure))
+{
+    return PyBool_FromLong(self->inhibit);
+}
+
+static int Pinch_set_inhibit(PinchObject *self, PyObject *v, void *Py_UNUSED(closure))
+{
+    if (v == NULL) {
+        PyErr_SetString(PyExc_AttributeError, "inhibit cannot be deleted");
+        return -1;
+    }
+    int on = PyObject_IsTrue(v);
+    if (on < 0)
+        return -1;
+    self->inhibit = on;
     return 0;
 }
 
 static PyGetSetDef Pinch_getset[] = {
-    {"events", (getter)Pinch_get_events, (setter)Pinch_set_events, "events fired", NULL},
+    {"events", (getter)Pinch_get_count, (setter)Pinch_set_count, "events fired",
+     (void *)offsetof(PinchObject, events)},
+    {"suppressed", (getter)Pinch_get_count, (setter)Pinch_set_count, "events held back by inhibit",
+     (void *)offsetof(PinchObject, suppressed)},
+    {"inhibit", (getter)Pinch_get_inhibit, (setter)Pinch_set_inhibit, "no event fires while set", NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
 
@@ -1187,7 +1218,7 @@ static PyObject *x_row(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize
 }
 
 /* ==================================================================== the head-pose spline */
-#define KERNEL_ABI 5 /* hoov_edge.fusion.native.KERNEL_ABI */
+#define KERNEL_ABI 6 /* hoov_edge.fusion.native.KERNEL_ABI */
 #define HEAD_MAX 256 /* frames; ResampleConfig.buffer must not exceed it (checked at construction) */
 enum { H_OK = 0, H_EXTRAPOLATED = 1, H_HELD = 2, H_NONE = 3 };
 

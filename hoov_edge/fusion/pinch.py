@@ -125,7 +125,7 @@ class PinchState:
 def _pinch_step(s: PinchState, t: Lane, m: Lane, cfg: PinchConfig, ops: Ops) -> tuple[PinchState, Lane, Mask]:
     """One sample of ``|a|`` (m/s^2) at time ``t``: returns (state, score, event). Vector lanes."""
     if not ops.vector:
-        c, ev = _pinch_scalar(s, t, m, cfg)
+        c, ev, _ = _pinch_scalar(s, t, m, cfg)
         return s, c, ev
     ok = np.isfinite(t) & np.isfinite(m) & (~s.init | (t > s.t))
     m = np.where(ok, m, s.m_prev)
@@ -157,10 +157,13 @@ def _pinch_step(s: PinchState, t: Lane, m: Lane, cfg: PinchConfig, ops: Ops) -> 
     return out, out.c, ev
 
 
-def _pinch_scalar(s: PinchState, t: float, m: float, cfg: PinchConfig) -> tuple[float, bool]:
-    """Scalar form of :func:`_pinch_step` (same arithmetic; ``s`` updated in place)."""
+def _pinch_scalar(
+    s: PinchState, t: float, m: float, cfg: PinchConfig, inhibit: bool = False
+) -> tuple[float, bool, bool]:
+    """Scalar form of :func:`_pinch_step` (same arithmetic; ``s`` updated in place); ``inhibit``: no event
+    on this sample (see :func:`_fire`)."""
     if not (math.isfinite(t) and math.isfinite(m)) or (s.init and not t > s.t):
-        return s.c, False
+        return s.c, False, False
     if s.init:
         dt = t - s.t
         if not dt <= 0.1:
@@ -181,22 +184,34 @@ def _pinch_scalar(s: PinchState, t: float, m: float, cfg: PinchConfig) -> tuple[
         th = cfg.threshold
     else:
         th = cfg.gated_threshold + cfg.adapt_gain * clp
+    s.m_prev, s.x_prev, s.lp_hp = m, x, lp_hp
+    return _fire(s, t, c, clp, th, cfg.refractory, inhibit)
+
+
+def _fire(
+    s: PinchState, t: float, c: float, clp: float, th: float, refractory: float, inhibit: bool
+) -> tuple[float, bool, bool]:
+    """Every mode's end of a sample: score ``c`` against threshold ``th``, the refractory period and the
+    re-arming (a transient above the threshold is consumed, fired, refractory or inhibited); stores
+    ``c``, ``clp`` and ``t``. Returns (score, event, suppressed: an event ``inhibit`` held back)."""
     above = c > th
-    ev = above and s.armed and t - s.t_event >= cfg.refractory
-    s.clp = clp
-    s.c, s.m_prev, s.x_prev, s.lp_hp, s.t, s.init = c, m, x, lp_hp, t, True
+    cand = above and s.armed and t - s.t_event >= refractory
+    ev = cand and not inhibit
+    s.c, s.clp, s.t, s.init = c, clp, t, True
     if ev:
         s.t_event = t
-    s.armed = not above  # a transient above the threshold is consumed, fired or (refractory) not
-    return c, ev
+    s.armed = not above
+    return c, ev, cand and inhibit
 
 
-def _transient_scalar(s: PinchState, t: float, a: tuple, cfg: PinchConfig) -> tuple[float, bool]:
+def _transient_scalar(
+    s: PinchState, t: float, a: tuple, cfg: PinchConfig, inhibit: bool = False
+) -> tuple[float, bool, bool]:
     """One accelerometer sample (m/s^2 3-tuple) of the transient mode; ``s`` updated in place."""
     ax, ay, az = a
     m = math.sqrt(ax * ax + ay * ay + az * az)
     if not (math.isfinite(t) and math.isfinite(m)) or (s.init and not t > s.t):
-        return s.c, False
+        return s.c, False, False
     n = cfg.tr_stages
     hf, band = list(s.hf), list(s.band)
     if s.init:
@@ -232,14 +247,8 @@ def _transient_scalar(s: PinchState, t: float, a: tuple, cfg: PinchConfig) -> tu
     c = e_hf - cfg.tr_band_gain * e_band
     prev = s.c if s.c > 0.0 else 0.0
     clp = s.clp + a_lp * (prev - s.clp)
-    above = c > cfg.tr_threshold + cfg.tr_adapt_gain * clp
-    ev = above and s.armed and t - s.t_event >= cfg.refractory
-    s.hf, s.band, s.e_hf, s.e_band = tuple(hf), tuple(band), e_hf, e_band
-    s.c, s.clp, s.m_prev, s.t, s.init = c, clp, m, t, True
-    if ev:
-        s.t_event = t
-    s.armed = not above
-    return c, ev
+    s.hf, s.band, s.e_hf, s.e_band, s.m_prev = tuple(hf), tuple(band), e_hf, e_band, m
+    return _fire(s, t, c, clp, cfg.tr_threshold + cfg.tr_adapt_gain * clp, cfg.refractory, inhibit)
 
 
 def _transient_step(
@@ -394,17 +403,39 @@ class PinchDetector(_native.CompiledBacked):
         self._vector_mode = self.config.mode == "transient"
         self._state = PinchState()
         self._events = 0
+        self._suppressed = 0
+        self._inhibit = False
         self._attach_default(native)
 
     def attach(self, mod: ModuleType) -> None:
-        """Continue on the compiled kernel of ``mod`` (state and event count carry over)."""
+        """Continue on the compiled kernel of ``mod`` (state and counts carry over)."""
         c = mod.Pinch(native_config(self.config))
         c.load(*(getattr(self._state, k) for k in _NATIVE_FIELDS))
-        c.events = self._events
+        c.events, c.suppressed, c.inhibit = self._events, self._suppressed, self._inhibit
         self._c = c
 
     def _python_state(self) -> dict[str, object]:
-        return {"_state": self.state, "_events": self.events}
+        return {"_state": self.state, "_events": self.events, "_suppressed": self.suppressed,
+                "_inhibit": self.inhibit}  # fmt: skip
+
+    @property
+    def inhibit(self) -> bool:
+        """True while the wristband's own actuator shakes the accelerometer (the IMU batches' flag
+        ``HAPTIC_ACTIVE``): the score runs on, but no event fires (each one held back counts in
+        :attr:`suppressed`), so a knock cannot confirm itself."""
+        return self._inhibit if self._c is None else bool(self._c.inhibit)
+
+    @inhibit.setter
+    def inhibit(self, on: bool) -> None:
+        if self._c is None:
+            self._inhibit = bool(on)
+        else:
+            self._c.inhibit = bool(on)
+
+    @property
+    def suppressed(self) -> int:
+        """Events held back by :attr:`inhibit`."""
+        return self._suppressed if self._c is None else int(self._c.suppressed)
 
     @property
     def state(self) -> PinchState:
@@ -436,9 +467,9 @@ class PinchDetector(_native.CompiledBacked):
         if self._c is not None:
             return self._c.push_acc(t, acc)
         if self._vector_mode:
-            c, ev = _transient_scalar(self._state, t, acc, self.config)
-            if ev:
-                self._events += 1
+            c, ev, held = _transient_scalar(self._state, t, acc, self.config, self._inhibit)
+            self._events += ev
+            self._suppressed += held
             return c, ev
         return self.push_norm(t, math.sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]))
 
@@ -448,9 +479,9 @@ class PinchDetector(_native.CompiledBacked):
             raise ValueError("the transient pinch mode takes the accelerometer vector: use push_acc")
         if self._c is not None:
             return self._c.push_norm(t, m)
-        c, ev = _pinch_scalar(self._state, t, m, self.config)
-        if ev:
-            self._events += 1
+        c, ev, held = _pinch_scalar(self._state, t, m, self.config, self._inhibit)
+        self._events += ev
+        self._suppressed += held
         return c, ev
 
 

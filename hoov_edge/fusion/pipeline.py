@@ -102,9 +102,11 @@ class ImuBlock:
     ``t``: host times (s), a list of floats; ``imu``: float64 (n, 6), C-contiguous, acc
     (m/s^2) then gyro (rad/s) in the sensor frame; ``recv_wall``: when the frame arrived (host monotonic
     s); ``start``: the first sample not yet processed (the runtime's merge advances it); ``finite``:
-    per-sample all-six-finite flags, None when every sample is finite."""
+    per-sample all-six-finite flags, None when every sample is finite; ``haptic``: the wristband's
+    actuator ran during these samples (its IMU batch flag ``HAPTIC_ACTIVE``): no pinch event fires on
+    them (:attr:`PinchDetector.inhibit <hoov_edge.fusion.pinch.PinchDetector.inhibit>`)."""
 
-    __slots__ = ("finite", "imu", "recv_wall", "start", "t")
+    __slots__ = ("finite", "haptic", "imu", "recv_wall", "start", "t")
 
     def __init__(
         self, t: list[float], imu: NDArray[np.float64], recv_wall: float = 0.0, all_finite: bool = False
@@ -118,6 +120,7 @@ class ImuBlock:
         self.imu = imu
         self.recv_wall = recv_wall
         self.start = 0
+        self.haptic = False
         self.finite: list[bool] | None = None
         if not all_finite:
             fin = np.isfinite(imu).all(axis=1)
@@ -240,6 +243,7 @@ class StreamingFusion:
         self._mul_conj = _mul_conj_py if mod is None else mod.q_mul_conj
         self._fuse_block = None if mod is None else mod.fuse_block
         self.block_events = 0  # pinch events in the last push_block call
+        self._haptic = False  # the pinch detector's inhibit, as the last block set it
         self._x_rows_c = None if mod is None else mod.x_rows
         self._delay = cfg.resample.delay
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
@@ -420,6 +424,8 @@ class StreamingFusion:
         t = blk.t
         if self._pending:
             self._apply_due(t[i0])
+        if blk.haptic != self._haptic:
+            self._haptic = self.pinch.inhibit = blk.haptic
         pend = self._pending
         due = pend[0][0] + self.config.resample.latency if pend else math.inf
         fuse = self._fuse_block

@@ -280,7 +280,8 @@ async def _run_live(
     print(
         f"\n{pipe.stats.imu_samples} IMU samples, {pipe.health.lost_samples} lost, "
         f"{pipe.stats.poses_out} poses, "
-        f"{pipe.stats.pinches} pinches, {pipe.tracker.stats.steps} model steps",
+        f"{pipe.stats.pinches} pinches ({pipe.tracker.fusion.pinch.suppressed} held back while the band's "
+        f"actuator ran), {pipe.tracker.stats.steps} model steps",
         file=sys.stderr,
     )
     return 0
