@@ -76,3 +76,31 @@ def test_simulator_stream_and_haptic_ack(sim_binary: Path, tmp_path: Path) -> No
     asyncio.run(body())
     text = log.read_text()
     assert "cmd,77," in text and "knock,77," in text, "the simulator did not play the knock"
+
+
+def test_the_bands_own_knocks_fire_no_pinch_end_to_end(
+    sim_binary: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The firmware simulator plays a knock every 0.9 s (as if a headset app asked for it) and its FAKE
+    actuator coupling shakes the accelerometer at 170 Hz; its synthetic motion carries a pinch-like
+    transient every 2 s. Through SerialTransport and the runtime (no model): the knocks fire no pinch,
+    because the firmware flags those batches HAPTIC_ACTIVE; with the flag ignored they do."""
+    from hoov_edge.headset.server import HeadsetServer
+    from hoov_edge.runtime import pipeline as pipeline_mod
+    from hoov_edge.runtime.live import Runtime
+
+    async def body() -> tuple[int, int, int]:
+        with FirmwareSimulator(sim_binary, duration_s=0, knock_every_s=0.9, knock_shake=20.0) as sim:
+            rt = Runtime(sim.transport(), False, server=HeadsetServer(port=0))
+            await rt.start()
+            asyncio.get_running_loop().call_later(6.5, rt.stop)
+            await rt.run(on_status=None)
+            p = rt.pipeline
+            return p.stats.pinches, p.tracker.fusion.pinch.suppressed, p.stats.imu_samples
+
+    pinches, held, n = asyncio.run(body())
+    assert n > 2000 and held >= 3  # the knocks were seen and held back
+    assert 2 <= pinches <= 4  # the synthetic transients at 1, 3, 5 s of streaming (one may fall outside)
+    monkeypatch.setattr(pipeline_mod, "IMU_FLAG_HAPTIC_ACTIVE", 0)  # a host that ignores the flag
+    pinches_raw, held_raw, _ = asyncio.run(body())
+    assert held_raw == 0 and pinches_raw >= pinches + 3

@@ -79,7 +79,7 @@ static void usage(void)
 		"usage: hoov_sim [--pty | --port PATH] [--duration S] [--fast] [--motion FILE.csv]\n"
 		"                [--log FILE] [--device-id N] [--freq-fine N] [--spf N] [--wait-host]\n"
 		"                [--stats FILE] [--clock us|rtc|frozen] [--clock-start-us N] [--clock-ppm P]\n"
-		"                [--knock-every S] [--no-audio-lock] [--fake-odd-parity]\n"
+		"                [--knock-every S] [--knock-shake A] [--no-audio-lock] [--fake-odd-parity]\n"
 		"  --pty          create a pseudo-terminal, print its slave path on stdout, stream there\n"
 		"  --port PATH    stream to an existing tty/pty\n"
 		"  (neither)      stream to stdout, commands from stdin\n"
@@ -93,6 +93,8 @@ static void usage(void)
 		"  --clock-start-us N  device time at start (e.g. 4294000000 to cross the 2^32 wrap)\n"
 		"  --clock-ppm P  device clock rate error against the IMU/I2S clock, ppm\n"
 		"  --knock-every S  issue a HAPTIC (delay 20 ms) every S s of true time, as if a host sent it\n"
+		"  --knock-shake A  FAKE coupling of the actuator into the accelerometer: while a knock plays, a\n"
+		"                 170 Hz sine of A m/s^2 on the sensor z axis (default 0: none)\n"
 		"  --no-audio-lock  label audio blocks by adding 1 ms per block (no lock to the device clock)\n"
 		"  --fake-odd-parity  the FAKE IMU sets TAG_PARITY to odd parity (counted, not dropped)\n");
 }
@@ -178,6 +180,17 @@ static void synthetic(uint64_t k, double rate, double acc[3], double gyro[3])
 	}
 }
 
+/* FAKE mechanical coupling (--knock-shake): while the band's knock plays (its scheduled start to end,
+ * device time t_us), the actuator shakes the accelerometer with a 170 Hz sine of amp m/s^2 on sensor z */
+static void knock_coupling(hoov_band_t *b, uint32_t t_us, double amp, double acc[3])
+{
+	const uint32_t s = (uint32_t)atomic_load(&b->knock_start);
+	const uint32_t e = (uint32_t)atomic_load(&b->knock_end);
+	if (e != s && (int32_t)(t_us - s) >= 0 && (int32_t)(e - t_us) > 0) {
+		acc[2] += amp * sin(2.0 * M_PI * 170.0 * (double)(t_us - s) * 1e-6);
+	}
+}
+
 static int write_all(int fd, const uint8_t *p, size_t n, uint64_t *bytes)
 {
 	while (n > 0) {
@@ -230,6 +243,7 @@ int main(int argc, char **argv)
 	int freq_fine = 17;
 	int spf = 4;
 	double knock_every = 0.0;
+	double knock_shake = 0.0; /* m/s^2 */
 	bool audio_lock = true;
 	bool odd_parity = false;
 
@@ -276,6 +290,8 @@ int main(int argc, char **argv)
 			g_clock_ppm = strtod(argv[++i], NULL);
 		} else if (strcmp(a, "--knock-every") == 0 && has) {
 			knock_every = strtod(argv[++i], NULL);
+		} else if (strcmp(a, "--knock-shake") == 0 && has) {
+			knock_shake = strtod(argv[++i], NULL);
 		} else if (strcmp(a, "--no-audio-lock") == 0) {
 			audio_lock = false;
 		} else if (strcmp(a, "--fake-odd-parity") == 0) {
@@ -291,6 +307,10 @@ int main(int argc, char **argv)
 	}
 	if (freq_fine < -128 || freq_fine > 127 || spf < 1 || spf > 8 || duration < 0.0 || !isfinite(duration)) {
 		fprintf(stderr, "hoov_sim: --freq-fine must be -128..127, --spf 1..8, --duration >= 0\n");
+		return 2;
+	}
+	if (!(knock_shake >= 0.0 && knock_shake <= 100.0)) {
+		fprintf(stderr, "hoov_sim: --knock-shake must be 0..100 m/s^2\n");
 		return 2;
 	}
 	if (use_pty && port != NULL) {
@@ -411,6 +431,9 @@ int main(int argc, char **argv)
 					memcpy(g, s + 3, sizeof(g));
 				} else {
 					synthetic(samples_made, rate, a, g);
+				}
+				if (knock_shake > 0.0) {
+					knock_coupling(&band, device_us((double)samples_made / rate), knock_shake, a);
 				}
 				fake_lsm6dsox_step_si(&fake, a, g);
 				samples_made++;

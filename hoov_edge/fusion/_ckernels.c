@@ -967,7 +967,7 @@ static int pinch_transient(PinchObject *s, double t, const double *a, double m, 
     }
     double sc = e_hf - c[P_TR_BAND_GAIN] * e_band;
     double prev = s->sc > 0.0 ? s->sc : 0.0;
-    double clp = s->clp + a_lp * (prev - s->clp);
+    double clp = s->inhibit ? s->clp : s->clp + a_lp * (prev - s->clp); /* a knock is no motion */
     s->e_hf = e_hf;
     s->e_band = e_band;
     s->m_prev = m;
@@ -1004,7 +1004,7 @@ static int pinch_step(PinchObject *s, double t, double m, double *score)
         d = 0.0;
     }
     double sc = s->sc * leak + d;
-    double clp = s->clp + a_lp * (s->sc - s->clp);
+    double clp = s->inhibit ? s->clp : s->clp + a_lp * (s->sc - s->clp); /* a knock is no motion */
     s->m_prev = m;
     s->x_prev = x;
     s->lp_hp = lp_hp;

@@ -179,7 +179,7 @@ def _pinch_scalar(
         x = m if cfg.mode == "reference" else m - lp_hp
         d = 0.0
     c = s.c * leak + d
-    clp = s.clp + a_lp * (s.c - s.clp)
+    clp = s.clp if inhibit else s.clp + a_lp * (s.c - s.clp)  # a knock is not motion energy
     if cfg.mode == "reference":
         th = cfg.threshold
     else:
@@ -193,7 +193,8 @@ def _fire(
 ) -> tuple[float, bool, bool]:
     """Every mode's end of a sample: score ``c`` against threshold ``th``, the refractory period and the
     re-arming (a transient above the threshold is consumed, fired, refractory or inhibited); stores
-    ``c``, ``clp`` and ``t``. Returns (score, event, suppressed: an event ``inhibit`` held back)."""
+    ``c``, ``clp`` and ``t``. Returns (score, event, suppressed: an event ``inhibit`` held back). While
+    inhibited, the callers also hold ``clp``: the band's knock does not raise the adaptive threshold."""
     above = c > th
     cand = above and s.armed and t - s.t_event >= refractory
     ev = cand and not inhibit
@@ -246,7 +247,7 @@ def _transient_scalar(
         e_hf = e_band = 0.0
     c = e_hf - cfg.tr_band_gain * e_band
     prev = s.c if s.c > 0.0 else 0.0
-    clp = s.clp + a_lp * (prev - s.clp)
+    clp = s.clp if inhibit else s.clp + a_lp * (prev - s.clp)  # a knock is not motion energy
     s.hf, s.band, s.e_hf, s.e_band, s.m_prev = tuple(hf), tuple(band), e_hf, e_band, m
     return _fire(s, t, c, clp, cfg.tr_threshold + cfg.tr_adapt_gain * clp, cfg.refractory, inhibit)
 

@@ -77,7 +77,11 @@ class FirmwareSimulator:
         stats_path: str | None = None,
         freq_fine: int | None = None,
         samples_per_frame: int | None = None,
+        knock_every_s: float = 0.0,
+        knock_shake: float = 0.0,
     ) -> None:
+        """``knock_every_s``: the firmware plays a knock every that many seconds as if a host sent it;
+        ``knock_shake``: the FAKE coupling of its actuator into the accelerometer (m/s^2, 170 Hz on z)."""
         self.binary = Path(binary) if binary else find_or_build_simulator()
         self.args = [str(self.binary), "--pty"]
         if duration_s:
@@ -94,6 +98,10 @@ class FirmwareSimulator:
             self.args += ["--freq-fine", str(freq_fine)]
         if samples_per_frame is not None:
             self.args += ["--spf", str(samples_per_frame)]
+        if knock_every_s:
+            self.args += ["--knock-every", f"{knock_every_s:g}"]
+        if knock_shake:
+            self.args += ["--knock-shake", f"{knock_shake:g}"]
         self.proc: subprocess.Popen[bytes] | None = None
         self.port: str | None = None
 
