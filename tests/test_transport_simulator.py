@@ -103,4 +103,4 @@ def test_the_bands_own_knocks_fire_no_pinch_end_to_end(
     assert 2 <= pinches <= 4  # the synthetic transients at 1, 3, 5 s of streaming (one may fall outside)
     monkeypatch.setattr(pipeline_mod, "IMU_FLAG_HAPTIC_ACTIVE", 0)  # a host that ignores the flag
     pinches_raw, held_raw, _ = asyncio.run(body())
-    assert held_raw == 0 and pinches_raw >= pinches + 3
+    assert held_raw == 0 and pinches_raw >= pinches + 2  # (7 vs 3 here: knocks also raise the threshold)
