@@ -78,6 +78,8 @@ def test_pinch_eval_overrides_and_bad_values(capsys: pytest.CaptureFixture[str])
     assert "tr_stages" in capsys.readouterr().err
     assert main(["pinch-eval", str(TRIAL), str(TRIAL), "--loo", "--mode", "reference"]) == 1
     assert "no settings" in capsys.readouterr().err
+    assert main(["pinch-eval", "--simulate", "1", "--sim-duration", "5", "--sim-pinch-hz", "40,20"]) == 1
+    assert "pinch_hz" in capsys.readouterr().err
 
 
 def test_bench_fusion_prints_figures(capsys: pytest.CaptureFixture[str]) -> None:

@@ -223,3 +223,23 @@ def test_tracked_for_fov_needs_simulated_angles() -> None:
     live = Session(imu=ImuStream(np.zeros(2), np.zeros((2, 3)), np.zeros((2, 3))))
     with pytest.raises(ValueError, match="not a simulated session"):
         tracked_for_fov(live, 90)
+
+
+def test_pinch_band_moves_only_the_pinch_frequencies() -> None:
+    """``SimConfig(pinch_hz=...)`` (sensitivity studies): the pinches ring in that band, the same draws
+    otherwise (every other label and the IMU away from the transients equal); the default leaves the
+    session's meta as it was; a band outside 1..1000 Hz or reversed is refused."""
+    a = simulate_session(31, SimConfig(duration=20.0))
+    b = simulate_session(31, SimConfig(duration=20.0, pinch_hz=(20.0, 40.0)))
+    fa = [lab.data["freq"] for lab in a.labels if lab.kind == "pinch"]
+    fb = [lab.data["freq"] for lab in b.labels if lab.kind == "pinch"]
+    assert fa and all(30.0 <= f <= 80.0 for f in fa) and all(20.0 <= f <= 40.0 for f in fb)
+    assert [(lab.kind, lab.t0) for lab in a.labels] == [(lab.kind, lab.t0) for lab in b.labels]
+    np.testing.assert_array_equal(a.imu.gyro, b.imu.gyro)
+    assert "pinch_hz" not in SimConfig().to_meta() and SimConfig(pinch_hz=(20, 40)).to_meta()["pinch_hz"] == [
+        20.0,
+        40.0,
+    ]
+    for bad in ((40.0, 20.0), (0.5, 10.0), (30.0, 3000.0)):
+        with pytest.raises(ValueError, match="pinch_hz"):
+            SimConfig(pinch_hz=bad).validate()

@@ -57,6 +57,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--simulate", type=int, default=0, metavar="N", help="also score N simulated sessions")
     p.add_argument("--sim-seed", type=int, default=30, help="first seed of --simulate (default 30)")
     p.add_argument("--sim-duration", type=float, default=60.0, help="s per simulated session")
+    p.add_argument(
+        "--sim-pinch-hz",
+        default="30,80",
+        metavar="LO,HI",
+        help="band the simulated pinches ring in (default 30,80 Hz: the model; others for sensitivity)",
+    )
     p.add_argument("--gated-threshold", type=float, default=None, help="override the gated base threshold")
     p.add_argument("--adapt-gain", type=float, default=None, help="override the gated adaptive gain")
     p.add_argument("--hp-cutoff", type=float, default=None, help="override the gated high-pass (Hz)")
@@ -269,7 +275,14 @@ def _pinch_eval(args: argparse.Namespace) -> int:
         from hoov_edge.fusion.pinch_eval import evaluate_simulated
 
         seeds = list(range(args.sim_seed, args.sim_seed + args.simulate))
-        sim = {k: v.to_dict() for k, v in evaluate_simulated(seeds, cfgs, args.sim_duration).items()}
+        try:
+            lo, hi = (float(v) for v in str(args.sim_pinch_hz).split(","))
+            band = (lo, hi)
+            res = evaluate_simulated(seeds, cfgs, args.sim_duration, band)
+        except ValueError as exc:
+            print(f"error: --sim-pinch-hz {args.sim_pinch_hz}: {exc}", file=sys.stderr)
+            return 1
+        sim = {k: v.to_dict() for k, v in res.items()}
         for mode in modes:
             out[mode]["simulated"] = sim[mode]
     if args.json:

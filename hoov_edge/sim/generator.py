@@ -37,6 +37,7 @@ class SimConfig:
     body_seed: int | None = None  # None: the session seed (one body per session)
     ideal: bool = False  # no sensor/headset errors, no quantisation, no jitter
     pinch_transients: bool = True
+    pinch_hz: tuple[float, float] = (30.0, 80.0)  # band of the pinch transients' ringing (sim/pinch.py)
     sway: bool = True  # postural sway, head sway and tremor
     imu_rate: float = imu.ODR_NOMINAL
     motion: str = "tasks"  # or a training motion of hoov_edge.sim.motions (oscillation, smooth, in_hand)
@@ -53,6 +54,8 @@ class SimConfig:
             self.tasks = tuple(t.strip() for t in self.tasks.split(",") if t.strip())
         else:
             self.tasks = tuple(self.tasks)
+        lo, hi = (float(v) for v in self.pinch_hz)
+        self.pinch_hz = (lo, hi)
 
     @classmethod
     def from_meta(cls, d: dict[str, Any]) -> SimConfig:
@@ -84,6 +87,9 @@ class SimConfig:
             raise ValueError(f"motion must be one of {MOTIONS}, got {self.motion!r}")
         if not 50.0 <= self.imu_rate <= 2000.0:
             raise ValueError(f"imu_rate must be within [50, 2000] Hz, got {self.imu_rate}")
+        lo, hi = self.pinch_hz
+        if not 1.0 <= lo < hi <= 1000.0:
+            raise ValueError(f"pinch_hz must be (lo, hi) with 1 <= lo < hi <= 1000 Hz, got {self.pinch_hz}")
         if not 20.0 <= self.headset.rate <= 240.0:
             raise ValueError(f"headset rate must be within [20, 240] Hz, got {self.headset.rate}")
 
@@ -92,6 +98,10 @@ class SimConfig:
         d["tasks"] = list(self.tasks)
         if d.get("motion") == "tasks":  # the default: meta of task sessions unchanged
             del d["motion"]
+        if tuple(d.get("pinch_hz", ())) == (30.0, 80.0):  # likewise
+            del d["pinch_hz"]
+        else:
+            d["pinch_hz"] = list(self.pinch_hz)
         return d
 
 
@@ -177,7 +187,7 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
     if cfg.pinch_transients:
         for lab in labels:
             if lab.kind == "pinch":
-                tr = pinch.sample_transient(rng, lab.t0, str(lab.data.get("phase", "grab")))
+                tr = pinch.sample_transient(rng, lab.t0, str(lab.data.get("phase", "grab")), cfg.pinch_hz)
                 transients.append(tr)
                 lab.data.update(amp=tr.amp, freq=tr.freq, tau=tr.tau)
         acc = acc + pinch.render(t_true, transients)

@@ -42,7 +42,11 @@ class Transient:
 AXIS_WEIGHTS = np.array([0.6, 0.6, 1.0])
 
 
-def sample_transient(rng: np.random.Generator, t0: float, phase: str) -> Transient:
+def sample_transient(
+    rng: np.random.Generator, t0: float, phase: str, freq_hz: tuple[float, float] = (30.0, 80.0)
+) -> Transient:
+    """One pinch transient at ``t0``; its frequency uniform in ``freq_hz`` (the model's 30-80 Hz by
+    default; another band for sensitivity studies: the same draws, so the rest of a session is equal)."""
     ph = rng.uniform(0, 2 * np.pi, 3)
     amp = float(np.exp(rng.normal(np.log(PINCH_AMP_MEDIAN), PINCH_AMP_SIGMA)))
     if phase == "release":
@@ -50,7 +54,7 @@ def sample_transient(rng: np.random.Generator, t0: float, phase: str) -> Transie
     return Transient(
         t0=float(t0),
         amp=amp,
-        freq=float(rng.uniform(30, 80)),
+        freq=float(rng.uniform(freq_hz[0], freq_hz[1])),
         tau=float(rng.uniform(0.010, 0.030) / 3.0),
         phases=(float(ph[0]), float(ph[1]), float(ph[2])),
     )
