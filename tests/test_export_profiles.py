@@ -189,3 +189,21 @@ def test_accuracy_changes_are_judged_by_their_size() -> None:
 
     assert failed(0.5 * lim) == failed(-0.5 * lim) == set()
     assert len(failed(1.2 * lim)) == len(failed(-1.2 * lim)) == 3
+
+
+def test_the_quantiser_quiet_block_restores_the_root_logger() -> None:
+    """The export's quiet block silences the quantisers' logging for its duration only: it used to leave
+    the root logger at ERROR, hiding every later warning of the process (e.g. the runtime's)."""
+    import logging
+
+    from hoov_edge.export.quantize import _quiet
+
+    root = logging.getLogger()
+    before = root.level
+    try:
+        root.setLevel(logging.INFO)
+        with _quiet():
+            assert root.level == logging.ERROR
+        assert root.level == logging.INFO
+    finally:
+        root.setLevel(before)

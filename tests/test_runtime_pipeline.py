@@ -9,6 +9,7 @@ The model is the contract-following fixture (``hoov_edge.testing.testmodel``) un
 from __future__ import annotations
 
 import asyncio
+import logging
 import os
 from pathlib import Path
 
@@ -196,6 +197,7 @@ def test_a_slow_wristband_gets_the_pinch_rate_warning(
     from hoov_edge.runtime.cli import pipeline_config
 
     slow = simulate_session(5, SimConfig(duration=3.0, imu_rate=100.0))
+    caplog.set_level(logging.WARNING)  # whatever level an earlier test left the root logger at
     for mode, warned in ((None, True), ("gated", False)):
         caplog.clear()
         cfg = pipeline_config(mode)

@@ -128,9 +128,13 @@ def collect_step_feeds(
 
 
 def _quiet() -> contextlib.ExitStack:
+    """stdout and every logger below ERROR silenced for the block; the root level restored after it (it
+    was left at ERROR for the rest of the process, which hid every later warning)."""
     stack = contextlib.ExitStack()
     stack.enter_context(contextlib.redirect_stdout(io.StringIO()))
-    logging.getLogger().setLevel(logging.ERROR)
+    root = logging.getLogger()
+    stack.callback(root.setLevel, root.level)
+    root.setLevel(logging.ERROR)
     return stack
 
 
