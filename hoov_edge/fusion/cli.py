@@ -59,9 +59,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--sim-duration", type=float, default=60.0, help="s per simulated session")
     p.add_argument(
         "--sim-pinch-hz",
-        default="30,80",
+        default=None,
         metavar="LO,HI",
-        help="band the simulated pinches ring in (default 30,80 Hz: the model; others for sensitivity)",
+        help="band the simulated pinches ring in, Hz (default: the model's 30,80; others for sensitivity)",
     )
     p.add_argument("--gated-threshold", type=float, default=None, help="override the gated base threshold")
     p.add_argument("--adapt-gain", type=float, default=None, help="override the gated adaptive gain")
@@ -227,12 +227,13 @@ def _stress_eval(args: argparse.Namespace) -> int:
 def _pinch_eval(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
+    from hoov_edge.fusion.pinch import MODES
     from hoov_edge.fusion.pinch_eval import evaluate
 
     prefixes = tuple(args.taps) if args.taps is not None else ("24",)
     if args.loo:
         return _pinch_loo(args, prefixes)
-    modes = ("reference", "gated", "transient") if args.mode == "all" else (args.mode,)
+    modes = MODES if args.mode == "all" else (args.mode,)
     if not args.files and args.simulate <= 0:
         print("error: give BROAD files and/or --simulate N", file=sys.stderr)
         return 1
@@ -276,8 +277,10 @@ def _pinch_eval(args: argparse.Namespace) -> int:
 
         seeds = list(range(args.sim_seed, args.sim_seed + args.simulate))
         try:
-            lo, hi = (float(v) for v in str(args.sim_pinch_hz).split(","))
-            band = (lo, hi)
+            band = None
+            if args.sim_pinch_hz is not None:
+                lo, hi = (float(v) for v in args.sim_pinch_hz.split(","))
+                band = (lo, hi)
             res = evaluate_simulated(seeds, cfgs, args.sim_duration, band)
         except ValueError as exc:
             print(f"error: --sim-pinch-hz {args.sim_pinch_hz}: {exc}", file=sys.stderr)

@@ -88,9 +88,9 @@ class PinchConfig:
 
 def rate_warning(cfg: PinchConfig, rate_hz: float) -> str | None:
     """Why ``cfg`` cannot detect pinches in a stream sampled at ``rate_hz`` (None: it can)."""
-    if cfg.mode != "transient" or not rate_hz < TRANSIENT_MIN_RATE_PER_HZ * cfg.tr_cutoff:
-        return None
     need = TRANSIENT_MIN_RATE_PER_HZ * cfg.tr_cutoff
+    if cfg.mode != "transient" or not rate_hz < need:
+        return None
     return (
         f"the wristband samples at {rate_hz:.0f} Hz: the transient pinch detector's {cfg.tr_cutoff:g} Hz "
         f"stages need >= {need:.0f} Hz and will miss pinches; use the gated mode (hoov-edge run "

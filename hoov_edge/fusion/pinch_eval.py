@@ -110,16 +110,19 @@ def evaluate_simulated(
     seeds: list[int],
     configs: dict[str, PinchConfig],
     duration: float = 60.0,
-    pinch_hz: tuple[float, float] = (30.0, 80.0),
+    pinch_hz: tuple[float, float] | None = None,
 ) -> dict[str, SimPinchScore]:
     """Every detector in ``configs`` on simulated sessions (``hoov_edge.sim``; labelled pinches and hard
     negatives): an event within ``HIT_WINDOW_S`` of a labelled pinch is a hit (one per pinch).
-    ``pinch_hz``: the band the simulated pinches ring in (the model's 30-80 Hz by default)."""
+    ``pinch_hz``: the band the simulated pinches ring in (None: the model's, ``sim.pinch.PINCH_HZ``)."""
     from hoov_edge.sim.generator import SimConfig, simulate_session
 
+    sim_cfg = (
+        SimConfig(duration=duration) if pinch_hz is None else SimConfig(duration=duration, pinch_hz=pinch_hz)
+    )
     tot = {k: [0, 0, 0, 0] for k in configs}
     for seed in seeds:
-        s = simulate_session(seed, SimConfig(duration=duration, pinch_hz=pinch_hz))
+        s = simulate_session(seed, sim_cfg)
         t = s.imu.t
         pin = np.array([lab.t0 for lab in s.labels if lab.kind == "pinch" and lab.t0 <= t[-1]])
         neg = [(lab.t0, lab.t1) for lab in s.labels if lab.kind == "negative"]

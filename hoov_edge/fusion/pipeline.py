@@ -243,7 +243,6 @@ class StreamingFusion:
         self._mul_conj = _mul_conj_py if mod is None else mod.q_mul_conj
         self._fuse_block = None if mod is None else mod.fuse_block
         self.block_events = 0  # pinch events in the last push_block call
-        self._haptic = False  # the pinch detector's inhibit, as the last block set it
         self._x_rows_c = None if mod is None else mod.x_rows
         self._delay = cfg.resample.delay
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
@@ -424,8 +423,7 @@ class StreamingFusion:
         t = blk.t
         if self._pending:
             self._apply_due(t[i0])
-        if blk.haptic != self._haptic:
-            self._haptic = self.pinch.inhibit = blk.haptic
+        self.pinch.inhibit = blk.haptic
         pend = self._pending
         due = pend[0][0] + self.config.resample.latency if pend else math.inf
         fuse = self._fuse_block

@@ -428,7 +428,6 @@ class Pipeline:
         rs = self.resampler
         if rs is None:
             blk = ImuBlock(host, si, recv_wall, all_finite=self._si_finite)
-            blk.haptic = bool(b.flags & IMU_FLAG_HAPTIC_ACTIVE)
         else:
             outs: list[tuple[float, ...]] = []
             for t, r in zip(host, si.tolist(), strict=True):
@@ -437,7 +436,7 @@ class Pipeline:
                 return
             arr = np.array(outs, np.float64).reshape(-1, 7)
             blk = ImuBlock(arr[:, 0].tolist(), arr[:, 1:], recv_wall)
-            blk.haptic = bool(b.flags & IMU_FLAG_HAPTIC_ACTIVE)  # (the resampler's lag: within a batch)
+        blk.haptic = bool(b.flags & IMU_FLAG_HAPTIC_ACTIVE)  # (resampled: the resampler lags within a batch)
         self._imu.append(blk)
         self._n_waiting += len(blk)
 

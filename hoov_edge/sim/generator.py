@@ -37,7 +37,7 @@ class SimConfig:
     body_seed: int | None = None  # None: the session seed (one body per session)
     ideal: bool = False  # no sensor/headset errors, no quantisation, no jitter
     pinch_transients: bool = True
-    pinch_hz: tuple[float, float] = (30.0, 80.0)  # band of the pinch transients' ringing (sim/pinch.py)
+    pinch_hz: tuple[float, float] = pinch.PINCH_HZ  # band of the pinch transients' ringing
     sway: bool = True  # postural sway, head sway and tremor
     imu_rate: float = imu.ODR_NOMINAL
     motion: str = "tasks"  # or a training motion of hoov_edge.sim.motions (oscillation, smooth, in_hand)
@@ -98,7 +98,7 @@ class SimConfig:
         d["tasks"] = list(self.tasks)
         if d.get("motion") == "tasks":  # the default: meta of task sessions unchanged
             del d["motion"]
-        if tuple(d.get("pinch_hz", ())) == (30.0, 80.0):  # likewise
+        if self.pinch_hz == pinch.PINCH_HZ:  # likewise
             del d["pinch_hz"]
         else:
             d["pinch_hz"] = list(self.pinch_hz)

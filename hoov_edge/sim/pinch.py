@@ -26,6 +26,7 @@ F64 = NDArray[np.float64]
 PINCH_AMP_MEDIAN = 17.0  # m/s^2
 PINCH_AMP_SIGMA = 0.3
 RELEASE_FACTOR = 0.8
+PINCH_HZ = (30.0, 80.0)  # the band the transients ring in (f uniform in it)
 HOOV_D = 1.07
 HOOV_THRESHOLD = 4.9  # m/s^2
 
@@ -43,7 +44,7 @@ AXIS_WEIGHTS = np.array([0.6, 0.6, 1.0])
 
 
 def sample_transient(
-    rng: np.random.Generator, t0: float, phase: str, freq_hz: tuple[float, float] = (30.0, 80.0)
+    rng: np.random.Generator, t0: float, phase: str, freq_hz: tuple[float, float] = PINCH_HZ
 ) -> Transient:
     """One pinch transient at ``t0``; its frequency uniform in ``freq_hz`` (the model's 30-80 Hz by
     default; another band for sensitivity studies: the same draws, so the rest of a session is equal)."""
