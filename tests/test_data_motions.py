@@ -45,6 +45,27 @@ def test_in_hand_rotates_more_than_it_translates() -> None:
     assert rate_a > 0.5 and spread(a) < 0.5 * spread(b)
 
 
+def test_held_turns_the_sensors_long_axis_in_place() -> None:
+    """``held``: the sensor (and the tracked wrist frame) is the hand frame. Its long axis swings through
+    tens of degrees, which a strapped band's forearm axis only does when the wrist moves, while the
+    wrist moves less than in the oscillation."""
+    a = simulate_session(3, SimConfig(duration=30.0, motion="held", ideal=True))
+    b = simulate_session(3, SimConfig(duration=30.0, motion="in_hand", ideal=True))
+    c = simulate_session(3, SimConfig(duration=30.0, motion="oscillation", ideal=True))
+
+    def spread(s):  # type: ignore[no-untyped-def]
+        return float(np.mean(np.linalg.norm(s.gt.wrist_pos - s.gt.wrist_pos.mean(0), axis=1)))
+
+    def axis_swing(s):  # type: ignore[no-untyped-def]  # p95 angle of the wrist frame's y axis from its mean
+        y = g.quat_to_matrix(s.gt.wrist_quat)[:, :, 1]
+        m = y.mean(0) / np.linalg.norm(y.mean(0))
+        return float(np.percentile(np.degrees(np.arccos(np.clip(y @ m, -1, 1))), 95))
+
+    assert axis_swing(a) > 2.0 * axis_swing(b) and axis_swing(a) > 20.0
+    assert spread(a) < 0.5 * spread(c)
+    assert "hand frame" in a.meta["frames"]["wrist"] and "distal forearm" in b.meta["frames"]["wrist"]
+
+
 def test_default_is_the_task_planner_and_bad_motion_is_refused() -> None:
     assert "motion" not in SimConfig().to_meta()
     with pytest.raises(ValueError, match="motion"):

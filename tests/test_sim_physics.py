@@ -65,7 +65,7 @@ def test_noise_free_specific_force_double_integrates_to_position(ideal_session, 
     assert 0.5 * imu.G * 1.0**2 > 1.0 and np.abs(aw_bad - aw).max() > 9.0
 
 
-@pytest.mark.parametrize("kind", ["oscillation", "smooth", "in_hand"])
+@pytest.mark.parametrize("kind", ["oscillation", "smooth", "in_hand", "held"])
 def test_training_motion_imu_is_consistent_with_ground_truth(kind: str) -> None:
     """The training motions' noise-free IMU against their ground truth, full vectors (the magnitude-only
     check is in test_data_motions.py): integrated gyro = gt.imu_quat, specific force = R^T (a - g) with
@@ -83,7 +83,8 @@ def test_training_motion_imu_is_consistent_with_ground_truth(kind: str) -> None:
     t, h = s.gt.t[idx], 1e-4
 
     def pos(tt: np.ndarray) -> np.ndarray:
-        f = motion.kinematics(tt).forearm
+        k = motion.kinematics(tt)
+        f = k.wrist if kind == "held" else k.forearm  # a held sensor is rigid with the hand
         return f.p + np.einsum("nij,j->ni", f.R, r)
 
     np.testing.assert_allclose(pos(t), s.gt.imu_pos[idx], atol=1e-9)

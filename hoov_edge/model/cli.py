@@ -40,7 +40,7 @@ def _add_data_args(p: argparse.ArgumentParser, windows: bool = False) -> None:
         "--sim-motion",
         default="tasks",
         help="--simulate: comma list of motions, sessions cycle through them: tasks (default), oscillation, "
-        "smooth, in_hand (hoov_edge.sim.motions)",
+        "smooth, in_hand, held (hoov_edge.sim.motions)",
     )
     p.add_argument(
         "--sim-imu-rate", type=float, default=None, help="--simulate: IMU rate in Hz (default 427)"

@@ -40,7 +40,7 @@ class SimConfig:
     pinch_hz: tuple[float, float] = pinch.PINCH_HZ  # band of the pinch transients' ringing
     sway: bool = True  # postural sway, head sway and tremor
     imu_rate: float = imu.ODR_NOMINAL
-    motion: str = "tasks"  # or a training motion of hoov_edge.sim.motions (oscillation, smooth, in_hand)
+    motion: str = "tasks"  # or a training motion of hoov_edge.sim.motions (MOTIONS)
     headset: headset.HeadsetParams = field(default_factory=headset.HeadsetParams)
 
     def __post_init__(self) -> None:
@@ -180,8 +180,16 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
     rng = np.random.default_rng(np.random.SeedSequence([seed & 0xFFFFFFFF, seed >> 32, 0x1A0]))
     dev = imu.sample_device(rng, body, ideal=cfg.ideal, odr=cfg.imu_rate)
     t_true, t_rep = imu.sample_times(rng, dev, 0.0, cfg.duration)
+    from hoov_edge.sim.motions import HAND_HELD
+
+    held = cfg.motion in HAND_HELD
+
+    def carrier(k: arm.Kinematics) -> arm.Frame:
+        """The frame the sensor is rigid with and the headset tracks as the wrist."""
+        return k.wrist if held else k.forearm
+
     kin = motion.kinematics(t_true)
-    ideal = imu.ideal_signals(kin.forearm, dev)
+    ideal = imu.ideal_signals(carrier(kin), dev)
     acc = ideal.acc
     transients: list[pinch.Transient] = []
     if cfg.pinch_transients:
@@ -197,8 +205,9 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
         t=t_true,
         wrist_pos=kin.wrist.p,
         # The tracked "wrist" frame is the distal forearm at the wrist joint centre (after pronation, before
-        # wrist flexion/deviation): y along the forearm, the frame the band is rigid with (see docs/sim.md).
-        wrist_quat=geo.quat_canonical(geo.matrix_to_quat(kin.forearm.R)),
+        # wrist flexion/deviation): y along the forearm, the frame the band is rigid with (see docs/sim.md);
+        # for a hand-held motion the hand frame at the same centre.
+        wrist_quat=geo.quat_canonical(geo.matrix_to_quat(carrier(kin).R)),
         imu_pos=ideal.pos,
         imu_quat=geo.quat_canonical(ideal.quat),
     )
@@ -213,10 +222,11 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
     lat = lat0 + (rng.uniform(-1, 1, f_true.shape[0]) * hp.hand_latency_jitter if not cfg.ideal else 0.0)
     cap = motion.kinematics(np.maximum(f_true - lat, 0.0))
     cap_head_q = geo.matrix_to_quat(cap.head.R)
-    centre = cap.forearm.p + np.einsum("nij,j->ni", cap.forearm.R, headset.HAND_CENTRE)
+    cf = carrier(cap)
+    centre = cf.p + np.einsum("nij,j->ni", cf.R, headset.HAND_CENTRE)
     az, el, dist = headset.hand_angles(cap.head.p, cap_head_q, centre)
     hand = headset.make_hand_stream(
-        rng, f_rep, cap.forearm.p, geo.matrix_to_quat(cap.forearm.R), az, el, dist, spec, hp, cfg.ideal
+        rng, f_rep, cf.p, geo.matrix_to_quat(cf.R), az, el, dist, spec, hp, cfg.ideal
     )
     meta: dict[str, object] = {
         "format": "hoov-session",
@@ -236,7 +246,10 @@ def simulate_session(seed: int, config: SimConfig | None = None) -> Session:
         "duration_s": cfg.duration,
         "frames": {
             "world": "right-handed, y up, user faces -z at rest, metres",
-            "wrist": "distal forearm at the wrist joint centre: y along the forearm towards the shoulder, "
+            "wrist": "hand frame at the wrist joint centre (the sensor held in the hand: pronation, wrist "
+            "flexion and deviation included)"
+            if held
+            else "distal forearm at the wrist joint centre: y along the forearm towards the shoulder, "
             "z out through the palm side (pronation included, wrist flexion/deviation not)",
             "imu": "sensor frame; specific force (+g up when still)",
             "head": "OpenXR view: -z forward, +y up",

@@ -10,6 +10,13 @@ continuous motion (BROAD-like oscillations, in-hand rotations) and not only reac
 * ``in_hand`` -- the arm nearly still (slow drift), the forearm rotating about its own axis
   (pronation +-20..50 deg at 0.3-2 Hz) and the wrist flexing/deviating: large rotation, little
   displacement of the band;
+* ``held`` -- the sensor held in the hand (a handheld IMU, a controller, a BROAD-style box) rather than
+  strapped to the forearm: the arm nearly still as in ``in_hand``, the hand turning about the wrist joint
+  centre in all three axes (pronation up to +-60 deg, flexion up to +-80 deg, deviation up to +-30 deg,
+  at 0.3-2 Hz: a held object turns further than the bare wrist's limits). The IMU and the tracked
+  "wrist" frame are the hand frame (after wrist flexion/deviation), so the sensor's orientation changes
+  in every axis while its position hardly moves -- what no strapped motion shows, and what a network
+  that maps orientation to position must learn not to read as an arm swing;
 
 each with head poses (neck yaw/pitch/roll random smooth trajectories) and a user placement (torso yaw
 offset U(-40, 40) deg and lean), and the planner's sway/tremor banks. Other sampling rates:
@@ -25,7 +32,9 @@ from hoov_edge.sim import arm
 from hoov_edge.sim.body import Body
 
 F64 = NDArray[np.float64]
-MOTIONS: tuple[str, ...] = ("tasks", "oscillation", "smooth", "in_hand")
+MOTIONS: tuple[str, ...] = ("tasks", "oscillation", "smooth", "in_hand", "held")
+# the motions whose sensor and tracked wrist frame is the hand frame, not the distal forearm
+HAND_HELD: frozenset[str] = frozenset({"held"})
 _SH = slice(arm.J["sh_x"], arm.J["sh_z"] + 1)
 
 
@@ -106,12 +115,18 @@ def training_motion(
             amp = np.zeros((len(arm.JOINTS), b.f.size))
             amp[_SH] = b.amp[:3]
             amp[arm.J["elbow"]] = 0.6 * b.amp[3]
-        else:  # in_hand
+        elif kind == "in_hand":
             b = _bank(rng, 3, (0.3, 2.0), (0.35, 0.85), int(rng.integers(1, 3)))
             amp = np.zeros((len(arm.JOINTS), b.f.size))
             amp[arm.J["pronation"]] = b.amp[0]
             amp[arm.J["wrist_flex"]] = 0.7 * b.amp[1]
             amp[arm.J["wrist_dev"]] = 0.3 * b.amp[2]
+        else:  # held: the same still arm, the hand (which carries the sensor) turning in all three axes
+            b = _bank(rng, 3, (0.3, 2.0), (0.35, 0.85), int(rng.integers(1, 4)))
+            amp = np.zeros((len(arm.JOINTS), b.f.size))
+            amp[arm.J["pronation"]] = 1.2 * b.amp[0]
+            amp[arm.J["wrist_flex"]] = 1.6 * b.amp[1]
+            amp[arm.J["wrist_dev"]] = 0.6 * b.amp[2]
         ph = np.zeros_like(amp)
         ph[:] = b.phase[0]
         banks.append(arm.SineBank(b.f, amp, ph + rng.uniform(0, 2 * np.pi, amp.shape)))
