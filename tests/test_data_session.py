@@ -94,6 +94,26 @@ def test_live_recording_without_ground_truth(tmp_path: Path) -> None:
         orientation_eval_arrays(s)
 
 
+def test_the_haptic_column_round_trips_and_old_files_read_without_it(tmp_path: Path) -> None:
+    t = np.arange(300) / 427.0
+    flag = (np.arange(300) // 50) % 3 == 1
+    p = tmp_path / "knock.mcap"
+    with SessionWriter(p, {"source": "live"}) as w:
+        for a in range(0, 300, 64):
+            b = min(300, a + 64)
+            w.write_imu(t[a:b], np.ones((b - a, 3)), np.zeros((b - a, 3)), haptic=flag[a:b])
+    s = read_session(p)
+    assert s.imu.haptic is not None and s.imu.haptic.dtype == np.bool_
+    np.testing.assert_array_equal(s.imu.haptic, flag)
+    q = tmp_path / "plain.mcap"
+    with SessionWriter(q, {"source": "live"}) as w:
+        w.write_imu(t, np.ones((300, 3)), np.zeros((300, 3)))
+    assert read_session(q).imu.haptic is None
+    with SessionWriter(tmp_path / "bad.mcap", {"source": "live"}) as w:
+        with pytest.raises(ValueError, match="haptic"):
+            w.write_imu(t, np.ones((300, 3)), np.zeros((300, 3)), haptic=flag[:10])
+
+
 def test_crash_loses_at_most_the_unflushed_block(tmp_path: Path) -> None:
     p = tmp_path / "crash.mcap"
     w = SessionWriter(p, {"source": "live"}, flush_every_s=1e9, max_buffer_rows=10**9)

@@ -79,28 +79,49 @@ def test_simulator_stream_and_haptic_ack(sim_binary: Path, tmp_path: Path) -> No
 
 
 def test_the_bands_own_knocks_fire_no_pinch_end_to_end(
-    sim_binary: Path, monkeypatch: pytest.MonkeyPatch
+    sim_binary: Path, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
     """The firmware simulator plays a knock every 0.9 s (as if a headset app asked for it) and its FAKE
     actuator coupling shakes the accelerometer at 170 Hz; its synthetic motion carries a pinch-like
     transient every 2 s. Through SerialTransport and the runtime (no model): the knocks fire no pinch,
-    because the firmware flags those batches HAPTIC_ACTIVE; with the flag ignored they do."""
+    because the firmware flags those batches HAPTIC_ACTIVE; with the flag ignored they do. The run is
+    recorded, and a replay of the recording holds the same knocks back (the session's ``haptic``
+    column)."""
+    from hoov_edge.data.session import read_session
     from hoov_edge.headset.server import HeadsetServer
     from hoov_edge.runtime import pipeline as pipeline_mod
     from hoov_edge.runtime.live import Runtime
+    from hoov_edge.runtime.recorder import Recorder
+    from hoov_edge.transport.replay import ReplayTransport
 
-    async def body() -> tuple[int, int, int]:
+    rec_path = tmp_path / "knocks.mcap"
+
+    async def body(record: bool) -> tuple[int, int, int]:
         with FirmwareSimulator(sim_binary, duration_s=0, knock_every_s=0.9, knock_shake=20.0) as sim:
-            rt = Runtime(sim.transport(), False, server=HeadsetServer(port=0))
+            rec = Recorder(rec_path) if record else None
+            rt = Runtime(sim.transport(), False, server=HeadsetServer(port=0), recorder=rec)
             await rt.start()
             asyncio.get_running_loop().call_later(6.5, rt.stop)
             await rt.run(on_status=None)
+            if rec is not None:
+                rec.close()
             p = rt.pipeline
             return p.stats.pinches, p.tracker.fusion.pinch.suppressed, p.stats.imu_samples
 
-    pinches, held, n = asyncio.run(body())
+    async def replay() -> tuple[int, int, int]:
+        rt = Runtime(ReplayTransport(rec_path, speed=None), False, server=HeadsetServer(port=0))
+        await rt.start()
+        await rt.run(on_status=None)
+        p = rt.pipeline
+        return p.stats.pinches, p.tracker.fusion.pinch.suppressed, p.stats.imu_samples
+
+    pinches, held, n = asyncio.run(body(record=True))
     assert n > 2000 and held >= 3  # the knocks were seen and held back
     assert 2 <= pinches <= 4  # the synthetic transients at 1, 3, 5 s of streaming (one may fall outside)
+    s = read_session(rec_path)
+    assert s.imu.haptic is not None and 0 < int(s.imu.haptic.sum()) < len(s.imu)
+    r_pinches, r_held, r_n = asyncio.run(replay())
+    assert r_n == len(s.imu) and r_held >= 3 and abs(r_pinches - pinches) <= 1
     monkeypatch.setattr(pipeline_mod, "IMU_FLAG_HAPTIC_ACTIVE", 0)  # a host that ignores the flag
-    pinches_raw, held_raw, _ = asyncio.run(body())
+    pinches_raw, held_raw, _ = asyncio.run(body(record=False))
     assert held_raw == 0 and pinches_raw >= pinches + 2  # (7 vs 3 here: knocks also raise the threshold)

@@ -15,7 +15,7 @@ Topics (message encoding ``hoov-array-v1`` = little-endian numpy structured arra
 the channel's schema as JSON; labels are JSON):
 
 * ``/imu``  t (device timestamp, s, host-aligned), [t_host], acc (3, m/s^2), gyro (3, rad/s),
-  [raw_acc, raw_gyro (3, int16 LSB)]
+  [raw_acc, raw_gyro (3, int16 LSB)], [haptic (u1: the wristband's actuator was driving)]
 * ``/head`` t, pos (3, m), quat (4, w x y z head->world)
 * ``/hand`` t, pos, quat, tracked (u1), [azimuth, elevation (rad), edge_u] (simulation extras)
 * ``/gt``   t, wrist_pos (3), wrist_quat (4), [imu_pos (3), imu_quat (4)] at the IMU sample times
@@ -70,7 +70,9 @@ class ImuStream:
     """IMU samples. ``t``: device timestamps (s) on the host-aligned clock; ``t_host``: host receive
     time of live recordings (None for simulations). ``acc`` specific force (m/s^2; a still sensor reads
     +g on its up axis), ``gyro`` (rad/s), both in the sensor frame. ``raw_*``: int16 register values
-    (LSB); multiply by ``meta['device']['acc_sensitivity']`` / ``['gyro_sensitivity']`` for SI."""
+    (LSB); multiply by ``meta['device']['acc_sensitivity']`` / ``['gyro_sensitivity']`` for SI.
+    ``haptic``: per sample, the wristband's HAPTIC_ACTIVE batch flag (its own knock was shaking the
+    sensor; live recordings), None when not recorded."""
 
     t: F64
     acc: F64
@@ -78,6 +80,7 @@ class ImuStream:
     raw_acc: NDArray[np.int16] | None = None
     raw_gyro: NDArray[np.int16] | None = None
     t_host: F64 | None = None
+    haptic: NDArray[np.bool_] | None = None
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
@@ -191,6 +194,8 @@ class Session:
                 _check_stream("imu", len(self.imu), {name: (arr, 3)})
         if self.imu.t_host is not None:
             _check_stream("imu", len(self.imu), {"t_host": (self.imu.t_host, 0)})
+        if self.imu.haptic is not None:
+            _check_stream("imu", len(self.imu), {"haptic": (self.imu.haptic, 0)})
         _check_stream("head", len(self.head), {"pos": (self.head.pos, 3), "quat": (self.head.quat, 4)})
         _check_stream(
             "hand",
@@ -254,7 +259,7 @@ def _ns(t: float) -> int:
 
 _ARRAY_TOPICS = ("/imu", "/head", "/hand", "/gt")
 _IMU_FIELDS = {"t": ("<f8", ()), "t_host": ("<f8", ()), "acc": ("<f8", (3,)), "gyro": ("<f8", (3,))}
-_RAW_FIELDS = {"raw_acc": ("<i2", (3,)), "raw_gyro": ("<i2", (3,))}
+_IMU_EXTRA_FIELDS = {"raw_acc": ("<i2", (3,)), "raw_gyro": ("<i2", (3,)), "haptic": ("u1", ())}
 
 
 def _as2d(name: str, a: ArrayLike, n: int, width: int, dtype: DTypeLike = np.float64) -> np.ndarray:
@@ -319,10 +324,11 @@ class SessionWriter:
         raw_acc: ArrayLike | None = None,
         raw_gyro: ArrayLike | None = None,
         t_host: ArrayLike | None = None,
+        haptic: ArrayLike | None = None,
     ) -> None:
         """Append IMU samples: ``t`` (N,) s, ``acc`` (N,3) m/s^2, ``gyro`` (N,3) rad/s, optional raw
-        int16 (N,3) and host receive times (N,). Whether raw/t_host are present is fixed by the first
-        call."""
+        int16 (N,3), host receive times (N,) and the wristband's haptic-active flag (N,) bool. Whether
+        raw/t_host/haptic are present is fixed by the first call."""
         tt = np.atleast_1d(np.asarray(t, dtype=np.float64))
         n = tt.shape[0]
         cols: dict[str, np.ndarray] = {
@@ -339,7 +345,10 @@ class SessionWriter:
         if raw_acc is not None:
             cols["raw_acc"] = _as2d("raw_acc", raw_acc, n, 3, np.int16)
             cols["raw_gyro"] = _as2d("raw_gyro", raw_gyro, n, 3, np.int16)
-        fields = [(k, *(_IMU_FIELDS | _RAW_FIELDS)[k]) for k in ("t", "t_host", "acc", "gyro", *_RAW_FIELDS)]
+        if haptic is not None:
+            cols["haptic"] = _as2d("haptic", haptic, n, 0, np.uint8)
+        spec = _IMU_FIELDS | _IMU_EXTRA_FIELDS
+        fields = [(k, *spec[k]) for k in ("t", "t_host", "acc", "gyro", *_IMU_EXTRA_FIELDS)]
         dtype = np.dtype([(k, s, sh) for k, s, sh in fields if k in cols])
         self._append("/imu", dtype, cols, n)
         if n:
@@ -628,6 +637,7 @@ def write_session(
                 None if imu.raw_acc is None else imu.raw_acc[sl],
                 None if imu.raw_gyro is None else imu.raw_gyro[sl],
                 None if imu.t_host is None else imu.t_host[sl],
+                None if imu.haptic is None else imu.haptic[sl],
             )
             if gt is not None:
                 w.write_gt(
@@ -871,6 +881,7 @@ def _assemble(parts: Mapping[str, list[np.ndarray]], labels: list[Label], meta: 
             raw_acc=_col(imu, "raw_acc", np.int16),
             raw_gyro=_col(imu, "raw_gyro", np.int16),
             t_host=_col(imu, "t_host"),
+            haptic=_col(imu, "haptic", np.bool_),
         )
     head = _cat(parts, "/head")
     head_s = (
@@ -902,6 +913,7 @@ def _assemble(parts: Mapping[str, list[np.ndarray]], labels: list[Label], meta: 
                 None if imu_s.raw_acc is None else imu_s.raw_acc[:n],
                 None if imu_s.raw_gyro is None else imu_s.raw_gyro[:n],
                 None if imu_s.t_host is None else imu_s.t_host[:n],
+                None if imu_s.haptic is None else imu_s.haptic[:n],
             )
         gt_s = GroundTruth(
             t=_col(gt, "t"),  # type: ignore[arg-type]

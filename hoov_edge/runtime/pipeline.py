@@ -421,7 +421,9 @@ class Pipeline:
         raw = b.samples[skip:] if skip else b.samples
         si = raw * self._si_scale  # (n, 6) float64: acc m/s^2 | gyro rad/s (int16 -> float64 is exact)
         if self.recorder is not None:
-            self.recorder.imu(tb.host_t, si[:, :3], si[:, 3:], raw, recv_wall)
+            self.recorder.imu(
+                tb.host_t, si[:, :3], si[:, 3:], raw, recv_wall, bool(b.flags & IMU_FLAG_HAPTIC_ACTIVE)
+            )
         now = time.monotonic()
         self._rate_window.append((now, len(host)))
         self._imu_watermark = host[-1]

@@ -2,8 +2,10 @@
 ``SessionWriter`` while the runtime runs (one CRC-protected chunk per flush, so a crash loses < 0.5 s).
 
 IMU rows: ``t`` = sample time on the host timeline (clock model), ``t_host`` = receive time of its batch,
-SI ``acc``/``gyro`` plus the raw int16 values; head rows from every headset frame with a head pose; one
-hand row per frame (NaN pose where not tracked, the live-recording convention of docs/session-format.md).
+SI ``acc``/``gyro`` plus the raw int16 values and ``haptic`` (the batch's HAPTIC_ACTIVE flag, so a
+replay suppresses the same knock-shaken samples the live run did); head rows from every headset frame
+with a head pose; one hand row per frame (NaN pose where not tracked, the live-recording convention
+of docs/session-format.md).
 """
 
 from __future__ import annotations
@@ -55,10 +57,14 @@ class Recorder:
         )
         self._device_written = True
 
-    def imu(self, t: F64, acc: F64, gyro: F64, raw: ArrayLike, recv_wall: float) -> None:
+    def imu(
+        self, t: F64, acc: F64, gyro: F64, raw: ArrayLike, recv_wall: float, haptic: bool = False
+    ) -> None:
         raw = np.asarray(raw)
         n = len(t)
-        self.writer.write_imu(t, acc, gyro, raw[:, :3], raw[:, 3:], np.full(n, recv_wall))
+        self.writer.write_imu(
+            t, acc, gyro, raw[:, :3], raw[:, 3:], np.full(n, recv_wall), np.full(n, haptic, np.uint8)
+        )
         self.imu_rows += n
 
     def frame(self, fr: Frame) -> None:

@@ -2,7 +2,8 @@
 
 The session's IMU samples become wire messages: raw int16 values (the session's own ``raw_acc`` /
 ``raw_gyro`` with its sensitivities, or the SI values quantised at +-16 g / +-2000 dps), device time in
-1 us ticks from the session's timestamps. The pipeline decodes them exactly as it decodes a live
+1 us ticks from the session's timestamps, and a batch holding a sample recorded with ``haptic`` set
+carries HAPTIC_ACTIVE as the live batch did. The pipeline decodes them exactly as it decodes a live
 stream. ``wire_arrays`` gives the SI arrays and times the runtime will see, for offline comparisons.
 
 ``speed``: ``1.0`` real time, ``k`` k x real time, ``None`` as fast as the consumer takes them (the
@@ -27,6 +28,7 @@ from hoov_edge.transport.codec import (
     ACCEL_SENS_NG,
     GYRO_SENS_UDPS,
     IMU_FLAG_CLIPPED,
+    IMU_FLAG_HAPTIC_ACTIVE,
     IMU_FLAG_STREAM_START,
     DeviceHello,
     ImuBatch,
@@ -68,6 +70,7 @@ def session_to_wire(
         gyr = np.nan_to_num(np.asarray(imu.gyro, np.float64), nan=0.0, posinf=1e9, neginf=-1e9)
         raw = np.concatenate([np.rint(acc / a_scale), np.rint(gyr / w_scale)], axis=1).astype(np.int64)
     clipped = np.any((raw <= -32768) | (raw >= 32767), axis=1)
+    haptic = None if imu.haptic is None else np.asarray(imu.haptic, bool)
     raw = np.clip(raw, -32768, 32767).astype(np.int16)
     dt = np.diff(t)
     period_s = float(np.median(dt)) if n > 1 else 1.0 / 427.0
@@ -85,6 +88,8 @@ def session_to_wire(
         # the device's period estimate: its own sample spacing within the batch (or the median)
         per = (t[j - 1] - t[i]) / (j - 1 - i) if j - i > 1 else period_s
         flags = (IMU_FLAG_STREAM_START if b == 0 else 0) | (IMU_FLAG_CLIPPED if clipped[i:j].any() else 0)
+        if haptic is not None and haptic[i:j].any():  # a recording's knock-shaken samples, as recorded
+            flags |= IMU_FLAG_HAPTIC_ACTIVE
         batches.append(
             ImuBatch(
                 flags=flags,
