@@ -4,9 +4,9 @@ they meet error thresholds relative to the baselines that a broken model does no
 reference's heads re-initialised).
 
 Thresholds: mean position error on this set relative to the hold-last and the kinematic baselines' must be
-< 0.70 / 0.90 for both networks (the shipped ones score 0.547 / 0.878, reference, and 0.529 / 0.849, RMT).
+< 0.70 / 0.90 for both networks (the shipped ones score 0.510 / 0.819, reference, and 0.528 / 0.847, RMT).
 A reference with re-initialised heads (a random residual on its prior) must fail both bounds (asserted; it
-scores 0.877 / 1.125). The networks' own prior alone (residual zeroed) scores 0.734 / 0.943, so the bounds
+scores 0.758 / 1.217). The networks' own prior alone (residual zeroed) scores 0.734 / 0.943, so the bounds
 also fail a network that adds nothing to its prior."""
 
 from __future__ import annotations

@@ -55,7 +55,7 @@ def test_rmt_recipe_is_its_fine_tuning_stage() -> None:
     teacher, 256-token segments with 8 memory tokens, windows of 1024 tokens."""
     ns = _parse("--recipe", str(RECIPES / "hoov-rmt.toml"), "--windows", "W", "--out", "o.safetensors")
     assert ns.init_from is None and ns.distill is None and ns.variant == "rmt"
-    assert (ns.rmt_segment, ns.rmt_memory, ns.max_tokens, ns.minutes, ns.steps) == (256, 8, 1024, 48.0, None)
+    assert (ns.rmt_segment, ns.rmt_memory, ns.max_tokens, ns.minutes, ns.steps) == (256, 8, 1024, 45.0, None)
 
 
 @pytest.mark.parametrize("before", [True, False])
