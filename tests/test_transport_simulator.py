@@ -125,3 +125,33 @@ def test_the_bands_own_knocks_fire_no_pinch_end_to_end(
     monkeypatch.setattr(pipeline_mod, "IMU_FLAG_HAPTIC_ACTIVE", 0)  # a host that ignores the flag
     pinches_raw, held_raw, _ = asyncio.run(body(record=False))
     assert held_raw == 0 and pinches_raw >= pinches + 2  # (7 vs 3 here: knocks also raise the threshold)
+
+
+def test_record_with_the_firmware_sims_knock_shake_flags_the_shaken_samples(
+    sim_binary: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``hoov-edge record --firmware-sim --knock-shake A``: the runtime answers the simulator's pinch-like
+    transients with knocks, the simulated band's FAKE coupling shakes its accelerometer while they play,
+    and the recording's ``haptic`` column marks those samples; without ``--knock-shake`` the band still
+    flags the knock (the actuator ran) but nothing shakes. ``--knock-shake`` with another source is an
+    error."""
+    from hoov_edge.cli import main
+    from hoov_edge.data.session import read_session
+
+    monkeypatch.setenv("HOOV_SIM", str(sim_binary))
+    out = tmp_path / "ks.mcap"
+    argv = ["record", "--out", str(out), "--firmware-sim", "--duration", "4", "--port", "0"]
+    assert main([*argv, "--knock-shake", "20"]) == 0
+    s = read_session(out)
+    assert s.imu.haptic is not None and 0 < int(s.imu.haptic.sum()) < len(s.imu)
+    shaken = s.imu.acc[s.imu.haptic, 2]
+    still = s.imu.acc[~s.imu.haptic, 2]
+    assert shaken.std() > 3.0 * still.std()  # the FAKE coupling shook the flagged samples
+    assert main(argv) == 0
+    s0 = read_session(out)
+    assert s0.imu.haptic is not None and int(s0.imu.haptic.sum()) > 0  # the knocks played, flagged
+    assert s0.imu.acc[s0.imu.haptic, 2].std() < 0.5 * shaken.std()  # ... and shook nothing
+    with pytest.raises(SystemExit, match="needs --firmware-sim"):
+        main(["run", "--simulate", "--knock-shake", "5", "--port", "0"])
+    with pytest.raises(SystemExit, match="within"):
+        main([*argv, "--knock-shake", "nan"])

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import math
 import signal
 import sys
 import time
@@ -42,6 +43,14 @@ def _add_source(p: argparse.ArgumentParser, replay: bool = True) -> None:
         "--simulate", action="store_true", help="simulated wristband AND headset (a fresh session)"
     )
     g.add_argument("--firmware-sim", action="store_true", help="the firmware host simulator on a pty")
+    p.add_argument(
+        "--knock-shake",
+        type=float,
+        default=0.0,
+        metavar="M_S2",
+        help="--firmware-sim: FAKE coupling of the simulated band's actuator into its accelerometer "
+        "(m/s^2 at 170 Hz while a knock plays), to watch HAPTIC_ACTIVE hold those samples back",
+    )
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -174,6 +183,10 @@ def _transport(args: argparse.Namespace) -> tuple[Transport, Session | None, Cal
     from hoov_edge.transport.replay import ReplayTransport
 
     speed = None if getattr(args, "speed", 1.0) <= 0 else getattr(args, "speed", 1.0)
+    if args.knock_shake and not args.firmware_sim:
+        raise SystemExit("--knock-shake needs --firmware-sim (it shakes the simulated band only)")
+    if not (math.isfinite(args.knock_shake) and 0.0 <= args.knock_shake <= 100.0):
+        raise SystemExit(f"--knock-shake must be within [0, 100] m/s^2, got {args.knock_shake}")
     if args.serial:
         from hoov_edge.transport.serial import SerialTransport
 
@@ -188,7 +201,7 @@ def _transport(args: argparse.Namespace) -> tuple[Transport, Session | None, Cal
     if args.firmware_sim:
         from hoov_edge.transport.simulator import FirmwareSimulator
 
-        sim = FirmwareSimulator()
+        sim = FirmwareSimulator(knock_shake=args.knock_shake)
         port = sim.start()
         print(f"firmware simulator on {port}", file=sys.stderr)
         return sim.transport(), None, sim.stop
