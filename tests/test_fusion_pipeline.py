@@ -210,6 +210,42 @@ def test_mount_estimator_batch_equals_streaming_and_is_robust() -> None:
     assert math.degrees(g.quat_angle(qm_b[-1], MOUNT)) < 1.5
 
 
+def test_horn_eigen_solver_matches_lapack_and_uses_no_lapack(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The mount's 4x4 eigen solve is plain float arithmetic (the same bits on every machine; LAPACK's
+    eigh differs between CPUs, which an early near-degenerate Horn matrix turned into different mounts and
+    features): eigenvalues and eigenvector as accurate as eigh's, on random, near-degenerate, diagonal
+    and badly scaled matrices, and the estimator never calls numpy.linalg."""
+    from hoov_edge.fusion.mount import top_eigen_sym4
+
+    rng = np.random.default_rng(11)
+    for i in range(300):
+        if i % 3 == 0:  # near-degenerate pairs of eigenvalues, as in a Horn matrix with few pairs
+            q, _ = np.linalg.qr(rng.normal(size=(4, 4)))
+            d = np.array([1.0, 1.0 + 1e-10, 2.0, 2.0 + 1e-13]) * rng.uniform(0.1, 10)
+            a = q @ np.diag(d) @ q.T
+            a = (a + a.T) / 2
+        elif i % 3 == 1:
+            a = np.diag(rng.normal(size=4)) * 10.0 ** rng.uniform(-8, 8)  # already diagonal
+        else:
+            a = rng.normal(size=(4, 4)) * 10.0 ** rng.uniform(-8, 8)
+            a = a + a.T
+        w, _ = np.linalg.eigh(a)
+        (l1, l2), x = top_eigen_sym4(a.tolist())
+        norm = np.linalg.norm(a)
+        assert abs(l1 - w[3]) <= 1e-13 * norm and abs(l2 - w[2]) <= 1e-13 * norm
+        assert abs(np.linalg.norm(x) - 1.0) < 1e-14
+        assert np.linalg.norm(a @ np.array(x) - l1 * np.array(x)) <= 1e-13 * norm
+    import hoov_edge.fusion.mount as mount_mod
+
+    def no_lapack(*_: object) -> None:
+        raise AssertionError("numpy.linalg on the fusion path")
+
+    monkeypatch.setattr(mount_mod.np.linalg, "eigh", no_lapack)
+    qw = g.quat_normalize(rng.normal(size=(60, 4)))
+    qm, cal = estimate_mount(qw, g.quat_mul(qw, MOUNT))
+    assert cal[-1] and math.degrees(g.quat_angle(qm[-1], MOUNT)) < 1e-6
+
+
 def test_fuse_session_input_errors() -> None:
     s = synth_session(dur=2.0)
     with pytest.raises(ValueError, match="lengths"):

@@ -10,8 +10,11 @@ of vector pairs relate the two body frames through ``A = R(q_mount)^T`` only, in
 
 ``A`` is the robust Wahba solution over the pairs: each pair's weight is Cauchy-down-weighted by its
 residual under the current estimate; the accumulated profile matrix gives Horn's 4x4 quaternion matrix
-whose dominant eigenvector is solved exactly (``numpy.linalg.eigh``) whenever an axis pair is added, so the
-streaming form and :func:`estimate_mount` run the same operations on the same inputs and agree exactly.
+whose dominant eigenvector is solved exactly (:func:`top_eigen_sym4`, cyclic Jacobi in plain float
+arithmetic) whenever an axis pair is added, so the streaming form and :func:`estimate_mount` run the same
+operations on the same inputs and agree exactly, on every machine: LAPACK's ``eigh`` (numpy's OpenBLAS picks
+its kernels by CPU) differs in the last bits between machines, which an early, near-degenerate Horn matrix
+turns into a different mount estimate and so into different features.
 
 Default: axis pairs only (``up_weight = 0``). Up pairs depend on the EKF tilt, which early on carries the
 start-up error and later is pulled towards ``q_wrist * q_mount`` by the orientation updates that use this
@@ -53,6 +56,61 @@ class MountConfig:
     min_pairs: int = 30  # up pairs before the estimate counts as calibrated
     min_axis_pairs: int = 6  # axis pairs before the estimate counts as calibrated
     min_gap: float = 0.2  # relative eigen-gap of Horn's matrix (a well-determined rotation) to calibrate
+
+
+def _sumsq(m: list[list[float]], diagonal: bool) -> float:
+    # a plain left-to-right sum: the built-in sum() of floats is compensated from Python 3.12 on, which
+    # would make the bits depend on the Python version
+    acc = 0.0
+    for i in range(4):
+        for j in range(4):
+            if diagonal or i != j:
+                acc += m[i][j] * m[i][j]
+    return acc
+
+
+def top_eigen_sym4(a: list[list[float]], max_sweeps: int = 50) -> tuple[tuple[float, float], tuple]:
+    """The two largest eigenvalues (largest first) of a symmetric 4x4 matrix and the unit eigenvector of the
+    largest, by cyclic Jacobi rotations in plain float arithmetic (+ - * / and sqrt, each correctly rounded,
+    in a fixed order: the same bits on every machine and Python). As accurate as LAPACK's ``eigh`` (a few
+    ulps of the matrix norm)."""
+    m = [[float(a[i][j]) for j in range(4)] for i in range(4)]
+    v = [[1.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+    scale = _sumsq(m, True)
+    for _ in range(max_sweeps):
+        if not _sumsq(m, False) > 1e-32 * scale:
+            break
+        for p in range(3):
+            for q in range(p + 1, 4):
+                apq = m[p][q]
+                if apq == 0.0:
+                    continue
+                theta = (m[q][q] - m[p][p]) / (2.0 * apq)
+                if abs(theta) > 1e150:  # theta^2 would overflow: t ~ 1 / (2 theta)
+                    t = 0.5 / theta
+                else:
+                    t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                    t = t if theta >= 0.0 else -t
+                c = 1.0 / math.sqrt(t * t + 1.0)
+                s = t * c
+                for k in range(4):  # columns p, q of m (m <- m J)
+                    mkp, mkq = m[k][p], m[k][q]
+                    m[k][p] = c * mkp - s * mkq
+                    m[k][q] = s * mkp + c * mkq
+                for k in range(4):  # rows p, q (m <- J^T m)
+                    mpk, mqk = m[p][k], m[q][k]
+                    m[p][k] = c * mpk - s * mqk
+                    m[q][k] = s * mpk + c * mqk
+                m[p][q] = m[q][p] = 0.0
+                for k in range(4):  # eigenvectors (v <- v J)
+                    vkp, vkq = v[k][p], v[k][q]
+                    v[k][p] = c * vkp - s * vkq
+                    v[k][q] = s * vkp + c * vkq
+    order = sorted(range(4), key=lambda i: (-m[i][i], i))
+    top, second = order[0], order[1]
+    x = tuple(v[k][top] for k in range(4))
+    nx = math.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3])
+    return (m[top][top], m[second][second]), tuple(c / nx for c in x)
 
 
 def _rot_l(q: tuple, v: tuple) -> tuple:
@@ -114,9 +172,8 @@ class MountEstimator:
         )
         if not np.all(np.isfinite(n)) or not np.any(n):
             return
-        w, v = np.linalg.eigh(n)
-        x = tuple(float(c) for c in v[:, 3])
-        self.gap = float(w[3] - w[2]) / max(self.wsum, 1e-12)
+        w, x = top_eigen_sym4(n.tolist())
+        self.gap = (w[0] - w[1]) / max(self.wsum, 1e-12)
         self.qa = x if x[0] >= 0.0 else (-x[0], -x[1], -x[2], -x[3])
 
     def update(self, q_wrist: tuple, q_imu: tuple, weight: float = 1.0) -> tuple:

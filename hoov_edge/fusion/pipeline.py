@@ -45,7 +45,9 @@ from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleCo
 # 2: hand measurements are carried forward without the orientation updates made since their frame time.
 # 3: until the strap calibration completes the wrist orientation uses the nominal mount (or an estimate
 #    near it), not the estimator's unchecked first guess.
-FUSION_VERSION = 3
+# 4: the mount's eigen solve is plain float arithmetic (fusion.mount.top_eigen_sym4), not LAPACK's eigh,
+#    whose last bits differ between CPUs: the same inputs now give the same features on every machine.
+FUSION_VERSION = 4
 
 
 @dataclass(frozen=True)
