@@ -175,7 +175,8 @@ def test_uncalibrated_mount_falls_back_to_the_nominal_wearing() -> None:
     cal = _batch(s, FusionConfig())
     assert cal.mount_calibrated[-1] and math.degrees(g.quat_angle(cal.mount_quat[-1], m)) < 1.5
     lost = (tt >= 9.0) & (tt < 14.0)
-    assert np.max(np.degrees(g.quat_angle(cal.wrist_quat, s["q_wrist"]))[lost]) < 3.0
+    # (2.77 deg with the eigen solver's own pick of the early undetermined mount, 3.04 with the nominal's)
+    assert np.max(np.degrees(g.quat_angle(cal.wrist_quat, s["q_wrist"]))[lost]) < 3.5
 
 
 def test_heading_only_keeps_the_tilt() -> None:
@@ -242,8 +243,37 @@ def test_horn_eigen_solver_matches_lapack_and_uses_no_lapack(monkeypatch: pytest
 
     monkeypatch.setattr(mount_mod.np.linalg, "eigh", no_lapack)
     qw = g.quat_normalize(rng.normal(size=(60, 4)))
-    qm, cal = estimate_mount(qw, g.quat_mul(qw, MOUNT))
+    qm, cal = estimate_mount(qw, g.quat_mul(qw, MOUNT), prior=None)
     assert cal[-1] and math.degrees(g.quat_angle(qm[-1], MOUNT)) < 1e-6
+    qm, cal = estimate_mount(qw, g.quat_mul(qw, MOUNT))  # the tie-break prior hardly moves a determined one
+    assert cal[-1] and math.degrees(g.quat_angle(qm[-1], MOUNT)) < 0.01
+
+
+def test_an_undetermined_mount_is_the_one_nearest_the_prior_and_stable() -> None:
+    """Turns about one wrist axis only (pronation) leave the turn about that axis undetermined: every
+    eigen solver returns some member of that family, chosen by its rounding. With the tie-break prior
+    (``MountConfig.prior_weight``) the estimate is the member nearest the nominal mount, and inputs that
+    differ by rounding (1e-13) give the same estimate; it does not count as calibrated."""
+    from hoov_edge.fusion.mount import NOMINAL_MOUNT
+
+    axis = np.array([0.0, 1.0, 0.0])  # the forearm, wrist frame
+    true = g.quat_mul(g.quat_from_axis_angle(axis, math.radians(20.0)), NOMINAL_MOUNT)  # strap turned 20 deg
+    ang = np.radians(np.linspace(0.0, 300.0, 60))
+    qw = g.quat_from_axis_angle(np.broadcast_to(axis, (60, 3)), ang)
+    qi = g.quat_mul(qw, true)
+    qm, cal = estimate_mount(qw, qi)
+    assert not cal[-1]
+    up_i = g.quat_rotate(g.quat_conj(true), axis)  # the pairs determine where the axis lands in the IMU frame
+    assert np.allclose(g.quat_rotate(g.quat_conj(qm[-1]), axis), up_i, atol=1e-9)
+    # ... and nothing else: the nominal mount fits too (the strap's 20 deg about the forearm is not seen), so
+    # the estimate is the nominal (the eigen solver's own pick here: 97 deg from it)
+    assert math.degrees(g.quat_angle(qm[-1], NOMINAL_MOUNT)) < 1e-6
+    qm2, _ = estimate_mount(qw + 1e-13 * rng_unit(60), qi)
+    assert math.degrees(g.quat_angle(qm2[-1], qm[-1])) < 1e-6
+
+
+def rng_unit(n: int) -> np.ndarray:
+    return np.random.default_rng(5).normal(size=(n, 4))
 
 
 def test_fuse_session_input_errors() -> None:

@@ -56,6 +56,11 @@ class MountConfig:
     min_pairs: int = 30  # up pairs before the estimate counts as calibrated
     min_axis_pairs: int = 6  # axis pairs before the estimate counts as calibrated
     min_gap: float = 0.2  # relative eigen-gap of Horn's matrix (a well-determined rotation) to calibrate
+    # weight (x the pairs' total weight) of the prior mount in Horn's matrix: where the pairs leave the
+    # rotation undetermined (one axis pair: any turn about it fits) the solution is the one nearest the
+    # prior instead of whatever the eigen solver's rounding picks; 1e-5 of the pairs' weight moves a
+    # determined solution by ~1e-3 deg and the eigen-gap by 1e-5 (min_gap 0.2)
+    prior_weight: float = 1e-5
 
 
 def _sumsq(m: list[list[float]], diagonal: bool) -> float:
@@ -120,8 +125,10 @@ def _rot_l(q: tuple, v: tuple) -> tuple:
 class MountEstimator:
     """Streaming estimator; :func:`estimate_mount` is the batch form over arrays of pairs."""
 
-    def __init__(self, config: MountConfig | None = None) -> None:
+    def __init__(self, config: MountConfig | None = None, prior: tuple | None = NOMINAL_MOUNT) -> None:
+        """``prior``: the mount (``q_mount``) preferred where the pairs leave it undetermined; None: none."""
         self.config = config or MountConfig()
+        self._prior = None if prior is None else g.lq_conj(g.lq_normalize(tuple(float(v) for v in prior)))
         self.s = [0.0] * 9  # profile S = sum w r b^T (r = wrist-frame vector, b = imu-frame vector)
         self.qa: tuple = (1.0, 0.0, 0.0, 0.0)  # A = R(qa): wrist-frame -> imu-frame vectors
         self.wsum = 0.0
@@ -172,6 +179,10 @@ class MountEstimator:
         )
         if not np.all(np.isfinite(n)) or not np.any(n):
             return
+        if self._prior is not None and self.config.prior_weight > 0.0:
+            lam = self.config.prior_weight * self.wsum
+            p = self._prior
+            n = n + lam * np.array([[p[i] * p[j] for j in range(4)] for i in range(4)])
         w, x = top_eigen_sym4(n.tolist())
         self.gap = (w[0] - w[1]) / max(self.wsum, 1e-12)
         self.qa = x if x[0] >= 0.0 else (-x[0], -x[1], -x[2], -x[3])
@@ -208,7 +219,11 @@ class MountEstimator:
 
 
 def estimate_mount(
-    q_wrist: ArrayLike, q_imu: ArrayLike, weight: ArrayLike | None = None, config: MountConfig | None = None
+    q_wrist: ArrayLike,
+    q_imu: ArrayLike,
+    weight: ArrayLike | None = None,
+    config: MountConfig | None = None,
+    prior: tuple | None = NOMINAL_MOUNT,
 ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Batch form over M pairs: (q_mount after each pair (M, 4), calibrated flag (M,)); equals streaming."""
     qw = np.asarray(q_wrist, np.float64).reshape(-1, 4)
@@ -216,7 +231,7 @@ def estimate_mount(
     if qw.shape != qi.shape:
         raise ValueError(f"estimate_mount: shapes {qw.shape} and {qi.shape} differ")
     w = np.ones(len(qw)) if weight is None else np.asarray(weight, np.float64).reshape(-1)
-    est = MountEstimator(config)
+    est = MountEstimator(config, prior)
     out = np.empty((len(qw), 4))
     cal = np.zeros(len(qw), bool)
     for i, (a, b, c) in enumerate(zip(qw.tolist(), qi.tolist(), w.tolist(), strict=True)):

@@ -46,7 +46,8 @@ from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleCo
 # 3: until the strap calibration completes the wrist orientation uses the nominal mount (or an estimate
 #    near it), not the estimator's unchecked first guess.
 # 4: the mount's eigen solve is plain float arithmetic (fusion.mount.top_eigen_sym4), not LAPACK's eigh,
-#    whose last bits differ between CPUs: the same inputs now give the same features on every machine.
+#    whose last bits differ between CPUs, and a mount the pairs leave undetermined is the one nearest the
+#    nominal (MountConfig.prior_weight): the same inputs give the same features on every machine.
 FUSION_VERSION = 4
 
 
@@ -238,7 +239,7 @@ class StreamingFusion:
         self._max_history = max_history
         self.ekf = OrientationEKF(cfg.ekf, native=native)
         self.head = CausalHeadResampler(cfg.resample, native=native)
-        self.mount = MountEstimator(cfg.mount)
+        self.mount = MountEstimator(cfg.mount, prior=cfg.nominal_mount)
         self.pinch = PinchDetector(cfg.pinch, native=native)
         mod = _native.kernels() if native else None
         self._x_row = _x_row_py if mod is None else mod.x_row
