@@ -4,7 +4,8 @@ they meet error thresholds relative to the baselines that a broken model does no
 reference's heads re-initialised).
 
 Thresholds: mean position error on this set relative to the hold-last and the kinematic baselines' must be
-< 0.70 / 0.90 for both networks (the shipped ones score 0.510 / 0.819, reference, and 0.528 / 0.847, RMT).
+< 0.70 / 0.90 for both networks (the shipped ones score 0.528 / 0.815, reference, and 0.538 / 0.831, RMT,
+with FUSION_VERSION 4).
 A reference with re-initialised heads (a random residual on its prior) must fail both bounds (asserted; it
 scores 0.758 / 1.217). The networks' own prior alone (residual zeroed) scores 0.734 / 0.943, so the bounds
 also fail a network that adds nothing to its prior."""
