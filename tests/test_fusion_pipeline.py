@@ -268,12 +268,8 @@ def test_an_undetermined_mount_is_the_one_nearest_the_prior_and_stable() -> None
     # ... and nothing else: the nominal mount fits too (the strap's 20 deg about the forearm is not seen), so
     # the estimate is the nominal (the eigen solver's own pick here: 97 deg from it)
     assert math.degrees(g.quat_angle(qm[-1], NOMINAL_MOUNT)) < 1e-6
-    qm2, _ = estimate_mount(qw + 1e-13 * rng_unit(60), qi)
+    qm2, _ = estimate_mount(qw + 1e-13 * np.random.default_rng(5).normal(size=(60, 4)), qi)
     assert math.degrees(g.quat_angle(qm2[-1], qm[-1])) < 1e-6
-
-
-def rng_unit(n: int) -> np.ndarray:
-    return np.random.default_rng(5).normal(size=(n, 4))
 
 
 def test_fuse_session_input_errors() -> None:

@@ -169,21 +169,19 @@ class MountEstimator:
         mount is near 180 deg from the start value; see docs/fusion.md.)
         """
         sxx, sxy, sxz, syx, syy, syz, szx, szy, szz = self.s
-        n = np.array(
-            (
-                (sxx + syy + szz, syz - szy, szx - sxz, sxy - syx),
-                (syz - szy, sxx - syy - szz, sxy + syx, szx + sxz),
-                (szx - sxz, sxy + syx, -sxx + syy - szz, syz + szy),
-                (sxy - syx, szx + sxz, syz + szy, -sxx - syy + szz),
-            )
-        )
-        if not np.all(np.isfinite(n)) or not np.any(n):
+        n = [
+            [sxx + syy + szz, syz - szy, szx - sxz, sxy - syx],
+            [syz - szy, sxx - syy - szz, sxy + syx, szx + sxz],
+            [szx - sxz, sxy + syx, -sxx + syy - szz, syz + szy],
+            [sxy - syx, szx + sxz, syz + szy, -sxx - syy + szz],
+        ]
+        if not all(math.isfinite(v) for row in n for v in row) or not any(v != 0.0 for row in n for v in row):
             return
         if self._prior is not None and self.config.prior_weight > 0.0:
             lam = self.config.prior_weight * self.wsum
             p = self._prior
-            n = n + lam * np.array([[p[i] * p[j] for j in range(4)] for i in range(4)])
-        w, x = top_eigen_sym4(n.tolist())
+            n = [[n[i][j] + lam * (p[i] * p[j]) for j in range(4)] for i in range(4)]
+        w, x = top_eigen_sym4(n)
         self.gap = (w[0] - w[1]) / max(self.wsum, 1e-12)
         self.qa = x if x[0] >= 0.0 else (-x[0], -x[1], -x[2], -x[3])
 
