@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
-import math
 import signal
 import sys
 import time
@@ -185,8 +184,6 @@ def _transport(args: argparse.Namespace) -> tuple[Transport, Session | None, Cal
     speed = None if getattr(args, "speed", 1.0) <= 0 else getattr(args, "speed", 1.0)
     if args.knock_shake and not args.firmware_sim:
         raise SystemExit("--knock-shake needs --firmware-sim (it shakes the simulated band only)")
-    if not (math.isfinite(args.knock_shake) and 0.0 <= args.knock_shake <= 100.0):
-        raise SystemExit(f"--knock-shake must be within [0, 100] m/s^2, got {args.knock_shake}")
     if args.serial:
         from hoov_edge.transport.serial import SerialTransport
 
@@ -201,7 +198,10 @@ def _transport(args: argparse.Namespace) -> tuple[Transport, Session | None, Cal
     if args.firmware_sim:
         from hoov_edge.transport.simulator import FirmwareSimulator
 
-        sim = FirmwareSimulator(knock_shake=args.knock_shake)
+        try:
+            sim = FirmwareSimulator(knock_shake=args.knock_shake)
+        except ValueError as exc:
+            raise SystemExit(str(exc)) from None
         port = sim.start()
         print(f"firmware simulator on {port}", file=sys.stderr)
         return sim.transport(), None, sim.stop

@@ -9,6 +9,7 @@ locates the binary (``$HOOV_SIM``, ``firmware/build*/hoov_sim``) or builds it wi
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import shutil
 import subprocess
@@ -19,6 +20,7 @@ from pathlib import Path
 from hoov_edge.transport.serial import SerialTransport
 
 REPO = Path(__file__).resolve().parents[2]
+KNOCK_SHAKE_MAX = 100.0  # m/s^2, the limit hoov_sim --knock-shake accepts (firmware/host/hoov_sim.c)
 
 
 class SimulatorError(RuntimeError):
@@ -81,7 +83,12 @@ class FirmwareSimulator:
         knock_shake: float = 0.0,
     ) -> None:
         """``knock_every_s``: the firmware plays a knock every that many seconds as if a host sent it;
-        ``knock_shake``: the FAKE coupling of its actuator into the accelerometer (m/s^2, 170 Hz on z)."""
+        ``knock_shake``: the FAKE coupling of its actuator into the accelerometer (m/s^2, 170 Hz on z),
+        within [0, ``KNOCK_SHAKE_MAX``] (the simulator's own limit) or a ValueError."""
+        if not (math.isfinite(knock_shake) and 0.0 <= knock_shake <= KNOCK_SHAKE_MAX):
+            raise ValueError(
+                f"--knock-shake must be within [0, {KNOCK_SHAKE_MAX:g}] m/s^2, got {knock_shake}"
+            )
         self.binary = Path(binary) if binary else find_or_build_simulator()
         self.args = [str(self.binary), "--pty"]
         if duration_s:
