@@ -27,6 +27,7 @@ def scatter(tmp_path_factory: pytest.TempPathFactory) -> Path:
     d = tmp_path_factory.mktemp("scatter")
     for g in ("init", "step"):
         export_graph(net, g, d / f"{g}.onnx", cache="scatter")
+    export_graph(net, "full", d / "full.onnx", opset=18, full_window=None)
     return d
 
 
@@ -96,12 +97,19 @@ def test_side_by_side_times_every_graph_and_floor_per_round(scatter: Path, tmp_p
         block=4,
         marks_s=(0.1, 1.0),
         marked=("plain",),
+        full=(scatter / "full.onnx", (0.1, 2.0)),
     )
-    assert set(sbs.ms) == {"plain", "plain@0.1s", "plain@1s", "fused", "floor_fp32", "floor_int8"}
+    floors = {"floor_fp32", "floor_int8", "floor_fp32+attn", "floor_int8+attn"}  # the step has KV caches
+    fulls = {"full@0.1s", "full@2s"}
+    assert set(sbs.ms) == {"plain", "plain@0.1s", "plain@1s", "fused"} | floors | fulls
+    # the full graph over 2 s of tokens costs more than over 0.1 s, in every round's ratio taken together
+    assert sbs.ratio("full@2s", "full@0.1s")[0] > 1.0
     assert all(len(v) == 3 and min(v) > 0 for v in sbs.ms.values())
     m, lo, hi = sbs.ratio("fused", "plain")
     assert 0 < lo <= m <= hi
-    assert "fused / plain" in format_side_by_side(sbs, [("fused", "plain")])
+    text = format_side_by_side(sbs, [("fused", "plain"), ("plain", "floor_int8+attn"), ("plain", "nothing")])
+    assert "fused / plain" in text and "plain / floor_int8+attn" in text
+    assert "nothing" not in text  # a pair whose graph was not timed is left out, not an error
 
 
 def test_optimized_ops_count_the_graph_onnxruntime_runs(scatter: Path, tmp_path: Path) -> None:

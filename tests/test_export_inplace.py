@@ -105,3 +105,36 @@ def test_weight_floors_cover_every_weight_matrix(exports: dict[str, Path]) -> No
     assert f["macs"] == sum(a * b for a, b in shapes)
     assert f["gemv_fp32_ms"] > 0 and f["ort_fp32_ms"] > 0 and f["ort_int8_ms"] > 0
     assert "MB fp32" in format_floors(f)
+
+
+def test_attention_floor_reads_every_kv_cache_in_float(exports: dict[str, Path], tmp_path: Path) -> None:
+    """The attention floor is the step's own cache shapes, one query row per layer, and stays float in the
+    INT8 chain (as the step's attention does)."""
+    from hoov_edge.bench.floors import (
+        _chain_graphs,
+        cache_shapes,
+        format_floors,
+        measure_floors,
+        optimized_ops,
+        weight_shapes,
+    )
+
+    step = exports["scatter"] / "step.onnx"
+    m = onnx.load(str(step))
+    dims = {i.name: [d.dim_value for d in i.type.tensor_type.shape.dim] for i in m.graph.input}
+    caches = cache_shapes(step)
+    n_layers = sum(1 for n in dims if n.startswith("state_in.k"))
+    assert len(caches) == n_layers > 0
+    assert [list((1, *c)) for c in caches] == [dims[f"state_in.k{i}"] for i in range(n_layers)]
+    shapes = weight_shapes(step)
+    _, i8 = _chain_graphs(shapes, tmp_path, caches, "_attn")
+    ops = optimized_ops(i8)
+    assert ops["DynamicQuantizeMatMul"] == len(shapes)  # the weights, and nothing else, in INT8
+    assert ops.get("FusedMatMul", 0) + ops.get("MatMul", 0) == 2 * len(caches)  # q K^T and p V per layer
+    assert ops["Softmax"] == len(caches)
+    f = measure_floors(step, runs=5)
+    assert f["caches"] == len(caches)
+    assert f["cache_mb_fp32"] == pytest.approx(sum(2 * h * n * d * 4 for h, n, d in caches) / 1e6)
+    assert min(f["attention_ms"], f["ort_fp32_attn_ms"], f["ort_int8_attn_ms"]) > 0
+    assert f"KV caches of the step's {len(caches)} layers" in format_floors(f)
+    assert cache_shapes(exports["scatter"] / "init.onnx") == []  # no KV state inputs: no attention floor

@@ -126,7 +126,7 @@ def run_bench_export(args: argparse.Namespace) -> int:
                 floor = "floor_int8" if prof.precision == "int8-dynamic" else "floor_fp32"
                 sbs_steps[prof.name] = (paths["init"], step)
                 if prof.precision in ("fp32", "int8-dynamic"):
-                    sbs_pairs.append((prof.name, floor))
+                    sbs_pairs += [(prof.name, floor), (prof.name, f"{floor}+attn")]
                 if len(sbs_marks) == 2:
                     sbs_pairs.append((f"{prof.name}@{sbs_marks[1]:g}s", f"{prof.name}@{sbs_marks[0]:g}s"))
                 if getattr(args, "fused", False) and prof.precision in ("fp32", "int8-dynamic"):
@@ -188,11 +188,22 @@ def run_bench_export(args: argparse.Namespace) -> int:
             with pinned():
                 floors = measure_floors(next(iter(exported.values()))["step"])
             print("  measured the weight floors", flush=True)
+        fpath: Path | None = None
+        if full_marks and net.variant != "reference":
+            print("  (full graph timed for the reference only: the RMT's full graph has a static length)")
+        elif full_marks:
+            fpath = tmp / "full.onnx"
+            export_graph(net, "full", fpath, opset=18, full_window=None)
         sbs: SideBySide | None = None
         sbs_ops: dict[str, dict[str, int]] = {}
         if sbs_steps:
             from hoov_edge.bench.floors import optimized_ops, side_by_side
 
+            sbs_full = None
+            if fpath is not None:  # the full graph at each full mark against each INT8 step, per round too
+                sbs_full = (fpath, tuple(full_marks))
+                int8 = [p.name for p in profiles if p.precision == "int8-dynamic" and p.name in sbs_steps]
+                sbs_pairs += [(f"full@{m:g}s", name) for m in full_marks for name in int8]
             with pinned():
                 sbs = side_by_side(
                     sbs_steps,
@@ -200,15 +211,12 @@ def run_bench_export(args: argparse.Namespace) -> int:
                     rounds=args.side_by_side,
                     marks_s=sbs_marks,
                     marked=tuple(p.name for p in profiles),
+                    full=sbs_full,
                 )
             print("  measured the graphs side by side", flush=True)
             sbs_ops = {k: optimized_ops(v[1]) for k, v in sbs_steps.items() if "@" not in k}
         full_rows: dict[str, Any] = {}
-        if full_marks and net.variant != "reference":
-            print("  (full graph timed for the reference only: the RMT's full graph has a static length)")
-        elif full_marks:
-            fpath = tmp / "full.onnx"
-            export_graph(net, "full", fpath, opset=18, full_window=None)
+        if fpath is not None:
             with pinned():
                 for m in full_marks:
                     n = round(m * TOKEN_RATE)

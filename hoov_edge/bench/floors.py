@@ -9,7 +9,11 @@ step graph's own weight shapes (random values; the time does not depend on them)
 * ``ort_fp32``: onnxruntime (1 thread) running only the step's MatMul/Gemm chain in fp32;
 * ``ort_int8``: the same chain after INT8 dynamic quantisation (``DynamicQuantizeMatMul``).
 
-The rest of a step (attention over the cache, norms, the cache update, the conv im2col) comes on top.
+The step's maths also reads its whole KV cache at every step: one query row per layer against every slot
+(``q K^T``, Softmax, ``p V``), in float in every CPU precision (activation x activation). ``attention``
+times exactly that on the step's own cache shapes (``cache_shapes``), alone and added to each chain
+(``ort_fp32_attn`` / ``ort_int8_attn``: one graph, one run, as the step). These are the floors of the
+step's maths; norms, the cache update, the conv im2col and the graph's own overhead come on top.
 """
 
 from __future__ import annotations
@@ -46,8 +50,25 @@ def weight_shapes(step_path: str | os.PathLike[str]) -> list[tuple[int, int]]:
     return shapes
 
 
-def _chain_model(shapes: list[tuple[int, int]], seed: int = 0) -> onnx.ModelProto:
-    """Independent MatMuls (one input row each), summed into one output so none is dead code."""
+def cache_shapes(step_path: str | os.PathLike[str]) -> list[tuple[int, int, int]]:
+    """(heads, slots, head dim) of every KV cache pair of a step graph: the state inputs ``state_in.k<i>``
+    with a ``state_in.v<i>`` of the same (1, H, S, dh) shape, in layer order; [] for a graph without."""
+    m = onnx.load(str(step_path), load_external_data=False)
+    dims = {i.name: tuple(d.dim_value for d in i.type.tensor_type.shape.dim) for i in m.graph.input}
+    out: list[tuple[int, int, int]] = []
+    for i in range(len(dims)):
+        k, v = dims.get(f"state_in.k{i}"), dims.get(f"state_in.v{i}")
+        if k is None or k != v or len(k) != 4 or k[0] != 1 or min(k) < 1:
+            break
+        out.append((k[1], k[2], k[3]))
+    return out
+
+
+def _chain_model(
+    shapes: list[tuple[int, int]], seed: int = 0, caches: list[tuple[int, int, int]] | None = None
+) -> onnx.ModelProto:
+    """Independent MatMuls (one input row each) and, for every cache in ``caches``, one query row's
+    attention over it, summed into one output so none is dead code."""
     rng = np.random.default_rng(seed)
     nodes, inits, inputs = [], [], []
     outs = []
@@ -57,6 +78,19 @@ def _chain_model(shapes: list[tuple[int, int]], seed: int = 0) -> onnx.ModelProt
         nodes.append(helper.make_node("MatMul", [f"x{i}", f"w{i}"], [f"y{i}"]))
         nodes.append(helper.make_node("ReduceSum", [f"y{i}"], [f"r{i}"], keepdims=0))
         outs.append(f"r{i}")
+    for i, (h, n, dh) in enumerate(caches or ()):
+        for name, shape in ((f"q{i}", [1, h, 1, dh]), (f"k{i}", [1, h, n, dh]), (f"v{i}", [1, h, n, dh])):
+            inputs.append(helper.make_tensor_value_info(name, TensorProto.FLOAT, shape))
+        nodes += [  # onnxruntime fuses the Transpose into the MatMul (FusedMatMul), as in the step
+            helper.make_node("Transpose", [f"k{i}"], [f"kt{i}"], perm=[0, 1, 3, 2]),
+            helper.make_node("MatMul", [f"q{i}", f"kt{i}"], [f"sc{i}"]),
+            helper.make_node("Softmax", [f"sc{i}"], [f"p{i}"], axis=-1),
+            helper.make_node("MatMul", [f"p{i}", f"v{i}"], [f"o{i}"]),
+            helper.make_node("ReduceSum", [f"o{i}"], [f"ro{i}"], keepdims=0),
+        ]
+        outs.append(f"ro{i}")
+    for j, n in enumerate(nodes):
+        n.name = f"n{j}"  # named: the quantiser's exclusion list (the attention MatMuls) goes by name
     nodes.append(helper.make_node("Sum", outs, ["total"]))
     graph = helper.make_graph(
         nodes, "weight_chain", inputs, [helper.make_tensor_value_info("total", TensorProto.FLOAT, [])], inits
@@ -64,16 +98,35 @@ def _chain_model(shapes: list[tuple[int, int]], seed: int = 0) -> onnx.ModelProt
     return helper.make_model(graph, opset_imports=[helper.make_opsetid("", 18)])
 
 
-def _chain_feeds(shapes: list[tuple[int, int]], rng: np.random.Generator) -> dict[str, F32]:
-    return {f"x{i}": rng.normal(size=(1, a)).astype(np.float32) for i, (a, _) in enumerate(shapes)}
+def _chain_feeds(
+    shapes: list[tuple[int, int]], rng: np.random.Generator, caches: list[tuple[int, int, int]] | None = None
+) -> dict[str, F32]:
+    feeds = {f"x{i}": rng.normal(size=(1, a)).astype(np.float32) for i, (a, _) in enumerate(shapes)}
+    for i, (h, n, dh) in enumerate(caches or ()):
+        feeds[f"q{i}"] = rng.normal(size=(1, h, 1, dh)).astype(np.float32)
+        feeds[f"k{i}"] = rng.normal(size=(1, h, n, dh)).astype(np.float32)
+        feeds[f"v{i}"] = rng.normal(size=(1, h, n, dh)).astype(np.float32)
+    return feeds
 
 
-def _chain_graphs(shapes: list[tuple[int, int]], folder: Path) -> tuple[Path, Path]:
-    """The fp32 MatMul chain on ``shapes`` and its dynamic INT8 form, written into ``folder``."""
-    f32, i8 = folder / "chain.onnx", folder / "chain_int8.onnx"
-    onnx.save(_chain_model(shapes), str(f32))
+def _chain_graphs(
+    shapes: list[tuple[int, int]],
+    folder: Path,
+    caches: list[tuple[int, int, int]] | None = None,
+    tag: str = "",
+) -> tuple[Path, Path]:
+    """The fp32 MatMul chain on ``shapes`` (with the attention over ``caches``) and its dynamic INT8 form
+    (weights only: the attention stays float, as in the step), written into ``folder``."""
+    f32, i8 = folder / f"chain{tag}.onnx", folder / f"chain{tag}_int8.onnx"
+    onnx.save(_chain_model(shapes, caches=caches), str(f32))
     quantize_int8_dynamic(f32, i8, quantize_pe_table=False)
     return f32, i8
+
+
+def _attention_graph(caches: list[tuple[int, int, int]], folder: Path) -> Path:
+    path = folder / "attention.onnx"
+    onnx.save(_chain_model([], caches=caches), str(path))
+    return path
 
 
 def _median_ms(fn: Callable[..., object], runs: int, warmup: int = 20) -> float:
@@ -108,21 +161,38 @@ def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[s
     }
     out["gemv_fp32_ms"] = _median_ms(gemv, runs)
     out["stream_gb_s"] = n_bytes / (out["gemv_fp32_ms"] * 1e-3) / 1e9
-    feeds = _chain_feeds(shapes, rng)
+    caches = cache_shapes(step_path)
+    out["caches"] = len(caches)
+    out["cache_mb_fp32"] = sum(2 * h * n * dh * 4 for h, n, dh in caches) / 1e6
+    feeds = _chain_feeds(shapes, rng, caches)
     with tempfile.TemporaryDirectory(prefix="hoov-floors-") as td:
-        f32, i8 = _chain_graphs(shapes, Path(td))
-        for key, path in (("ort_fp32_ms", f32), ("ort_int8_ms", i8)):
+        graphs = dict(zip(("ort_fp32_ms", "ort_int8_ms"), _chain_graphs(shapes, Path(td)), strict=True))
+        if caches:
+            graphs["attention_ms"] = _attention_graph(caches, Path(td))
+            with_attn = _chain_graphs(shapes, Path(td), caches, "_attn")
+            graphs.update(zip(("ort_fp32_attn_ms", "ort_int8_attn_ms"), with_attn, strict=True))
+        for key, path in graphs.items():
             sess = cpu_session(path)
-            out[key] = _median_ms(lambda s=sess: s.run(None, feeds), runs)
+            names = {i.name for i in sess.get_inputs()}
+            fd = {k: v for k, v in feeds.items() if k in names}
+            out[key] = _median_ms(lambda s=sess, fd=fd: s.run(None, fd), runs)
     return out
 
 
 def format_floors(f: dict[str, float]) -> str:
-    return (
+    text = (
         f"weight floors of the step ({f['matrices']} weight matrices, {f['macs'] / 1e6:.2f} M MACs, "
         f"{f['weights_mb_fp32']:.1f} MB fp32), 1 thread: numpy fp32 matrix-vector {f['gemv_fp32_ms']:.3f} ms "
         f"({f['stream_gb_s']:.1f} GB/s); onnxruntime MatMul chain fp32 {f['ort_fp32_ms']:.3f} ms, "
-        f"INT8 dynamic {f['ort_int8_ms']:.3f} ms (the rest of a step comes on top)"
+        f"INT8 dynamic {f['ort_int8_ms']:.3f} ms"
+    )
+    if "attention_ms" not in f:
+        return text + " (the rest of a step comes on top)"
+    return text + (
+        f"\n  + the attention over the KV caches of the step's {f['caches']} layers "
+        f"({f['cache_mb_fp32']:.1f} MB fp32, read every step; float in every CPU precision): "
+        f"{f['attention_ms']:.3f} ms alone; chain + attention fp32 {f['ort_fp32_attn_ms']:.3f} ms, "
+        f"INT8 dynamic {f['ort_int8_attn_ms']:.3f} ms (the rest of a step comes on top)"
     )
 
 
@@ -163,17 +233,24 @@ def side_by_side(
     seed: int = 0,
     marks_s: tuple[float, ...] = (),
     marked: tuple[str, ...] | None = None,
+    full: tuple[Path, tuple[float, ...]] | None = None,
+    full_block: int = 3,
 ) -> SideBySide:
     """Step graphs (label -> (init, step)) and the onnxruntime fp32 / INT8 weight chains of ``floor_step``
     (an fp32 step), timed round robin: each round runs ``block`` closed-loop steps of every graph (the
     order reversed every other round) and keeps the block's median. The ratios between two graphs are taken
     round by round, so the machine's load drifts out of them; returns the per-round medians (ms) by label
-    (``floor_fp32``, ``floor_int8`` and the step labels) as a :class:`SideBySide`.
+    (``floor_fp32``, ``floor_int8``, for a step with KV caches also ``floor_fp32+attn`` and
+    ``floor_int8+attn``: the chain and the attention over the caches in one graph, and the step labels) as a
+    :class:`SideBySide`.
 
     The step engines stream on from round to round (past the cache's fill after a few rounds). For every
     mark in ``marks_s`` each step of ``marked`` (``None``: all) also gets a ``LABEL@Ms`` timer of its own
     engine, reset every round and timed over the ``block`` steps before the mark (``time_step``'s mark
-    window)."""
+    window).
+
+    ``full`` = (full graph, marks in s): the whole-sequence graph over each mark's tokens, ``full_block``
+    runs per round (``full@Ms``), in the same rounds, so "full / step" is a ratio of one run as well."""
     from hoov_edge.export.timing import TOKEN_RATE
     from hoov_edge.runtime.engine import StepEngine
 
@@ -208,15 +285,31 @@ def side_by_side(
                 return _block_ms(lambda: eng.step(xs[next(it) % n_x]), timed)
 
             timers[f"{label}@{m:g}s"] = run_mark
-    shapes = weight_shapes(floor_step)
-    feeds = _chain_feeds(shapes, rng)
-    with tempfile.TemporaryDirectory(prefix="hoov-floors-") as td:
-        f32, i8 = _chain_graphs(shapes, Path(td))
-        for key, path in (("floor_fp32", f32), ("floor_int8", i8)):
-            sess = cpu_session(path)
+    if full is not None:
+        fsess = cpu_session(full[0])
+        for m in full[1]:
+            n = max(1, round(m * TOKEN_RATE))
+            fd = {"x": np.ascontiguousarray(np.resize(xs, (n * 8, xs.shape[2]))[None]), "s": s}
 
-            def time_chain(sess: ort.InferenceSession = sess) -> float:
-                return _block_ms(lambda: sess.run(None, feeds), block)
+            def time_full(fd: dict[str, F32] = fd) -> float:
+                return _block_ms(lambda: fsess.run(["poses"], fd), full_block)
+
+            timers[f"full@{m:g}s"] = time_full
+    shapes = weight_shapes(floor_step)
+    caches = cache_shapes(floor_step)
+    feeds = _chain_feeds(shapes, rng, caches)
+    with tempfile.TemporaryDirectory(prefix="hoov-floors-") as td:
+        chains = dict(zip(("floor_fp32", "floor_int8"), _chain_graphs(shapes, Path(td)), strict=True))
+        if caches:
+            with_attn = _chain_graphs(shapes, Path(td), caches, "_attn")
+            chains.update(zip(("floor_fp32+attn", "floor_int8+attn"), with_attn, strict=True))
+        for key, path in chains.items():
+            sess = cpu_session(path)
+            names = {i.name for i in sess.get_inputs()}
+            fd = {k: v for k, v in feeds.items() if k in names}
+
+            def time_chain(sess: ort.InferenceSession = sess, fd: dict[str, F32] = fd) -> float:
+                return _block_ms(lambda: sess.run(None, fd), block)
 
             timers[key] = time_chain
         for fn in timers.values():  # warm-up round (and the steps past their first tokens)
@@ -254,6 +347,8 @@ def format_side_by_side(sbs: SideBySide, pairs: list[tuple[str, str]]) -> str:
         + ", ".join(f"{k} {sbs.median(k):.3f} ms" for k in sbs.ms)
     ]
     for a, b in pairs:
+        if a not in sbs.ms or b not in sbs.ms:
+            continue  # e.g. the attention floor of a step without KV caches
         m, lo, hi = sbs.ratio(a, b)
         lines.append(f"  {a} / {b}: {m:.2f}x (rounds p25-p75 {lo:.2f}-{hi:.2f})")
     return "\n".join(lines)
