@@ -93,6 +93,26 @@ def test_huge_integer_and_huge_time_are_errors_not_tracebacks() -> None:
     asyncio.run(body())
 
 
+def test_positions_beyond_the_range_and_integers_beyond_20_digits_are_rejected() -> None:
+    """|p| coordinates above MAX_ABS_POS_M (1e4 m) are a bad message in JSON and binary frames (1e39 m is
+    finite in float64 but overflows the network's float32 features); 20 digits is the integer limit."""
+    hand = '"hand":{"tracked":true,"p":[%s,1.2,-0.3],"q":[1,0,0,0]}'
+    ok = parse_message('{"v":1,"type":"frame","t":1,' + HEAD + "," + hand % "1e4" + "}")
+    assert ok.hand is not None and ok.hand.p[0] == 1e4
+    for big in ("1.0001e4", "1e39", "-1e300"):
+        with pytest.raises(ProtocolError, match=r"'p' is out of range \(\|coordinate\| <= 10000 m\)"):
+            parse_message('{"v":1,"type":"frame","t":1,' + HEAD + "," + hand % big + "}")
+    far = Frame(t=1.0, head=make_pose([2e4, 1.6, 0.0], [1.0, 0.0, 0.0, 0.0]), hand_tracked=False, hand=None)
+    with pytest.raises(ProtocolError, match="out of range"):
+        parse_message(P.encode_frame_binary(far))
+    assert parse_message('{"v":1,"type":"frame","t":' + "9" * 20 + "0e-20," + HEAD + "}").t > 0
+    with pytest.raises(ProtocolError, match="not finite"):
+        parse_message('{"v":1,"type":"frame","t":1' + "0" * 20 + "," + HEAD + "}")  # 21 digits
+    with pytest.raises(ProtocolError, match="not finite"):
+        parse_message('{"v":1,"type":"frame","t":-1' + "0" * 20 + "," + HEAD + "}")
+    assert parse_message('{"v":1,"type":"frame","t":-' + "1" * 9 + "," + HEAD + "}").t == -111111111.0
+
+
 # ---------------------------------------------------------------- limits, and errors naming the message
 def test_oversized_text_gets_an_error_naming_it_and_the_connection_stays() -> None:
     async def body() -> None:

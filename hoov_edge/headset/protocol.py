@@ -26,6 +26,7 @@ MAX_MESSAGE_BYTES = 64 * 1024  # larger messages get an ``error`` reply; the con
 MAX_FRAME_BYTES = 1024 * 1024  # larger WebSocket messages close the connection (1009, message too big)
 MAX_ABS_TIME_S = 1e9  # |t| above this is rejected (31 years of a monotonic clock; doubles keep us there)
 MAX_INT_DIGITS = 20  # JSON integers with more digits are rejected before Python converts them
+MAX_ABS_POS_M = 1e4  # |p| coordinates above this are rejected (the features are float32: 1e39 overflows)
 
 # Runtime states (``status.state``; PROTOCOL.md, *States*)
 STATE_NO_WRISTBAND = "NO_WRISTBAND"  # no wristband stream: no HELLO yet, or its link is down
@@ -220,7 +221,7 @@ class _BigInt(int):
 
 
 def _parse_int(text: str) -> int:
-    if len(text) > MAX_INT_DIGITS + 1:
+    if len(text) - text.startswith("-") > MAX_INT_DIGITS:
         return _BigInt(0)
     return int(text)
 
@@ -262,8 +263,15 @@ def _vec(obj: dict[str, object], key: str, n: int, where: str) -> tuple[float, .
 def _pose(obj: object, where: str) -> Pose:
     if type(obj) is not dict:
         raise ProtocolError(f"{where}: must be an object with 'p' and 'q'")
-    p = _vec(obj, "p", 3, where)
-    return Pose(p=(p[0], p[1], p[2]), q=_unit_quat(_vec(obj, "q", 4, where), where))
+    p = _position(_vec(obj, "p", 3, where), where)
+    return Pose(p=p, q=_unit_quat(_vec(obj, "q", 4, where), where))
+
+
+def _position(p: tuple[float, ...], where: str) -> tuple[float, float, float]:
+    """Three finite floats -> a position within ``MAX_ABS_POS_M`` of the origin (else a ProtocolError)."""
+    if not (abs(p[0]) <= MAX_ABS_POS_M and abs(p[1]) <= MAX_ABS_POS_M and abs(p[2]) <= MAX_ABS_POS_M):
+        raise ProtocolError(f"{where}: 'p' is out of range (|coordinate| <= {MAX_ABS_POS_M:g} m)")
+    return (p[0], p[1], p[2])
 
 
 def _unit_quat(q: tuple[float, ...], where: str) -> tuple[float, float, float, float]:
@@ -364,7 +372,7 @@ def _bin_pose(v: tuple[float, ...], where: str) -> Pose:
     """Seven floats (p, q) of a binary frame -> Pose, with the JSON path's checks and normalisation."""
     if not all(x - x == 0.0 for x in v):
         raise ProtocolError(f"{where}: 'p' and 'q' must be finite numbers")
-    return Pose(p=(v[0], v[1], v[2]), q=_unit_quat(v[3:7], where))
+    return Pose(p=_position(v[0:3], where), q=_unit_quat(v[3:7], where))
 
 
 def _parse_binary_frame(data: bytes | bytearray | memoryview) -> Frame:

@@ -106,6 +106,7 @@ class TrackerStats:
     nan_resets: int = 0
     gap_resets: int = 0
     bad_outputs: int = 0
+    bad_handoffs: int = 0  # hand-offs whose network input S was not finite (float32): LOST, no step
     lost_no_model: int = 0
     nonfinite_frames: int = 0
 
@@ -324,6 +325,10 @@ class Tracker:
             return
         self._frame, s = self.fusion.begin_out_of_view_at(head_pos, head_quat)
         self._frame_lanes = frame_rotation(self._frame)
+        if not np.isfinite(s).all():  # e.g. poses beyond float32's range: no model input, no crash
+            self.stats.bad_handoffs += 1
+            self._lose()
+            return
         self.engine.reset(s)
         self.state = OUT_OF_VIEW
 
