@@ -260,3 +260,52 @@ def test_loop_reader_falls_back_to_the_thread_once(tmp_path: Path) -> None:
             runner.run(body())
     finally:
         dev.close()
+
+
+def test_a_band_streaming_before_its_hello_is_asked_again_and_counted(tmp_path: Path) -> None:
+    """The band's answer to the PING on open is lost (it streams, no HELLO): the pipeline drops the
+    samples it cannot scale, counts them, asks for a HELLO again at most every ``hello_retry_s``, and
+    takes the stream from the HELLO on; the end-of-run line and ``link_counts`` say so."""
+    from hoov_edge.runtime.cli import format_link_counts
+    from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
+
+    dev = PtyDevice(tmp_path / "ttyHOOV")
+
+    async def body() -> None:
+        tr = SerialTransport(str(dev.link))
+        pipe = Pipeline(tr, engine=None, server=None, config=PipelineConfig(hello_retry_s=0.3))
+        stop = asyncio.Event()
+        run = asyncio.create_task(pipe.run(stop=stop))
+        dec = SerialFrameDecoder()
+        pings: list[float] = []
+        i = 0
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 1.0:  # 1 s of batches, every HELLO request ignored
+            dev.write(frame_serial(_batch(i)))
+            i += 1
+            pings += [time.monotonic() for c in dec.feed(dev.read_available(0.01)) if isinstance(c, Ping)]
+            await asyncio.sleep(0.01)
+        n_before = 4 * i
+        assert len(pings) >= 3  # asked again while the band streams without its HELLO
+        assert np.diff(pings[-3:]).min() > 0.25  # ... never more often than hello_retry_s
+        dev.write(frame_serial(HELLO))
+        for _ in range(40):
+            dev.write(frame_serial(_batch(i)))
+            i += 1
+            await asyncio.sleep(0.005)
+        await asyncio.sleep(0.3)
+        stop.set()
+        await run
+        c = pipe.link_counts()
+        assert pipe.stats.samples_before_hello == c["samples_before_hello"]
+        assert n_before - 8 <= c["samples_before_hello"] <= n_before  # (batches still in the pty)
+        assert 2 <= c["hello_requests"] <= len(pings) + 1  # (the last may still be in the pty)
+        assert pipe.stats.imu_samples == 4 * 40  # every sample after the HELLO
+        line = format_link_counts(c)
+        assert f"{c['samples_before_hello']} samples dropped before the first HELLO" in line
+        await tr.close()
+
+    try:
+        asyncio.run(body())
+    finally:
+        dev.close()

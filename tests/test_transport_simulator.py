@@ -144,6 +144,9 @@ def test_record_with_the_firmware_sims_knock_shake_flags_the_shaken_samples(
     assert main([*argv, "--knock-shake", "20"]) == 0
     s = read_session(out)
     assert s.imu.haptic is not None and 0 < int(s.imu.haptic.sum()) < len(s.imu)
+    link = s.meta["link"]  # the link's counters at the end of the recording
+    assert link["samples"] == len(s.imu) and link["lost_samples"] == 0 and link["decode_errors"] == {}
+    assert link["samples_before_hello"] == 0 and link["hello_requests"] == 0
     shaken = s.imu.acc[s.imu.haptic, 2]
     still = s.imu.acc[~s.imu.haptic, 2]
     assert shaken.std() > 3.0 * still.std()  # the FAKE coupling shook the flagged samples

@@ -11,7 +11,7 @@ import time
 from collections.abc import Callable
 from contextlib import suppress
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from hoov_edge.runtime import loop as event_loop
 
@@ -297,7 +297,23 @@ async def _run_live(
         f"actuator ran), {pipe.tracker.stats.steps} model steps",
         file=sys.stderr,
     )
+    print(format_link_counts(pipe.link_counts()), file=sys.stderr)
+    if recorder is not None:
+        recorder.link(pipe.link_counts())
     return 0
+
+
+def format_link_counts(c: dict[str, Any]) -> str:
+    """The wristband link's counters as one line (``Pipeline.link_counts``)."""
+    errs = c["decode_errors"]
+    rejected = ", ".join(f"{k} {v}" for k, v in errs.items()) if errs else "none"
+    return (
+        f"wristband link: {c['lost_samples']} samples lost in {c['lost_frames']} missing frames, "
+        f"{c['duplicates']} duplicate batches dropped, {c['restarts']} stream restarts, "
+        f"{c['samples_before_hello']} samples dropped before the first HELLO ({c['hello_requests']} HELLO "
+        f"requests), frames rejected: {rejected}, {c['queue_drops']} queue drops, "
+        f"{c['disconnects']} disconnects"
+    )
 
 
 # ---------------------------------------------------------------------------------------------- commands

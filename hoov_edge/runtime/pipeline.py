@@ -48,11 +48,13 @@ from hoov_edge.transport.clock import ClockModel, DeviceTimeline, IdentityClock,
 from hoov_edge.transport.codec import (
     IMU_FLAG_HAPTIC_ACTIVE,
     IMU_FLAG_STREAM_START,
+    PING_FLAG_HELLO,
     Ack,
     DeviceHello,
     DeviceStatus,
     HapticCommand,
     ImuBatch,
+    Ping,
     si_scale_row,
 )
 
@@ -72,6 +74,7 @@ class PipelineConfig:
     haptic_cycles: int = 4
     haptic_amplitude: int = 200
     haptic_decay_pct: int = 10
+    hello_retry_s: float = 1.0  # IMU batches but no HELLO yet: ask again (PING, HELLO flag) this often
     keep_outputs: bool = False  # keep every pose/pinch output in memory (tests, demo, bench)
     measure_cpu: bool = False  # also time each block on the thread CPU clock (bench; 2 syscalls/block)
     direct: bool = True  # transport messages straight into the merge (Transport.set_sink), not its queue
@@ -107,6 +110,8 @@ class PipelineStats:
     haptic_acks: int = 0
     device_status: dict[str, Any] = field(default_factory=dict)
     pinch_warning: str | None = None  # why the pinch detector cannot work at the wristband's rate
+    samples_before_hello: int = 0  # IMU samples dropped because no HELLO (no scales) had arrived yet
+    hello_requests: int = 0  # PINGs with the HELLO flag this pipeline sent for them
     # per block of samples handed to the tracker: blocks that complete a model step (their whole time),
     # the others (their time per sample); e2e: a step block's frame receive -> its poses handed over
     step_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
@@ -194,8 +199,9 @@ class Pipeline:
         self._next_head = -math.inf
         self._progress = asyncio.Event()
         self._haptic_id = 0
+        self._ping_id = 0x8000  # (the transport's own PINGs on open count up from 1)
         self._rate_window: deque[tuple[float, int]] = deque(maxlen=256)
-        self._imu_waiting_hello = 0
+        self._next_hello_ask = -math.inf  # monotonic time of the next HELLO request allowed
         self._last_processed_t = -math.inf
         self._imu_watermark = -math.inf  # time of the last IMU sample received (stream timeline)
         self._latency_visible = float(getattr(self.tracker, "frame_latency", 0.0))
@@ -388,6 +394,39 @@ class Pipeline:
                 self._n_waiting += 1
             log.info("wristband link %s: %s", "up" if msg.connected else "down", msg.detail)
 
+    def _ask_hello(self, now: float) -> None:
+        """A band that streams before its HELLO reached us (the answer to the transport's PING on open was
+        lost, or the band was already streaming): ask again, at most every ``hello_retry_s``."""
+        if now < self._next_hello_ask:
+            return
+        self._next_hello_ask = now + self.config.hello_retry_s
+        self._ping_id = (self._ping_id + 1) & 0xFFFF
+        cmd = Ping(id=self._ping_id, flags=PING_FLAG_HELLO)
+        send_now = getattr(self.transport, "send_now", None)
+        if send_now is not None:
+            send_now(cmd)
+        else:
+            task = asyncio.get_running_loop().create_task(self.transport.send(cmd))
+            task.add_done_callback(lambda _t: None)
+        self.stats.hello_requests += 1
+
+    def link_counts(self) -> dict[str, object]:
+        """What the wristband link lost, dropped or rejected so far (the end-of-run summary, a
+        recording's meta ``link``)."""
+        h, ts = self.health, self.transport.stats
+        return {
+            "samples": h.samples,
+            "lost_samples": h.lost_samples,
+            "lost_frames": h.lost_frames,
+            "duplicates": h.duplicates,
+            "restarts": h.restarts,
+            "samples_before_hello": self.stats.samples_before_hello,
+            "hello_requests": self.stats.hello_requests,
+            "decode_errors": dict(sorted(ts.decode_errors.items())),
+            "queue_drops": ts.queue_drops,
+            "disconnects": ts.disconnects,
+        }
+
     def _configure_resampling(self, stream_hz: float) -> None:
         if self.engine is None:
             return
@@ -400,8 +439,9 @@ class Pipeline:
             self.resampler = None
 
     def _on_batch(self, b: ImuBatch, recv_wall: float) -> None:
-        if self.device_hello is None:
-            self._imu_waiting_hello += b.n  # PROTOCOL.md section 6: no scales before a HELLO
+        if self.device_hello is None:  # PROTOCOL.md section 6: no scales before a HELLO
+            self.stats.samples_before_hello += b.n
+            self._ask_hello(recv_wall)
             return
         tb = self.timeline.add_batch(
             b.first_sample_index, b.n, b.t0, b.period_ns, recv_wall, seq=b.seq,
@@ -613,8 +653,8 @@ class Pipeline:
     # ========================================================================= status
     def rate_hz(self) -> float:
         w = self._rate_window
-        if len(w) < 2:
-            return 0.0
+        if len(w) < 2 or time.monotonic() - w[-1][0] > 1.0:
+            return 0.0  # (nothing for a second: no rate, not the last one seen)
         span = w[-1][0] - w[0][0]
         return sum(n for _, n in list(w)[1:]) / span if span > 0 else 0.0
 

@@ -76,5 +76,9 @@ class Recorder:
             self.writer.write_hand([fr.t], [NAN3], [NAN4], [False])
         self.frame_rows += 1
 
+    def link(self, counts: dict[str, object]) -> None:
+        """The wristband link's counters at the end (``Pipeline.link_counts``) as the meta's ``link``."""
+        self.writer.update_meta({"link": counts})
+
     def close(self) -> None:
         self.writer.close()
