@@ -5,6 +5,7 @@ file damaged part-way, memory bounded by the block size), and evaluate on what w
 from __future__ import annotations
 
 import json
+import re
 import struct
 import tracemalloc
 from pathlib import Path
@@ -153,7 +154,7 @@ def test_damaged_part_way_keeps_the_session_up_to_it(sim, tmp_path: Path) -> Non
     raw = (src / "imu.csv").read_bytes()
     cut = len(raw) // 2
     (src / "imu.csv").write_bytes(raw[:cut] + b"\xff\xfe\x00garbage\x00" * 3 + b"\n" + raw[cut : cut + 40])
-    streams, readers = csv_streams(src, block_rows=1024)
+    streams, _ = csv_streams(src, block_rows=1024)
     rep = write_recording(
         streams,
         ImportOptions(out=str(tmp_path / "d.mcap"), user="u", world="zup", length_unit="mm", max_lag_s=1.0),
@@ -162,7 +163,8 @@ def test_damaged_part_way_keeps_the_session_up_to_it(sim, tmp_path: Path) -> Non
     s = read_session(tmp_path / "d.mcap")
     n_half = int(np.searchsorted(sim.imu.t - OFFSET, sim.imu.t[len(sim.imu.t) // 2] - OFFSET))
     assert s.duration > 0.45 * sim.duration  # everything before the damage is there
-    assert readers["imu"].bad_lines >= 1 and n_half > 0
+    assert s.duration < 0.55 * sim.duration and n_half > 0  # it stops at the damage
+    assert rep.stopped is not None and "imu.csv" in rep.stopped and s.meta["import"]["stopped"] == rep.stopped
     assert len(s.gt) == len(s.imu) and rep.imu_samples_out == len(s.imu)
 
 
@@ -501,3 +503,159 @@ def test_synthetic_hand_tracking_latency_and_noise(tmp_path: Path, capsys) -> No
     bad = ("broad", str(p), "-o", str(tmp_path / "bad.mcap"), "--user", "broad-10", "--hand-latency", "-1")
     assert _import(*bad) == 2
     assert "hand latency" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ robustness of the csv import (A-F)
+def _rows(path: Path) -> list[str]:
+    return path.read_text().splitlines()
+
+
+def _retime(path: Path, scale: float = 1.0, shift: float = 0.0) -> None:
+    """Rewrite the ``t`` column (the first) of a csv file as ``t * scale + shift``."""
+    lines = _rows(path)
+    rows = [ln.split(",") for ln in lines[1:]]
+    out = [lines[0]] + [",".join([f"{float(r[0]) * scale + shift:.6f}", *r[1:]]) for r in rows]
+    path.write_text("\n".join(out) + "\n")
+
+
+def test_non_numeric_extra_columns_are_ignored(sim, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """A text column the layout does not name (``note``) is ignored like a numeric one (A)."""
+    src = _csv_folder(sim, tmp_path / "note", headset=False)
+    for name in ("imu", "gt"):
+        lines = _rows(src / f"{name}.csv")
+        text = [lines[0] + ",note"] + [f"{ln},take {i} ok" for i, ln in enumerate(lines[1:])]
+        (src / f"{name}.csv").write_text("\n".join(text) + "\n")
+    streams, readers = csv_streams(src, block_rows=1024)
+    opts = ImportOptions(out=str(tmp_path / "n.mcap"), user="u", world="zup", length_unit="mm", max_lag_s=1.0)
+    rep = write_recording(streams, opts, {})
+    assert rep.rows_in["imu"] == len(sim.imu.t) and rep.rows_in["gt"] == len(sim.gt.t[::3])
+    assert readers["imu"].bad_lines == 0 and readers["gt"].bad_lines == 0
+    assert rep.stopped is None and abs(rep.clock["imu_offset_s"] - OFFSET) < 0.003  # type: ignore[operator]
+    s = read_session(tmp_path / "n.mcap")
+    assert np.all(np.isfinite(s.gt.wrist_pos), axis=1).mean() > 0.95
+
+
+def test_unseen_ground_truth_is_nan_in_every_column(sim, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """Where the truth is not seen (a NaN block, empty cells, before / after its time span) every gt column
+    is NaN, orientations included, and orientation-eval scores none of those rows (B)."""
+    from hoov_edge.data import orientation_eval_arrays
+
+    src = _csv_folder(sim, tmp_path / "gap", headset=False)
+    lines = _rows(src / "gt.csv")
+    for i in range(1200, 1260):  # ~1.35 s not seen in the middle, NaN and empty cells
+        t = lines[i].split(",")[0]
+        lines[i] = t + (",NaN" * 7 if i < 1230 else "," * 7)
+    lines = [lines[0], *lines[300:-300]]  # the truth starts ~2.25 s late and ends ~2.25 s early
+    (src / "gt.csv").write_text("\n".join(lines) + "\n")
+    out = tmp_path / "g.mcap"
+    args = ["--world", "zup", "--length-unit", "mm", "--gyro-unit", "deg/s", "--max-lag", "1"]
+    assert _import("csv", str(src), "-o", str(out), "--user", "u", "--mount", "forearm", *args) == 0
+    s = read_session(out)
+    seen = np.all(np.isfinite(s.gt.wrist_pos), axis=1)
+    assert not seen[:100].any() and not seen[-100:].any()  # the ends
+    mid = (s.imu.t > sim.gt.t[3 * 1215]) & (s.imu.t < sim.gt.t[3 * 1245])
+    assert mid.any() and not seen[mid].any()  # the block inside
+    assert seen.mean() > 0.7
+    for col in (s.gt.wrist_quat, s.gt.imu_pos, s.gt.imu_quat):
+        assert col is not None
+        assert np.all(np.isnan(col[~seen])) and np.all(np.isfinite(col[seen]))
+    _, _, _, q, mask = orientation_eval_arrays(s)
+    assert not mask[~seen].any() and mask[seen].all() and np.all(np.isnan(q[~seen]))
+    # a file from the old importer (a filler rotation where the position is NaN): those rows not scored
+    from dataclasses import replace
+
+    assert s.gt.imu_quat is not None
+    old_q = np.where(seen[:, None], s.gt.imu_quat, [1.0, 0.0, 0.0, 0.0])
+    _, _, _, q, mask = orientation_eval_arrays(replace(s, gt=replace(s.gt, imu_quat=old_q)))
+    assert not mask[~seen].any() and mask[seen].all()
+
+
+def test_clock_alignment_ignores_unseen_rows(sim, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """One not-seen gt row (or a NaN block) leaves the cross-correlation as it is on clean data (C)."""
+    peaks = {}
+    for case, rows in {"clean": [], "one": [700], "block": list(range(900, 960))}.items():
+        src = _csv_folder(sim, tmp_path / case, headset=False)
+        lines = _rows(src / "gt.csv")
+        for i in rows:
+            lines[i] = lines[i].split(",")[0] + ",nan" * 7
+        (src / "gt.csv").write_text("\n".join(lines) + "\n")
+        streams, _ = csv_streams(src)
+        opts = ImportOptions(
+            out=str(tmp_path / f"{case}.mcap"), user="u", world="zup", length_unit="mm", max_lag_s=1.0
+        )
+        rep = write_recording(streams, opts, {})
+        assert abs(float(rep.clock["imu_offset_s"]) - OFFSET) < 0.002, (case, rep.clock)  # type: ignore[arg-type]
+        peaks[case] = float(rep.clock["peak"])  # type: ignore[arg-type]
+    assert peaks["clean"] > 0.9
+    assert abs(peaks["one"] - peaks["clean"]) < 0.02 and abs(peaks["block"] - peaks["clean"]) < 0.05
+
+
+def test_implausible_imu_rate_and_untrusted_alignment_are_refused(sim, tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """Milliseconds read as seconds (0.4 Hz) are refused naming the rate and ``--time-unit``; so is an
+    automatic alignment whose correlation peak is too low or on the edge of the search range (D)."""
+    src = _csv_folder(sim, tmp_path / "ms", headset=False)
+    for name in ("imu", "gt"):
+        _retime(src / f"{name}.csv", scale=1000.0)
+    common = ["--world", "zup", "--length-unit", "mm", "--gyro-unit", "deg/s", "--max-lag", "1"]
+    capsys.readouterr()
+    assert _import("csv", str(src), "-o", str(tmp_path / "ms.mcap"), "--user", "u", *common) == 2
+    err = capsys.readouterr().err
+    assert "0.4 Hz" in err and "--time-unit" in err and not (tmp_path / "ms.mcap").exists()
+    out = tmp_path / "ok.mcap"
+    assert _import("csv", str(src), "-o", str(out), "--user", "u", "--time-unit", "ms", *common) == 0
+    # the ground truth 5 s off the IMU, far outside --max-lag 1: no trustworthy peak inside the range
+    src2 = _csv_folder(sim, tmp_path / "far", headset=False)
+    _retime(src2 / "gt.csv", shift=5.0)
+    assert _import("csv", str(src2), "-o", str(tmp_path / "far.mcap"), "--user", "u", *common) == 2
+    err = capsys.readouterr().err
+    assert "clock alignment" in err and "--align" in err and not (tmp_path / "far.mcap").exists()
+
+
+def test_damaged_bytes_stop_the_import_where_they_are(sim, tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """NUL bytes / invalid UTF-8 part-way, or a line longer than the cap: the session is written up to the
+    damage, ``meta.import.stopped`` says where, exit 1; nothing unbounded is read (E)."""
+    common = ["--world", "zup", "--length-unit", "mm", "--gyro-unit", "deg/s", "--max-lag", "1"]
+    for case, junk in {"nul": b"\x00" * 4096 + b"\xff\xfe", "long": b"1" * 300_000}.items():
+        src = _csv_folder(sim, tmp_path / case, headset=False)
+        raw = (src / "imu.csv").read_bytes()
+        k = raw.index(b"\n", len(raw) * 3 // 4) + 1  # at the start of a line, 3/4 into the file
+        line_no = raw[:k].count(b"\n") + 1
+        (src / "imu.csv").write_bytes(raw[:k] + junk + raw[k:])
+        out = tmp_path / f"{case}.mcap"
+        capsys.readouterr()
+        assert _import("csv", str(src), "-o", str(out), "--user", "u", *common, "--json") == 1, case
+        rep = json.loads(capsys.readouterr().out)
+        stopped = read_session(out).meta["import"]["stopped"]
+        assert stopped == rep["stopped"] and "imu.csv" in stopped and f"line {line_no}" in stopped, stopped
+        s = read_session(out)
+        t_damage = sim.imu.t[line_no - 2]  # the last good row, on the ground truth's clock
+        assert abs(s.imu.t[-1] - t_damage) < 0.01, (s.imu.t[-1], t_damage)
+        assert rep["rows_in"]["imu"] == line_no - 2
+    # the ground truth damaged: the session ends there as well
+    src = _csv_folder(sim, tmp_path / "gtd", headset=False)
+    raw = (src / "gt.csv").read_bytes()
+    k = raw.index(b"\n", len(raw) // 2) + 1
+    (src / "gt.csv").write_bytes(raw[:k] + b"\x00" * 50 + raw[k:])
+    t_last = float(raw[:k].splitlines()[-1].split(b",")[0])
+    streams, _ = csv_streams(src)
+    rep2 = write_recording(
+        streams,
+        ImportOptions(out=str(tmp_path / "gtd.mcap"), user="u", world="zup", length_unit="mm", max_lag_s=1.0),
+        {},
+    )
+    assert rep2.stopped is not None and "gt.csv" in rep2.stopped
+    assert abs(read_session(tmp_path / "gtd.mcap").imu.t[-1] - t_last) < 0.01
+
+
+def test_bad_lines_are_counted_in_the_report(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """Lines with the wrong number of fields, non-numbers and a truncated last line: counted per file in
+    the report, ``meta.import`` and the printed summary (F)."""
+    want = _bad_imu(tmp_path / "bad")
+    p = tmp_path / "bad" / "imu.csv"
+    p.write_text(p.read_text() + "10.1,0.1,0")  # a truncated last line, no newline
+    out = tmp_path / "b.mcap"
+    assert _import("csv", str(tmp_path / "bad"), "-o", str(out), "--user", "u", "--block-rows", "256") == 0
+    summary = capsys.readouterr().out
+    n_bad = want["bad_lines"] + 1
+    assert re.search(f"skipped imu [^,;]*bad_lines {n_bad}", summary), summary
+    assert read_session(out).meta["import"]["skipped"]["imu"]["bad_lines"] == n_bad

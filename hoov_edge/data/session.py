@@ -955,7 +955,8 @@ def orientation_eval_arrays(session: Session) -> tuple[F64, F64, F64, F64, NDArr
 
     ``t`` (N,) s, ``gyro`` (N,3) rad/s, ``acc`` (N,3) m/s^2 in the sensor frame; ``gt_quat`` (N,4) the
     sensor's true orientation (sensor->world, world y up) = wrist quat * mount, or the stored
-    ``gt.imu_quat``; ``mask`` (N,) samples to score (finite ground truth and no saturated axis).
+    ``gt.imu_quat``, NaN where the truth was not seen; ``mask`` (N,) samples to score (ground truth seen:
+    finite rotation and position, and no saturated axis).
     Raises ``ValueError`` for a session without ground truth (a live recording)."""
     if session.gt is None:
         raise ValueError("session has no ground truth (live recording?); orientation-eval needs it")
@@ -968,6 +969,8 @@ def orientation_eval_arrays(session: Session) -> tuple[F64, F64, F64, F64, NDArr
             raise ValueError("session has neither gt.imu_quat nor meta['device']['mount_quat_wrist']")
         q = geo.quat_mul(gt.wrist_quat, np.asarray(mount, dtype=np.float64))
     fin = np.all(np.isfinite(q), axis=1)  # before normalising: quat_normalize maps NaN to the identity
+    # not seen = no position (older imports wrote a filler rotation there: not scored either)
+    fin &= np.all(np.isfinite(gt.wrist_pos), axis=1)
     q = np.where(fin[:, None], geo.quat_normalize(np.where(fin[:, None], q, 1.0)), np.nan)
     mask = fin & np.all(np.isfinite(session.imu.acc), axis=1)
     mask &= np.all(np.isfinite(session.imu.gyro), axis=1)

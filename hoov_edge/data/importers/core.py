@@ -12,11 +12,13 @@ What happens, block by block (memory stays bounded by the block size, whatever t
 
 1. **Cleaning** per stream: a row whose timestamp is not after every earlier one (duplicate or going
    backwards) is skipped and counted; a row with a non-finite value is skipped and counted (IMU, head),
-   kept as "not seen" (gt), or marked untracked (hand).
+   kept as "not seen" (gt: every gt column NaN), or marked untracked (hand). A stream whose iterator
+   raises :class:`InputDamaged` ends there, and so does the session (``meta['import']['stopped']``).
 2. **Clock alignment**: the IMU clock is moved onto the ground-truth clock by the lag that maximises the
    normalised cross-correlation of the angular-rate magnitude (|gyro| against the rate of the ground-truth
    rotation; independent of the mount), estimated on the first ``align_s`` seconds, searched within
-   ``max_lag_s``; reported with its correlation peak. Or a given offset, or none. Head/hand and ground
+   ``max_lag_s``; reported with its correlation peak, refused below :data:`MIN_PEAK` or on the edge of
+   the search range (unseen rows are left out of it). Or a given offset, or none. Head/hand and ground
    truth are taken as one clock (give ``gt_offset_s`` otherwise).
 3. **Frames**: :mod:`hoov_edge.data.importers.frames` (the one place that states them).
 4. **Resampling**: the IMU goes onto a uniform grid at the model's rate (427 Hz) with the runtime's own
@@ -55,6 +57,15 @@ WIDTH = {"imu": 6, "gt": 7, "head": 7, "hand": 8}
 
 class ImportFailed(ValueError):
     """An input that cannot be imported at all (missing columns, no IMU rows, unknown format...)."""
+
+
+class InputDamaged(ImportFailed):
+    """Raised by a stream's iterator after its last good block: the input is damaged there (unreadable
+    bytes, an over-long line, a cut file). The import stops at it: ``meta.import.stopped``, exit 1."""
+
+
+IMU_RATE_RANGE = (20.0, 20_000.0)  # Hz: an input IMU rate outside it is refused (wrong --time-unit?)
+MIN_PEAK = 0.7  # automatic clock alignment: a correlation peak below it is refused (docs/session-format.md)
 
 
 @dataclass
@@ -132,6 +143,7 @@ class ImportReport:
             f"import: {self.out}: {self.imu_samples_out} IMU samples at {MODEL_RATE:g} Hz (input {rate} Hz), "
             f"{clock}, headset {self.headset}, {self.out_of_view_intervals} imposed out-of-view intervals; "
             f"rows in {self.rows_in}; skipped {sk or 'none'}"
+            + (f"; WARNING: {c['warning']}" if c.get("warning") else "")
             + (f"; STOPPED: {self.stopped}" if self.stopped else "")
         )
 
@@ -148,7 +160,10 @@ class Cursor:
         self.v = np.zeros((0, WIDTH[name]))
         self.done = False
         self._last = -math.inf
-        self.counts = report.skipped.setdefault(name, {"duplicate_t": 0, "backwards_t": 0, "nonfinite": 0})
+        self.counts = report.skipped.setdefault(
+            name, {"duplicate_t": 0, "backwards_t": 0, "nonfinite": 0, "bad_lines": 0}
+        )
+        self.stop_t: float | None = None  # the last good row's time when the input is damaged after it
         self._report = report
         report.rows_in.setdefault(name, 0)
 
@@ -190,6 +205,15 @@ class Cursor:
         except StopIteration:
             self.done = True
             return False
+        except InputDamaged as exc:  # the rows before the damage are in; the stream ends there
+            self.done = True
+            self.stop_t = self._last
+            at = f"t = {self._last:.3f} s" if math.isfinite(self._last) else "its start"
+            msg = f"{exc}; the {self.name} stream ends at {at} (its own clock)"
+            self._report.stopped = msg if self._report.stopped is None else f"{self._report.stopped}; {msg}"
+            return False
+        finally:
+            self.counts["bad_lines"] = int(getattr(self._it, "bad_lines", 0))
         t, v = self._clean(t, v)
         if len(t):
             if len(self.t) == 0:
@@ -230,6 +254,20 @@ def _rate_of_quats(t: F64, q: F64) -> tuple[F64, F64]:
     return 0.5 * (t[1:] + t[:-1]), ang / np.where(dt > 0, dt, np.nan)
 
 
+def _interp_seen(tg: F64, t: F64, y: F64) -> F64:
+    """``y(t)`` linearly at ``tg``, NaN outside and inside gaps (non-finite ``y`` or missing samples longer
+    than 2.5 typical steps): nothing is bridged across what was not seen."""
+    fin = np.isfinite(y)
+    step = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+    t, y = t[fin], y[fin]
+    if len(t) < 2:
+        return np.full(len(tg), np.nan)
+    out = np.interp(tg, t, y, left=np.nan, right=np.nan)
+    k = np.clip(np.searchsorted(t, tg), 1, len(t) - 1)
+    out[(t[k] - t[k - 1]) > 2.5 * step] = np.nan
+    return out
+
+
 def estimate_clock_offset(
     t_imu: F64, gyro: F64, t_ref: F64, q_ref: F64, max_lag_s: float = 2.0, grid_hz: float = 200.0
 ) -> tuple[float, float]:
@@ -242,12 +280,11 @@ def estimate_clock_offset(
     if hi - lo < 4 * max_lag_s:
         raise ImportFailed(
             f"clock alignment: IMU and ground truth overlap {max(hi - lo, 0):.1f} s, "
-            f"need > {4 * max_lag_s:.0f} s"
+            f"need > {4 * max_lag_s:g} s (4 x --max-lag); give the offset (--align SECONDS) or --align none"
         )
     tg = np.arange(lo - max_lag_s, hi + max_lag_s, 1.0 / grid_hz)
-    a = np.interp(tg, t_imu, wi, left=np.nan, right=np.nan)
-    fin = np.isfinite(wr)
-    b = np.interp(tg, tr[fin], wr[fin], left=np.nan, right=np.nan)
+    a = _interp_seen(tg, t_imu, wi)
+    b = _interp_seen(tg, tr, wr)  # masked where the truth is not seen: left out of the correlation
     ma, mb = np.isfinite(a), np.isfinite(b)
     a = np.where(ma, a - np.nanmean(a), 0.0)
     b = np.where(mb, b - np.nanmean(b), 0.0)
@@ -459,6 +496,12 @@ def write_recording(
         raise ImportFailed("fewer than 2 usable IMU rows")
     dts = np.diff(imu.t)
     rep.imu_rate_in_hz = float(1.0 / np.median(dts))
+    if not IMU_RATE_RANGE[0] <= rep.imu_rate_in_hz <= IMU_RATE_RANGE[1]:
+        raise ImportFailed(
+            f"the IMU timestamps give {rep.imu_rate_in_hz:.3g} Hz (median step {np.median(dts):.3g} s), "
+            f"not an IMU's {IMU_RATE_RANGE[0]:g} Hz - {IMU_RATE_RANGE[1] / 1000:g} kHz: are they in another "
+            "unit? (csv: --time-unit s|ms|us|ns, default s)"
+        )
     gt_off = float(opts.gt_offset_s)
     if gt is not None:
         gt.fill_span(opts.align_s)
@@ -467,8 +510,22 @@ def write_recording(
         fin = np.all(np.isfinite(gt.v[:, 3:7]), axis=1)
         if fin.sum() < 10:
             raise ImportFailed("clock alignment: no ground-truth rotation in the first part of the recording")
-        qg = g.quat_normalize(np.where(fin[:, None], gt.v[:, 3:7], np.nan))
+        qg = np.full((len(gt.t), 4), np.nan)  # quat_normalize would make an unseen row the identity
+        qg[fin] = g.quat_normalize(gt.v[fin, 3:7])
         imu_off, peak = estimate_clock_offset(imu.t, imu.v[:, 3:6] * 1.0, gt.t, qg, opts.max_lag_s)
+        m = round(opts.max_lag_s * 200.0)  # estimate_clock_offset's grid: 200 Hz
+        edge = abs(imu_off) >= (m - 0.5) / 200.0
+        doubt = None
+        if edge or not peak >= MIN_PEAK:
+            doubt = (
+                f"clock alignment: correlation peak {peak:.3f} at {imu_off:+.3f} s"
+                + (f", on the edge of the search range (--max-lag {opts.max_lag_s:g})" if edge else "")
+                + (f", below {MIN_PEAK:g}" if not peak >= MIN_PEAK else "")
+                + ": not trusted. Check --time-unit / --gyro-unit, widen --max-lag, or give the offset "
+                "(--align SECONDS) or --align none"
+            )
+        if doubt is not None and opts.align == "auto":
+            raise ImportFailed(doubt)
         if opts.align == "check":
             rep.clock = {
                 "method": "none (one clock); check by cross-correlation",
@@ -476,6 +533,8 @@ def write_recording(
                 "estimated_s": imu_off,
                 "peak": peak,
             }
+            if doubt is not None:
+                rep.clock["warning"] = doubt
             imu_off = gt_off
         else:
             imu_off += gt_off
@@ -573,13 +632,31 @@ def write_recording(
                 arr = arr[np.all(np.isfinite(arr), axis=1)]
                 if len(arr) == 0:
                     continue
+                t_hi = float(arr[-1, 0])
+                if gt is not None:
+                    gt.fill_until(t_hi - gt_off + opts.gt_max_gap_s)
+                for c in (head, hand):
+                    if c is not None:
+                        c.fill_until(t_hi)
+                # a damaged gt / head / hand input ends the session at its last good row (grid clock)
+                stops = [
+                    c.stop_t + off
+                    for c, off in ((gt, gt_off), (head, 0.0), (hand, 0.0))
+                    if c is not None and c.stop_t is not None
+                ]
+                last_block = bool(stops) and float(arr[-1, 0]) > min(stops)
+                if last_block:
+                    arr = arr[arr[:, 0] <= min(stops)]
+                    if len(arr) == 0:
+                        break
                 tg = arr[:, 0]
                 t_hi = float(tg[-1])
                 gt_rows = None
                 if gt is not None:
-                    gt.fill_until(t_hi - gt_off + opts.gt_max_gap_s)
                     gtv = _interp_gt(tg - gt_off, gt.t, gt.v, opts.gt_max_gap_s)
                     p, q = world_pose(gtv)
+                    unseen = ~(np.all(np.isfinite(p), axis=1) & np.all(np.isfinite(q), axis=1))
+                    p[unseen], q[unseen], gtv[unseen] = np.nan, np.nan, np.nan  # not seen: NaN, all columns
                     gt_rows = (p, q, gtv)
                     gt.drop_before(t_hi - gt_off)
                 w.write_imu(tg, arr[:, 1:4], arr[:, 4:7])
@@ -591,7 +668,6 @@ def write_recording(
                         fox.poses("wrist_gt", tg, p, qwr)
                 rep.imu_samples_out += len(tg)
                 if head is not None:
-                    head.fill_until(t_hi)
                     ht, hv = head.take_until(t_hi)
                     if len(ht):
                         p, q = world_pose(hv)
@@ -599,7 +675,6 @@ def write_recording(
                         if fox is not None:
                             fox.poses("head", ht, p, q)
                 if hand is not None:
-                    hand.fill_until(t_hi)
                     ht, hv = hand.take_until(t_hi)
                     if len(ht):
                         p, q = world_pose(hv[:, 1:8])
@@ -633,9 +708,12 @@ def write_recording(
                             fox.poses("head", ft, hp, hq)
                             fox.poses("wrist_tracked", ft, pj, qj)
                 w.flush()
+                if last_block:
+                    break
         except (OSError, ValueError) as exc:  # damaged input part-way: keep what was written
             stopped = f"{type(exc).__name__}: {exc}"
-        rep.stopped = stopped
+        if stopped is not None:
+            rep.stopped = stopped if rep.stopped is None else f"{rep.stopped}; {stopped}"
         if synth is not None:
             rep.out_of_view_intervals = len(synth.schedule.intervals)
             for a, b in synth.schedule.intervals:

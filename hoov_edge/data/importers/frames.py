@@ -61,7 +61,9 @@ def to_world(pos: ArrayLike | None, quat: ArrayLike | None, world: str, length_u
         p = g.quat_rotate(qw, np.asarray(pos, np.float64) * unit(LENGTH_UNITS, length_unit, "length"))
     q = None
     if quat is not None:
-        q = g.quat_mul(qw, g.quat_normalize(np.asarray(quat, np.float64)))
+        q = np.asarray(quat, np.float64)
+        seen = np.all(np.isfinite(q), axis=-1, keepdims=True)  # quat_normalize would give the identity
+        q = np.where(seen, g.quat_mul(qw, g.quat_normalize(np.where(seen, q, 1.0))), np.nan)
     return p, q
 
 

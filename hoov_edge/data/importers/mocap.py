@@ -23,8 +23,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hoov_edge import geometry as g
-from hoov_edge.data.importers.core import Block, ImportFailed
-from hoov_edge.data.importers.csvlayout import CsvStream
+from hoov_edge.data.importers.core import Block, ImportFailed, InputDamaged
+from hoov_edge.data.importers.csvlayout import CsvBlocks, CsvStream
 
 MOTIVE_UNITS = {"meters": "m", "millimeters": "mm", "centimeters": "cm"}
 
@@ -87,7 +87,7 @@ def motive_stream(
         "length_unit": unit,
         "header": info,
     }
-    return blocks(), meta
+    return CsvBlocks(cs, blocks()), meta  # CsvBlocks: the reader's bad_lines reach the report
 
 
 # -------------------------------------------------------------------------------------------------- C3D
@@ -140,7 +140,7 @@ class C3dFile:
                 k = len(raw) // per_frame
                 if k == 0:
                     if i < n:
-                        raise ImportFailed(
+                        raise InputDamaged(
                             f"{self.path.name}: data end after {i} of {n} frames (file cut short)"
                         )
                     return
