@@ -106,3 +106,24 @@ def test_pinch_eval_on_simulated_sessions(capsys: pytest.CaptureFixture[str]) ->
     # the reference score fires on motion the gated one rejects: more events for no more hits
     assert out["reference"]["simulated"]["events"] > out["gated"]["simulated"]["events"]
     assert main(["pinch-eval"]) == 1
+
+
+def test_ekf_overrides_change_the_filter_and_bad_ones_are_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["orientation-eval", str(TRIAL), "--json"]) == 0
+    base = json.loads(capsys.readouterr().out)["files"][0]["inclination_rms_deg"]
+    assert (
+        main(["orientation-eval", str(TRIAL), "--json", "--ekf", "acc_noise=2.0", "--ekf", "acc_tau=30"]) == 0
+    )
+    slow = json.loads(capsys.readouterr().out)["files"][0]["inclination_rms_deg"]
+    assert slow != base  # the overrides reached the filter
+    assert main(["orientation-eval", str(TRIAL), "--ekf", "bias_rate_max=1"]) == 0
+    assert "EKF overrides bias_rate_max=1" in capsys.readouterr().out
+    for bad, why in (("nope=1", "EKFConfig fields"), ("acc_tau", "KEY=VALUE"), ("acc_tau=x", "not a number")):
+        assert main(["orientation-eval", str(TRIAL), "--ekf", bad]) == 2
+        assert why in capsys.readouterr().err
+    assert main(["orientation-eval", str(TRIAL), "--filter", "vqf", "--ekf", "acc_tau=2"]) == 2
+    assert "EKF only" in capsys.readouterr().err
+    argv = ["stress-eval", "--kinds", "flick", "--seeds", "3", "--duration", "10"]
+    assert main([*argv, "--ekf", "bias_rate_max=1"]) == 0
+    assert "EKF overrides bias_rate_max=1" in capsys.readouterr().out
+    assert main([*argv, "--ekf", "nope=1"]) == 2

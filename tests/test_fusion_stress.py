@@ -114,3 +114,52 @@ def test_stress_eval_command(capsys: pytest.CaptureFixture[str]) -> None:
     (row,) = out["sessions"]
     assert row["kind"] == "flick" and row["finite"] and 0.0 < row["p99_motion_deg"] < 10.0
     assert main(["stress-eval", "--kinds", "juggle", "--seeds", "1", "--duration", "20"]) == 1
+
+
+def _continuous_motion(duration: float = 40.0, rate: float = 427.0) -> tuple[np.ndarray, ...]:
+    """A noise-free IMU turning and moving continuously (no rest anywhere): the orientation a sum of
+    sinusoidal rotation vectors (|w| ~1-2 rad/s), the position sinusoids of ~2 m/s^2 RMS acceleration.
+    Returns t, gyro (rad/s, sensor), specific force (m/s^2, sensor) and the true orientation."""
+    t = np.arange(int(duration * rate)) / rate
+    amp = np.array([[0.6, 0.4, 0.5], [0.25, 0.3, 0.2]])
+    freq = np.array([[0.27, 0.19, 0.35], [0.83, 0.97, 0.77]])
+    phase = np.array([[0.3, 1.9, 4.0], [2.2, 5.1, 0.7]])
+    base = g.quat_from_rotvec(np.array([math.pi / 2, 0.0, 0.0]))
+
+    def quat(tt: np.ndarray) -> np.ndarray:
+        rv = (amp * np.sin(2 * np.pi * freq * tt[:, None, None] + phase)).sum(1)
+        return g.quat_mul(np.broadcast_to(base, (len(tt), 4)), g.quat_from_rotvec(rv))
+
+    h = 1e-5
+    q = quat(t)
+    dq = (quat(t + h) - quat(t - h)) / (2 * h)
+    gyro = 2.0 * g.quat_mul(g.quat_conj(q), dq)[:, 1:]  # body rates
+    pa = np.array([[0.12, 0.08, 0.05], [0.06, 0.05, 0.04], [0.03, 0.02, 0.03]])
+    pf = np.array([[0.31, 0.23, 0.17], [0.71, 0.53, 0.61], [1.37, 1.11, 1.29]])
+    w = 2 * np.pi * pf
+    a_world = (-pa * w**2 * np.sin(w * t[:, None, None] + 1.0)).sum(1)
+    acc = g.quat_rotate(g.quat_conj(q), a_world - np.array([0.0, -GRAVITY, 0.0]))
+    return t, gyro, acc, q
+
+
+def test_continuous_fast_rotation_with_a_rate_limit_keeps_the_gyro_bias() -> None:
+    """Gravity updates learn the gyro bias at any rotation rate by default (``bias_rate_max`` off). Under
+    fast continuous rotation with linear acceleration (no rest anywhere, a perfect gyro) that bias goes
+    wrong: inclination ~8 deg RMS over 60 s. A limit of 1 rad/s (measured, not the default yet: the
+    shipped networks were trained on the default's features, docs/fusion.md) keeps the orientation error
+    well below it (inclination and heading together)."""
+    from hoov_edge.fusion.orient_eval import run_filter
+
+    t, gyro, acc, q_true = _continuous_motion(60.0)
+    assert np.median(np.linalg.norm(gyro, axis=1)) > 1.0  # fast: above the learning limit most of the time
+
+    def errors(cfg: EKFConfig) -> tuple[float, float]:
+        q = run_filter("ekf", t, gyro, acc, config=cfg)
+        e = g.quat_canonical(g.quat_mul(q_true, g.quat_conj(q)))
+        incl = np.degrees(2.0 * np.arccos(np.clip(np.sqrt(e[:, 0] ** 2 + e[:, 2] ** 2), 0.0, 1.0)))
+        yaw = np.degrees(2.0 * np.arctan2(e[:, 2], e[:, 0]))
+        return float(np.sqrt(np.mean(incl**2))), float(np.sqrt(np.mean((yaw - np.median(yaw)) ** 2)))
+
+    (ni, nh), (oi, oh) = errors(EKFConfig(bias_rate_max=1.0)), errors(EKFConfig())
+    assert ni < 0.75 * oi, (ni, oi)
+    assert math.hypot(ni, nh) < 0.8 * math.hypot(oi, oh), (ni, nh, oi, oh)

@@ -36,6 +36,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--orientation-sigma", type=float, default=1.0, metavar="DEG", help="noise of those updates"
     )
     p.add_argument(
+        "--ekf",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override an EKFConfig field (repeatable), e.g. --ekf bias_rate_max=1e9 (the old default)",
+    )
+    p.add_argument(
         "--loo",
         action="store_true",
         help="leave-one-trial-out choice of the inclination defaults over the files (+ simulated stress)",
@@ -114,7 +121,38 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--kinds", default="reach,shake,flick,oscillation,mixed")
     p.add_argument("--duration", type=float, default=60.0, help="s per session")
     p.add_argument("--json", action="store_true")
+    p.add_argument(
+        "--ekf",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override an EKFConfig field (repeatable), e.g. --ekf bias_rate_max=1e9 (the old default)",
+    )
     p.set_defaults(func=_stress_eval)
+
+
+def ekf_overrides(items: list[str]) -> Any:
+    """``--ekf KEY=VALUE`` options -> an EKFConfig (the defaults with those fields changed); None for none.
+    A bad item is a ValueError naming it."""
+    from dataclasses import asdict
+
+    from hoov_edge.fusion.ekf import EKFConfig
+
+    if not items:
+        return None
+    d = asdict(EKFConfig())
+    for it in items:
+        key, sep, val = it.partition("=")
+        if not sep or key.strip() not in d:
+            known = ", ".join(sorted(d))
+            raise ValueError(
+                f"--ekf {it!r}: expected KEY=VALUE with KEY one of the EKFConfig fields ({known})"
+            )
+        try:
+            d[key.strip()] = float(val)
+        except ValueError:
+            raise ValueError(f"--ekf {it!r}: {val!r} is not a number") from None
+    return EKFConfig.from_dict(d)
 
 
 def _orientation_eval(args: argparse.Namespace) -> int:
@@ -125,10 +163,20 @@ def _orientation_eval(args: argparse.Namespace) -> int:
 
     if args.loo:
         return _loo(args)
+    try:
+        cfg = ekf_overrides(args.ekf)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if cfg is not None and args.filter != "ekf":
+        print("error: --ekf changes the EKF only (--filter ekf)", file=sys.stderr)
+        return 2
     rows = []
     for f in args.files:
         try:
-            err, q = evaluate_file(f, args.filter, args.orientation_updates, args.orientation_sigma)
+            err, q = evaluate_file(
+                f, args.filter, args.orientation_updates, args.orientation_sigma, config=cfg
+            )
         except (ValueError, OSError) as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 1
@@ -144,6 +192,7 @@ def _orientation_eval(args: argparse.Namespace) -> int:
     print(
         f"filter: {args.filter}"
         + (f", orientation updates {args.orientation_updates:g} Hz" if args.orientation_updates else "")
+        + (f"; EKF overrides {', '.join(args.ekf)}" if args.ekf else "")
     )
     w = max([len(r["file"]) for r in rows] + [20])
     head_row = f"{'file':{w}s} {'incl':>7s} {'heading':>8s} {'total':>7s}  (RMS deg)"
@@ -199,16 +248,25 @@ def _stress_eval(args: argparse.Namespace) -> int:
     from hoov_edge.fusion.orient_eval import stress_eval
 
     try:
+        cfg = ekf_overrides(args.ekf)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if cfg is not None and args.filter != "ekf":
+        print("error: --ekf changes the EKF only (--filter ekf)", file=sys.stderr)
+        return 2
+    try:
         seeds = _seed_list(args.seeds)
         kinds = tuple(k.strip() for k in args.kinds.split(",") if k.strip())
-        rows = stress_eval(seeds, kinds, args.duration, args.filter)
+        rows = stress_eval(seeds, kinds, args.duration, args.filter, config=cfg)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     if args.json:
         print(json.dumps({"filter": args.filter, "sessions": rows}, indent=2))
         return 0
-    print(f"filter: {args.filter}; inclination error (deg), {args.duration:g} s sessions")
+    extra = f"; EKF overrides {', '.join(args.ekf)}" if args.ekf else ""
+    print(f"filter: {args.filter}; inclination error (deg), {args.duration:g} s sessions{extra}")
     print(f"{'kind':12s} {'seed':>4s} {'p99 motion':>10s} {'max >=2 s after':>15s} {'acc floor':>9s} "
           f"{'max':>6s} {'last 10 s':>9s} {'clipped a/g':>11s}")  # fmt: skip
     for r in rows:
