@@ -350,7 +350,8 @@ def test_evaluate_scores_what_was_recorded(sim, tmp_path: Path, capsys) -> None:
     assert list(rep["fovs"]) == ["recorded"] and rep["fovs"]["recorded"]["windows"] >= 1
     # a simulator FOV on a recording: the per-file reason, not "no out-of-view interval"
     assert main(["evaluate", "--baselines-only", "--data", str(data), "--split", "val", "--fov", "120"]) == 2
-    assert "needs the simulator's hand angles" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "needs the simulator's hand angles" in err and "r.mcap: r.mcap" not in err  # named once
     # an imposed schedule on top of the recorded tracking
     rc = main(
         [

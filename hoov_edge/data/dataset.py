@@ -736,7 +736,8 @@ def _job(
             )
         return out, None
     except (DatasetError, ValueError) as exc:
-        return [], f"{src.name}: {exc}"
+        msg = str(exc)  # (most already name the file: not twice)
+        return [], msg if msg.startswith(f"{src.name}:") else f"{src.name}: {msg}"
 
 
 FusionChoice = FusionConfig | Callable[[Source], FusionConfig] | None

@@ -18,7 +18,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "orientation-eval",
         help="orientation error (BROAD measures) of the EKF / vqf / imufusion on recordings",
         description="Per file and mean: inclination, heading (after removing one constant heading offset per "
-        "file) and total RMS in degrees over `movement` samples with finite ground truth, and the worst 10 s "
+        "file) and total RMS in degrees over `movement` samples with finite ground truth (session files: "
+        "every sample with finite ground truth and no saturated axis), and the worst 10 s "
         "window of mean inclination error (a divergence shows there, not in the RMS).",
     )
     p.add_argument("files", nargs="+", type=Path, metavar="FILE")
