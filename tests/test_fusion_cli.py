@@ -123,6 +123,8 @@ def test_ekf_overrides_change_the_filter_and_bad_ones_are_refused(capsys: pytest
         assert why in capsys.readouterr().err
     assert main(["orientation-eval", str(TRIAL), "--filter", "vqf", "--ekf", "acc_tau=2"]) == 2
     assert "EKF only" in capsys.readouterr().err
+    assert main(["orientation-eval", str(TRIAL), "--loo", "--ekf", "acc_tau=2"]) == 2
+    assert "no --ekf with it" in capsys.readouterr().err
     argv = ["stress-eval", "--kinds", "flick", "--seeds", "3", "--duration", "10"]
     assert main([*argv, "--ekf", "bias_rate_max=1"]) == 0
     assert "EKF overrides bias_rate_max=1" in capsys.readouterr().out

@@ -13,6 +13,16 @@ if TYPE_CHECKING:
     from hoov_edge.fusion.pinch_eval import Trial
 
 
+def _add_ekf_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--ekf",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change an EKFConfig field for this run (repeatable), e.g. --ekf bias_rate_max=1",
+    )
+
+
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "orientation-eval",
@@ -36,13 +46,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument(
         "--orientation-sigma", type=float, default=1.0, metavar="DEG", help="noise of those updates"
     )
-    p.add_argument(
-        "--ekf",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override an EKFConfig field (repeatable), e.g. --ekf bias_rate_max=1e9 (the old default)",
-    )
+    _add_ekf_option(p)
     p.add_argument(
         "--loo",
         action="store_true",
@@ -122,25 +126,21 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--kinds", default="reach,shake,flick,oscillation,mixed")
     p.add_argument("--duration", type=float, default=60.0, help="s per session")
     p.add_argument("--json", action="store_true")
-    p.add_argument(
-        "--ekf",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override an EKFConfig field (repeatable), e.g. --ekf bias_rate_max=1e9 (the old default)",
-    )
+    _add_ekf_option(p)
     p.set_defaults(func=_stress_eval)
 
 
-def ekf_overrides(items: list[str]) -> Any:
+def ekf_overrides(items: list[str], filt: str = "ekf") -> Any:
     """``--ekf KEY=VALUE`` options -> an EKFConfig (the defaults with those fields changed); None for none.
-    A bad item is a ValueError naming it."""
+    A bad item, or overrides for another filter than the EKF, is a ValueError saying so."""
     from dataclasses import asdict
 
     from hoov_edge.fusion.ekf import EKFConfig
 
     if not items:
         return None
+    if filt != "ekf":
+        raise ValueError("--ekf changes the EKF only (--filter ekf)")
     d = asdict(EKFConfig())
     for it in items:
         key, sep, val = it.partition("=")
@@ -163,14 +163,14 @@ def _orientation_eval(args: argparse.Namespace) -> int:
     from hoov_edge.fusion.orient_eval import evaluate_file
 
     if args.loo:
+        if args.ekf:
+            print("error: --loo chooses the EKF's defaults itself: no --ekf with it", file=sys.stderr)
+            return 2
         return _loo(args)
     try:
-        cfg = ekf_overrides(args.ekf)
+        cfg = ekf_overrides(args.ekf, args.filter)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 2
-    if cfg is not None and args.filter != "ekf":
-        print("error: --ekf changes the EKF only (--filter ekf)", file=sys.stderr)
         return 2
     rows = []
     for f in args.files:
@@ -249,12 +249,9 @@ def _stress_eval(args: argparse.Namespace) -> int:
     from hoov_edge.fusion.orient_eval import stress_eval
 
     try:
-        cfg = ekf_overrides(args.ekf)
+        cfg = ekf_overrides(args.ekf, args.filter)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 2
-    if cfg is not None and args.filter != "ekf":
-        print("error: --ekf changes the EKF only (--filter ekf)", file=sys.stderr)
         return 2
     try:
         seeds = _seed_list(args.seeds)
