@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import re
+import shutil
 import struct
 import tracemalloc
 from pathlib import Path
@@ -660,3 +661,30 @@ def test_bad_lines_are_counted_in_the_report(tmp_path: Path, capsys) -> None:  #
     n_bad = want["bad_lines"] + 1
     assert re.search(f"skipped imu [^,;]*bad_lines {n_bad}", summary), summary
     assert read_session(out).meta["import"]["skipped"]["imu"]["bad_lines"] == n_bad
+
+
+def test_partial_headsets_warn_and_kept_hand_rows_are_not_called_skipped(sim, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """A recorded headset with only a head or only a hand stream imports with a warning (report, meta,
+    summary); a tracked hand row with a NaN pose is kept as untracked and counted apart from the skipped."""
+    src = _csv_folder(sim, tmp_path / "hs")
+    lines = _rows(src / "hand.csv")
+    tracked = [i for i, ln in enumerate(lines[1:], 1) if ln.split(",")[1] == "1"][:5]
+    for i in tracked:  # tracked, but no pose
+        f = lines[i].split(",")
+        lines[i] = ",".join(f[:2] + ["nan"] * 3 + f[5:])
+    (src / "hand.csv").write_text("\n".join(lines) + "\n")
+    opts = dict(user="u", world="zup", length_unit="mm", max_lag_s=1.0)
+    streams, _ = csv_streams(src, block_rows=1024)
+    rep = write_recording(streams, ImportOptions(out=str(tmp_path / "a.mcap"), **opts), {})  # type: ignore[arg-type]
+    assert rep.skipped["hand"]["nonfinite_kept_untracked"] == 5 and not rep.warnings
+    text = rep.summary()
+    assert "kept as untracked (non-finite pose): hand 5" in text and "nonfinite_kept" not in text
+    for gone, why in (("hand.csv", "no hand stream"), ("head.csv", "no head stream")):
+        d = tmp_path / gone
+        shutil.copytree(src, d)
+        (d / gone).unlink()
+        streams, _ = csv_streams(d, block_rows=1024)
+        rep = write_recording(streams, ImportOptions(out=str(tmp_path / f"{gone}.mcap"), **opts), {})  # type: ignore[arg-type]
+        assert rep.headset == "recorded" and len(rep.warnings) == 1 and why in rep.warnings[0]
+        assert "WARNING: " + rep.warnings[0] in rep.summary()
+        assert read_session(tmp_path / f"{gone}.mcap").meta["import"]["warnings"] == rep.warnings

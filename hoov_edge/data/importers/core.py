@@ -112,6 +112,7 @@ class ImportReport:
     headset: str = "none"
     out_of_view_intervals: int = 0
     stopped: str | None = None
+    warnings: list[str] = field(default_factory=list)  # imported, but probably not what was meant
 
     def to_json(self) -> dict[str, object]:
         return {
@@ -123,14 +124,17 @@ class ImportReport:
             "headset": self.headset,
             "out_of_view_intervals": self.out_of_view_intervals,
             "stopped": self.stopped,
+            "warnings": self.warnings,
         }
 
     def summary(self) -> str:
+        kept = "nonfinite_kept_untracked"  # counted with the skipped rows, but kept (untracked)
         sk = ", ".join(
-            f"{s} " + " ".join(f"{k} {v}" for k, v in d.items() if v)
+            f"{s} " + " ".join(f"{k} {v}" for k, v in d.items() if v and k != kept)
             for s, d in self.skipped.items()
-            if any(d.values())
+            if any(v for k, v in d.items() if k != kept)
         )
+        untracked = ", ".join(f"{s} {d[kept]}" for s, d in self.skipped.items() if d.get(kept))
         c = self.clock
         clock = (
             f"IMU clock {c['imu_offset_s']:+.4f} s ({c['method']}"
@@ -143,7 +147,9 @@ class ImportReport:
             f"import: {self.out}: {self.imu_samples_out} IMU samples at {MODEL_RATE:g} Hz (input {rate} Hz), "
             f"{clock}, headset {self.headset}, {self.out_of_view_intervals} imposed out-of-view intervals; "
             f"rows in {self.rows_in}; skipped {sk or 'none'}"
+            + (f"; kept as untracked (non-finite pose): {untracked}" if untracked else "")
             + (f"; WARNING: {c['warning']}" if c.get("warning") else "")
+            + "".join(f"; WARNING: {w}" for w in self.warnings)
             + (f"; STOPPED: {self.stopped}" if self.stopped else "")
         )
 
@@ -182,7 +188,9 @@ class Cursor:
             ok = np.all(np.isfinite(v[:, 1:]), axis=1) & np.isfinite(v[:, 0])
             v = v.copy()
             tracked = (v[:, 0] > 0.5) & ok
-            self.counts["nonfinite"] += int(((v[:, 0] > 0.5) & ~ok).sum())
+            # kept, as untracked frames (not skipped): their own count
+            n_bad = int(((v[:, 0] > 0.5) & ~ok).sum())
+            self.counts["nonfinite_kept_untracked"] = self.counts.get("nonfinite_kept_untracked", 0) + n_bad
             v[:, 0] = tracked
             v[~tracked, 1:] = np.nan
         if len(t) == 0:
@@ -558,6 +566,16 @@ def write_recording(
         )
     if mode == "recorded" and head is None and hand is None:
         raise ImportFailed("--headset recorded: the input has no head or hand stream")
+    if mode == "recorded" and hand is None:
+        rep.warnings.append(
+            "a recorded head stream but no hand stream: nothing is ever tracked, so nothing hands off "
+            "(evaluate finds no out-of-view interval); give the hand stream or --headset synthetic"
+        )
+    elif mode == "recorded" and head is None:
+        rep.warnings.append(
+            "a recorded hand stream but no head stream: the networks need the head pose (no hand-off is "
+            "made without it); give the head stream or --headset synthetic"
+        )
     if mode == "synthetic" and gt is None:
         raise ImportFailed("--headset synthetic needs ground truth")
     synth: SyntheticHeadset | None = None
