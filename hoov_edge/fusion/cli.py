@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from hoov_edge.fusion.ekf import EKFConfig
     from hoov_edge.fusion.pinch import PinchConfig
     from hoov_edge.fusion.pinch_eval import Trial
 
@@ -130,7 +131,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.set_defaults(func=_stress_eval)
 
 
-def ekf_overrides(items: list[str], filt: str = "ekf") -> Any:
+def ekf_overrides(items: list[str], filt: str = "ekf") -> EKFConfig | None:
     """``--ekf KEY=VALUE`` options -> an EKFConfig (the defaults with those fields changed); None for none.
     A bad item, or overrides for another filter than the EKF, is a ValueError saying so."""
     from dataclasses import asdict

@@ -11,7 +11,7 @@ import time
 from collections.abc import Callable
 from contextlib import suppress
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from hoov_edge.runtime import loop as event_loop
 
@@ -303,10 +303,10 @@ async def _run_live(
     return 0
 
 
-def format_link_counts(c: dict[str, Any]) -> str:
+def format_link_counts(c: dict[str, object]) -> str:
     """The wristband link's counters as one line (``Pipeline.link_counts``)."""
     errs = c["decode_errors"]
-    rejected = ", ".join(f"{k} {v}" for k, v in errs.items()) if errs else "none"
+    rejected = ", ".join(f"{k} {v}" for k, v in errs.items()) if isinstance(errs, dict) and errs else "none"
     return (
         f"wristband link: {c['lost_samples']} samples lost in {c['lost_frames']} missing frames, "
         f"{c['duplicates']} duplicate batches dropped, {c['restarts']} stream restarts, "
