@@ -297,9 +297,10 @@ async def _run_live(
         f"actuator ran), {pipe.tracker.stats.steps} model steps",
         file=sys.stderr,
     )
-    print(format_link_counts(pipe.link_counts()), file=sys.stderr)
+    link = pipe.link_counts()
+    print(format_link_counts(link), file=sys.stderr)
     if recorder is not None:
-        recorder.link(pipe.link_counts())
+        recorder.link(link)
     return 0
 
 

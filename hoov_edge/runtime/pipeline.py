@@ -401,14 +401,18 @@ class Pipeline:
             return
         self._next_hello_ask = now + self.config.hello_retry_s
         self._ping_id = (self._ping_id + 1) & 0xFFFF
-        cmd = Ping(id=self._ping_id, flags=PING_FLAG_HELLO)
+        self._send_command(Ping(id=self._ping_id, flags=PING_FLAG_HELLO))
+        self.stats.hello_requests += 1
+
+    def _send_command(self, cmd: HapticCommand | Ping) -> bool:
+        """One command to the wristband from the loop thread: written at once where the transport can
+        (serial ``send_now``: its result), else sent by a task (True: handed over)."""
         send_now = getattr(self.transport, "send_now", None)
         if send_now is not None:
-            send_now(cmd)
-        else:
-            task = asyncio.get_running_loop().create_task(self.transport.send(cmd))
-            task.add_done_callback(lambda _t: None)
-        self.stats.hello_requests += 1
+            return bool(send_now(cmd))
+        task = asyncio.get_running_loop().create_task(self.transport.send(cmd))
+        task.add_done_callback(lambda _t: None)
+        return True
 
     def link_counts(self) -> dict[str, object]:
         """What the wristband link lost, dropped or rejected so far (the end-of-run summary, a
@@ -633,14 +637,7 @@ class Pipeline:
             amplitude=self.config.haptic_amplitude,
             decay_pct=self.config.haptic_decay_pct,
         )
-        sent = False
-        send_now = getattr(self.transport, "send_now", None)
-        if send_now is not None:  # serial: write at once from the loop thread
-            sent = bool(send_now(cmd))
-        else:
-            task = asyncio.get_running_loop().create_task(self.transport.send(cmd))
-            task.add_done_callback(lambda _t: None)
-            sent = True
+        sent = self._send_command(cmd)
         if sent:
             self.stats.haptics_sent += 1
         point = (float(p.point[0]), float(p.point[1]), float(p.point[2]))
