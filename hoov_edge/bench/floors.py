@@ -123,6 +123,26 @@ def _chain_graphs(
     return f32, i8
 
 
+def _floor_graphs(
+    shapes: list[tuple[int, int]], caches: list[tuple[int, int, int]], folder: Path
+) -> dict[str, Path]:
+    """The weight chains ``fp32`` / ``int8`` and, for a step with KV caches, ``fp32+attn`` / ``int8+attn``
+    (the chain and the attention over the caches in one graph), written into ``folder``."""
+    graphs = dict(zip(("fp32", "int8"), _chain_graphs(shapes, folder), strict=True))
+    if caches:
+        graphs.update(
+            zip(("fp32+attn", "int8+attn"), _chain_graphs(shapes, folder, caches, "_attn"), strict=True)
+        )
+    return graphs
+
+
+def _session_and_feeds(path: Path, feeds: dict[str, F32]) -> tuple[ort.InferenceSession, dict[str, F32]]:
+    """A CPU session of ``path`` and the part of ``feeds`` it takes (no q/k/v without attention)."""
+    sess = cpu_session(path)
+    names = {i.name for i in sess.get_inputs()}
+    return sess, {k: v for k, v in feeds.items() if k in names}
+
+
 def _attention_graph(caches: list[tuple[int, int, int]], folder: Path) -> Path:
     path = folder / "attention.onnx"
     onnx.save(_chain_model([], caches=caches), str(path))
@@ -166,15 +186,14 @@ def measure_floors(step_path: str | os.PathLike[str], runs: int = 300) -> dict[s
     out["cache_mb_fp32"] = sum(2 * h * n * dh * 4 for h, n, dh in caches) / 1e6
     feeds = _chain_feeds(shapes, rng, caches)
     with tempfile.TemporaryDirectory(prefix="hoov-floors-") as td:
-        graphs = dict(zip(("ort_fp32_ms", "ort_int8_ms"), _chain_graphs(shapes, Path(td)), strict=True))
+        graphs = {
+            f"ort_{k.replace('+attn', '_attn')}_ms": v
+            for k, v in _floor_graphs(shapes, caches, Path(td)).items()
+        }
         if caches:
             graphs["attention_ms"] = _attention_graph(caches, Path(td))
-            with_attn = _chain_graphs(shapes, Path(td), caches, "_attn")
-            graphs.update(zip(("ort_fp32_attn_ms", "ort_int8_attn_ms"), with_attn, strict=True))
         for key, path in graphs.items():
-            sess = cpu_session(path)
-            names = {i.name for i in sess.get_inputs()}
-            fd = {k: v for k, v in feeds.items() if k in names}
+            sess, fd = _session_and_feeds(path, feeds)
             out[key] = _median_ms(lambda s=sess, fd=fd: s.run(None, fd), runs)
     return out
 
@@ -299,19 +318,13 @@ def side_by_side(
     caches = cache_shapes(floor_step)
     feeds = _chain_feeds(shapes, rng, caches)
     with tempfile.TemporaryDirectory(prefix="hoov-floors-") as td:
-        chains = dict(zip(("floor_fp32", "floor_int8"), _chain_graphs(shapes, Path(td)), strict=True))
-        if caches:
-            with_attn = _chain_graphs(shapes, Path(td), caches, "_attn")
-            chains.update(zip(("floor_fp32+attn", "floor_int8+attn"), with_attn, strict=True))
-        for key, path in chains.items():
-            sess = cpu_session(path)
-            names = {i.name for i in sess.get_inputs()}
-            fd = {k: v for k, v in feeds.items() if k in names}
+        for key, path in _floor_graphs(shapes, caches, Path(td)).items():
+            sess, fd = _session_and_feeds(path, feeds)
 
             def time_chain(sess: ort.InferenceSession = sess, fd: dict[str, F32] = fd) -> float:
                 return _block_ms(lambda: sess.run(None, fd), block)
 
-            timers[key] = time_chain
+            timers[f"floor_{key}"] = time_chain
         for fn in timers.values():  # warm-up round (and the steps past their first tokens)
             fn()
         per: dict[str, list[float]] = {k: [] for k in timers}
