@@ -116,6 +116,24 @@ def test_stress_eval_command(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["stress-eval", "--kinds", "juggle", "--seeds", "1", "--duration", "20"]) == 1
 
 
+def test_stress_eval_ideal_sensor_leaves_only_the_filters_error(capsys: pytest.CaptureFixture[str]) -> None:
+    """--ideal: the same motion without the error model (seed 10's second oscillation bout saturates with
+    it): nothing clips, the accelerometer floor is 0, and the gyro alone (gravity updates switched off
+    by a huge measurement noise) stays within a couple of degrees, so what the default filter adds on
+    top of that is its own."""
+    argv = ["stress-eval", "--kinds", "oscillation", "--seeds", "10", "--json"]
+    off = ["--ekf", "acc_noise=1000", "--ekf", "acc_noise_rest=1000"]
+    assert main([*argv, "--ideal", *off]) == 0
+    out = json.loads(capsys.readouterr().out)
+    (gyro_only,) = out["sessions"]
+    assert out["ideal"] is True
+    assert gyro_only["clipped_acc"] == 0 and gyro_only["clipped_gyro"] == 0
+    assert gyro_only["acc_floor_deg"] < 0.05 and gyro_only["p99_motion_deg"] < 2.5
+    assert main([*argv, *off]) == 0
+    (real,) = json.loads(capsys.readouterr().out)["sessions"]
+    assert real["clipped_acc"] > 0 and real["acc_floor_deg"] > 0.1
+
+
 def _continuous_motion(duration: float = 40.0, rate: float = 427.0) -> tuple[np.ndarray, ...]:
     """A noise-free IMU turning and moving continuously (no rest anywhere): the orientation a sum of
     sinusoidal rotation vectors (|w| ~1-2 rad/s), the position sinusoids of ~2 m/s^2 RMS acceleration.

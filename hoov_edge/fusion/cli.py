@@ -126,6 +126,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--seeds", default="10-19", help="seed range A-B (inclusive) or a comma list")
     p.add_argument("--kinds", default="reach,shake,flick,oscillation,mixed")
     p.add_argument("--duration", type=float, default=60.0, help="s per session")
+    p.add_argument(
+        "--ideal",
+        action="store_true",
+        help="the same motion without the sensor error model (no noise, bias, scale, cross-axis or "
+        "clipping): what is left is the filter's own error",
+    )
     p.add_argument("--json", action="store_true")
     _add_ekf_option(p)
     p.set_defaults(func=_stress_eval)
@@ -257,14 +263,15 @@ def _stress_eval(args: argparse.Namespace) -> int:
     try:
         seeds = _seed_list(args.seeds)
         kinds = tuple(k.strip() for k in args.kinds.split(",") if k.strip())
-        rows = stress_eval(seeds, kinds, args.duration, args.filter, config=cfg)
+        rows = stress_eval(seeds, kinds, args.duration, args.filter, config=cfg, ideal=args.ideal)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     if args.json:
-        print(json.dumps({"filter": args.filter, "sessions": rows}, indent=2))
+        print(json.dumps({"filter": args.filter, "ideal": args.ideal, "sessions": rows}, indent=2))
         return 0
     extra = f"; EKF overrides {', '.join(args.ekf)}" if args.ekf else ""
+    extra += "; ideal sensor (no error model)" if args.ideal else ""
     print(f"filter: {args.filter}; inclination error (deg), {args.duration:g} s sessions{extra}")
     print(f"{'kind':12s} {'seed':>4s} {'p99 motion':>10s} {'max >=2 s after':>15s} {'acc floor':>9s} "
           f"{'max':>6s} {'last 10 s':>9s} {'clipped a/g':>11s}")  # fmt: skip

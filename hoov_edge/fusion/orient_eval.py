@@ -132,17 +132,19 @@ def stress_eval(
     filt: str = "ekf",
     config: EKFConfig | None = None,
     settle: float = 2.0,
+    ideal: bool = False,
 ) -> list[StressRow]:
     """Inclination error of a filter on simulated stress sessions (``hoov_edge.sim.stress``), per session:
     p99 during the bouts, the largest error at rest from ``settle`` s after a bout, and the
     accelerometer floor there (median angle between the measured specific force, offset included, and
-    the true up direction: what any accelerometer-based tilt estimate is limited to at rest)."""
+    the true up direction: what any accelerometer-based tilt estimate is limited to at rest).
+    ``ideal``: the same motion without the sensor error model, so only the filter's own error is left."""
     from hoov_edge.sim.stress import StressConfig, motion_masks, simulate_stress
 
     rows: list[StressRow] = []
     for kind in kinds:
         for seed in seeds:
-            s = simulate_stress(seed, StressConfig(kind=kind, duration=duration))
+            s = simulate_stress(seed, StressConfig(kind=kind, duration=duration, ideal=ideal))
             assert s.gt is not None and s.gt.imu_quat is not None
             t, gyro, acc, gt = s.imu.t, s.imu.gyro, s.imu.acc, s.gt.imu_quat
             q = run_filter(filt, t, gyro, acc, config=config)
