@@ -100,6 +100,8 @@ def test_ekf_compiled_equals_python_on_random_streams(seed: int) -> None:
             cfg, acc_dyn_gain=0.5, acc_rate_gain=0.01, innov_gate=0.01, update_interval=0.0, rest_min_t=0.3,
             bias_dyn_max=1.0, bias_rate_max=1.0, acc_tau_rest=0.5, acc_noise_rest=0.02, rest_fast_t=0.1,
         )  # fmt: skip
+    if seed == 3:  # clipped samples left out of the gravity low-pass, and their neighbours too
+        cfg = replace(cfg, acc_clip_in=0.0, clip_hold=0.02)
     py, c = OrientationEKF(cfg, native=False), OrientationEKF(cfg)
     assert c.native
     for i, (t, gyro, acc) in enumerate(_random_imu(rng, 3000)):
@@ -125,6 +127,8 @@ def test_ekf_compiled_equals_python_on_random_streams(seed: int) -> None:
     assert st["ori_resets"]
     if seed % 2:
         assert st["acc_innov_scaled"] and st["bias_frozen"]
+    if seed == 3:
+        assert st["acc_held"]
 
 
 @pytest.mark.skipif(MOD is None, reason="compiled kernels not built")

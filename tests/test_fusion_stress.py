@@ -82,14 +82,15 @@ def test_long_shaking_does_not_diverge() -> None:
 
 @pytest.mark.skipif(not TRIAL15.exists(), reason="BROAD data missing")
 def test_clipped_fast_translation_keeps_inclination() -> None:
-    """Trial 15 clipped to +-3 g (852 clipped samples): the gated filter reached 2.55 deg RMS here."""
+    """Trial 15 clipped to +-3 g (852 clipped samples): the gated filter reached 2.55 deg RMS here, and
+    leaving the clipped samples out of the gravity low-pass 0.86 (worst 10 s 1.68)."""
     t, gyro, acc, gt, mask = broad.read_broad(TRIAL15)
     rng = 3.0 * GRAVITY
     cfg = EKFConfig(acc_range=rng)
     q = run_batch(t, gyro, np.clip(acc, -rng, rng), cfg).quat[0]
     e = broad.orientation_errors(q, gt, mask, t)
-    assert e.inclination_rms_deg < 1.2
-    assert e.worst_window_inclination_deg < 2.0
+    assert e.inclination_rms_deg < 0.75
+    assert e.worst_window_inclination_deg < 1.2
     # and unclipped, the worst 10 s stays at the RMS level (no slow divergence through the trial)
     e0 = broad.orientation_errors(run_batch(t, gyro, acc).quat[0], gt, mask, t)
     assert e0.inclination_rms_deg < 0.6 and e0.worst_window_inclination_deg < 1.0
@@ -114,6 +115,16 @@ def test_stress_eval_command(capsys: pytest.CaptureFixture[str]) -> None:
     (row,) = out["sessions"]
     assert row["kind"] == "flick" and row["finite"] and 0.0 < row["p99_motion_deg"] < 10.0
     assert main(["stress-eval", "--kinds", "juggle", "--seeds", "1", "--duration", "20"]) == 1
+
+
+def test_clipped_samples_enter_the_gravity_low_pass() -> None:
+    """Oscillation seed 10 on a perfect IMU: its second bout has ~1 % of the samples above 98 % of +-8 g.
+    Left out of the low-pass (acc_clip_in 0) they remove one side's peaks and tilt the estimate (p99
+    7.17 deg in motion); entered at their value the p99 is 2.82."""
+    (inside,) = stress_eval([10], ("oscillation",), ideal=True)
+    (outside,) = stress_eval([10], ("oscillation",), ideal=True, config=EKFConfig(acc_clip_in=0.0))
+    assert inside["clipped_acc"] == 0 and inside["finite"]
+    assert inside["p99_motion_deg"] < 4.0 < 6.0 < outside["p99_motion_deg"]
 
 
 def test_stress_eval_ideal_sensor_leaves_only_the_filters_error(capsys: pytest.CaptureFixture[str]) -> None:

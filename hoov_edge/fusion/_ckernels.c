@@ -200,7 +200,7 @@ static int vec_arg(PyObject *o, double *out, Py_ssize_t n, const char *what)
  * declaration order, then cos(reset_angle / 2) computed by Python's math.cos) */
 enum {
     C_GYRO_NOISE, C_GYRO_SCALE_NOISE, C_ACC_NOISE, C_ACC_DYN_GAIN, C_ACC_RATE_GAIN, C_ACC_CLIP_GAIN,
-    C_CLIP_HOLD, C_DYN_TAU, C_INNOV_GATE, C_ACC_TAU, C_ACC_TAU_REST, C_REST_FAST_T, C_ACC_NOISE_REST, C_BIAS_DYN_MAX,
+    C_CLIP_HOLD, C_ACC_CLIP_IN, C_DYN_TAU, C_INNOV_GATE, C_ACC_TAU, C_ACC_TAU_REST, C_REST_FAST_T, C_ACC_NOISE_REST, C_BIAS_DYN_MAX,
     C_BIAS_RATE_MAX, C_UPDATE_INTERVAL, C_REST_RATE, C_BIAS_WALK, C_BIAS_INIT_SIGMA, C_BIAS_CLIP, C_REST_GYRO_TH, C_REST_ACC_TH, C_REST_TAU, C_REST_MIN_T, C_REST_BIAS_SIGMA, C_ACC_RANGE,
     C_GYRO_RANGE, C_MAX_DT, C_GAP_RATE_SIGMA, C_INIT_TILT_SIGMA, C_INIT_YAW_SIGMA, C_RESET_ANGLE,
     C_COS_HALF_RESET, C_NCFG
@@ -563,7 +563,8 @@ static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3]
     double gamma = dt / (c[C_DYN_TAU] + dt);
     s->dlp = s->dlp + gamma * (dyn - s->dlp);
     s->wlp = s->wlp + gamma * (sqrt(wn2) - s->wlp);
-    /* world-frame low-passed specific force: every unclipped sample; clipped ones remembered in clp */
+    /* world-frame low-passed specific force: every sample, a clipped one at its measured value unless
+     * acc_clip_in is 0 (ekf._step); clipped ones are also remembered in clp */
     double tau = s->rest_t >= c[C_REST_FAST_T] ? c[C_ACC_TAU_REST] : c[C_ACC_TAU];
     double beta = dt / (tau + dt);
     s->clp = s->clp + beta * ((asat ? 1.0 : 0.0) - s->clp);
@@ -573,7 +574,7 @@ static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3]
     s->st[S_ACC_HELD] += held;
     double rn[9];
     q_matrix(q, rn);
-    if (!(asat || held)) {
+    if (!held && (!asat || c[C_ACC_CLIP_IN] != 0.0)) {
         double aw[3];
         m_apply(rn, acc, aw);
         s->awl[0] = s->awl[0] + beta * (aw[0] - s->awl[0]);
@@ -1218,7 +1219,7 @@ static PyObject *x_row(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize
 }
 
 /* ==================================================================== the head-pose spline */
-#define KERNEL_ABI 6 /* hoov_edge.fusion.native.KERNEL_ABI */
+#define KERNEL_ABI 7 /* hoov_edge.fusion.native.KERNEL_ABI */
 #define HEAD_MAX 256 /* frames; ResampleConfig.buffer must not exceed it (checked at construction) */
 enum { H_OK = 0, H_EXTRAPOLATED = 1, H_HELD = 2, H_NONE = 3 };
 

@@ -13,10 +13,12 @@ db]`` with covariance ``P`` (6x6), ``q_true = exp(dtheta) * q``.
 * Gravity measurement: the specific force rotated into the world frame and low-passed there (``acc_tau``,
   as in VQF: linear acceleration averages out in the world frame, gravity does not); its direction
   ``u ~ e_y + e_y x dtheta`` gives ``u_x = dtheta_z``, ``u_z = -dtheta_x``, a constant-H 2-D measurement
-  (yaw is not touched). **Every** unclipped sample enters the low-pass, however large ``| |a| - g |``:
-  leaving the strong ones out (an impact gate) biases the average of the rest, and on sustained fast
+  (yaw is not touched). **Every** sample enters the low-pass, however large ``| |a| - g |``: leaving
+  the strong ones out (an impact gate) biases the average of the rest, and on sustained fast
   translation that bias grows into a divergence. Clipped samples (an axis at 98 % of the full scale:
-  their true value is unknown) stay out and are remembered (``clp``, low-passed over ``acc_tau``). The
+  their true value is unknown) enter at their measured value (``acc_clip_in``; leaving the clipped peaks
+  out biases the average far more than their shortfall does) and are remembered (``clp``, low-passed
+  over ``acc_tau``), which raises the measurement noise. The
   measurement noise grows with the low-passed ``| |a| - g |`` (``acc_dyn_gain``), rate
   (``acc_rate_gain``) and clipped share (``acc_clip_gain``). An innovation beyond the chi^2 gate
   (``innov_gate``, 2 dof) scales the innovation covariance until it sits on the gate: a partial
@@ -69,6 +71,7 @@ class EKFConfig:
     acc_rate_gain: float = 0.0  # extra sigma (rad) per rad/s of low-passed |w|
     acc_clip_gain: float = 3.0  # extra sigma (rad) per unit of the low-passed clipped-sample share
     clip_hold: float = 0.0  # s after a clipped sample in which unclipped ones stay out of the low-pass too
+    acc_clip_in: float = 1.0  # 1: clipped samples enter the gravity low-pass as measured; 0: left out
     dyn_tau: float = 0.5  # s, low-pass of | |a| - g | and |w| (noise adaptation, bias gating)
     innov_gate: float = 25.0  # chi^2 (2 dof): beyond it the correction is scaled down (never refused)
     acc_tau: float = 3.0  # s, low-pass of the world-frame specific force (linear acceleration averages out)
@@ -113,7 +116,7 @@ STAT_NAMES = (
     "skipped_dt",  # dt <= 0 (duplicate / non-monotonic timestamp): sample skipped
     "gaps",  # dt > max_dt: not integrated, attitude uncertainty inflated
     "gyro_saturated",  # a gyro axis at full scale: integrated clipped, uncertainty inflated
-    "acc_saturated",  # an accel axis at full scale: kept out of the gravity low-pass
+    "acc_saturated",  # an accel axis at full scale: enters the gravity low-pass as measured, raises its noise
     "acc_innov_scaled",  # gravity updates beyond the innovation gate (correction scaled down)
     "bias_frozen",  # gravity updates that did not learn the bias (motion too strong)
     "acc_held",  # unclipped samples kept out of the gravity low-pass within clip_hold of a clipped one
@@ -378,9 +381,10 @@ def _step(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -> EKFS
     gamma = dt / (cfg.dyn_tau + dt)
     s.dlp = s.dlp + gamma * (dyn - s.dlp)
     s.wlp = s.wlp + gamma * (math.sqrt(wn2) - s.wlp)
-    # ---- world-frame low-passed specific force (gravity direction measurement); every unclipped sample
-    # enters (linear acceleration averages out only if none is left out), except near clipped ones: a
-    # clipped peak leaves the opposite half-cycles in, so the whole stretch stays out (clip_hold)
+    # ---- world-frame low-passed specific force (gravity direction measurement); every sample enters
+    # (linear acceleration averages out only if none is left out), a clipped one at its measured value
+    # (acc_clip_in): leaving the clipped peaks out biases the average far more than their shortfall
+    # does. With clip_hold the unclipped samples near a clipped one stay out.
     tau = cfg.acc_tau_rest if s.rest_t >= cfg.rest_fast_t else cfg.acc_tau
     beta = dt / (tau + dt)
     s.clp = s.clp + beta * ((1.0 if asat else 0.0) - s.clp)
@@ -390,7 +394,7 @@ def _step(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -> EKFS
     if held:
         st["acc_held"] += 1
     r = g.lq_matrix(q)
-    if not (asat or held):
+    if not held and (not asat or cfg.acc_clip_in != 0.0):
         aw = g.lm_apply(r, acc)
         awl = s.awl
         s.awl = (

@@ -48,7 +48,9 @@ from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleCo
 # 4: the mount's eigen solve is plain float arithmetic (fusion.mount.top_eigen_sym4), not LAPACK's eigh,
 #    whose last bits differ between CPUs, and a mount the pairs leave undetermined is the one nearest the
 #    nominal (MountConfig.prior_weight): the same inputs give the same features on every machine.
-FUSION_VERSION = 4
+# 5: clipped accelerometer samples enter the EKF's gravity low-pass at their measured value
+#    (EKFConfig.acc_clip_in) instead of being left out.
+FUSION_VERSION = 5
 
 
 @dataclass(frozen=True)
