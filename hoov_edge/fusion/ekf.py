@@ -18,8 +18,7 @@ db]`` with covariance ``P`` (6x6), ``q_true = exp(dtheta) * q``.
   translation that bias grows into a divergence. Clipped samples (an axis at 98 % of the full scale:
   their true value is unknown) enter at their measured value (``acc_clip_in``; leaving the clipped peaks
   out biases the average far more than their shortfall does) and are remembered (``clp``, low-passed
-  over ``acc_tau``), which raises the measurement noise. The
-  measurement noise grows with the low-passed ``| |a| - g |`` (``acc_dyn_gain``), rate
+  over ``acc_tau``). The measurement noise grows with the low-passed ``| |a| - g |`` (``acc_dyn_gain``), rate
   (``acc_rate_gain``) and clipped share (``acc_clip_gain``). An innovation beyond the chi^2 gate
   (``innov_gate``, 2 dof) scales the innovation covariance until it sits on the gate: a partial
   correction, never a refusal, so no gate can lock the correction out. While the sensor is still
