@@ -117,6 +117,20 @@ def test_stress_eval_command(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["stress-eval", "--kinds", "juggle", "--seeds", "1", "--duration", "20"]) == 1
 
 
+@pytest.mark.skipif(not TRIAL15.exists(), reason="BROAD data missing")
+def test_a_wider_range_sensor_is_not_tilted_by_its_flagged_samples() -> None:
+    """A recording from a sensor whose range exceeds the assumed one: trial 15, not clipped, with
+    acc_range 2.5 g (1835 valid samples flagged as clipped). Left out, those samples tilted the estimate
+    to 1.99 deg RMS (worst 10 s 3.79); entered as measured it stays near the unflagged 0.49."""
+    t, gyro, acc, gt, mask = broad.read_any(TRIAL15)
+    rng = 2.5 * GRAVITY
+    assert np.any(np.abs(acc) >= 0.98 * rng, axis=1).sum() > 1000
+    res = run_batch(t, gyro, acc, EKFConfig(acc_range=rng))
+    e = broad.orientation_errors(res.quat[0], gt, mask, t)
+    assert res.stats[0]["acc_saturated"] > 1000
+    assert e.inclination_rms_deg < 0.7 and e.worst_window_inclination_deg < 0.9
+
+
 def test_clipped_samples_enter_the_gravity_low_pass() -> None:
     """Oscillation seed 10 on a perfect IMU: its second bout has ~1 % of the samples above 98 % of +-8 g.
     Left out of the low-pass (acc_clip_in 0) they remove one side's peaks and tilt the estimate (p99
