@@ -66,6 +66,7 @@ class InputDamaged(ImportFailed):
 
 IMU_RATE_RANGE = (20.0, 20_000.0)  # Hz: an input IMU rate outside it is refused (wrong --time-unit?)
 MIN_PEAK = 0.7  # automatic clock alignment: a correlation peak below it is refused (docs/session-format.md)
+ALIGN_GRID_HZ = 200.0  # the clock alignment's lag grid (estimate_clock_offset; its search-range edge)
 
 
 @dataclass
@@ -277,7 +278,7 @@ def _interp_seen(tg: F64, t: F64, y: F64) -> F64:
 
 
 def estimate_clock_offset(
-    t_imu: F64, gyro: F64, t_ref: F64, q_ref: F64, max_lag_s: float = 2.0, grid_hz: float = 200.0
+    t_imu: F64, gyro: F64, t_ref: F64, q_ref: F64, max_lag_s: float = 2.0, grid_hz: float = ALIGN_GRID_HZ
 ) -> tuple[float, float]:
     """Offset ``d`` (s) that puts the IMU clock on the reference clock (``t_imu + d``), and the normalised
     cross-correlation at it, from |gyro| against the angular rate of the reference rotations."""
@@ -521,8 +522,8 @@ def write_recording(
         qg = np.full((len(gt.t), 4), np.nan)  # quat_normalize would make an unseen row the identity
         qg[fin] = g.quat_normalize(gt.v[fin, 3:7])
         imu_off, peak = estimate_clock_offset(imu.t, imu.v[:, 3:6] * 1.0, gt.t, qg, opts.max_lag_s)
-        m = round(opts.max_lag_s * 200.0)  # estimate_clock_offset's grid: 200 Hz
-        edge = abs(imu_off) >= (m - 0.5) / 200.0
+        m = round(opts.max_lag_s * ALIGN_GRID_HZ)  # the estimator's last lag step
+        edge = abs(imu_off) >= (m - 0.5) / ALIGN_GRID_HZ
         doubt = None
         if edge or not peak >= MIN_PEAK:
             doubt = (
@@ -657,14 +658,17 @@ def write_recording(
                     if c is not None:
                         c.fill_until(t_hi)
                 # a damaged gt / head / hand input ends the session at its last good row (grid clock)
-                stops = [
-                    c.stop_t + off
-                    for c, off in ((gt, gt_off), (head, 0.0), (hand, 0.0))
-                    if c is not None and c.stop_t is not None
-                ]
-                last_block = bool(stops) and float(arr[-1, 0]) > min(stops)
+                stop = min(
+                    (
+                        c.stop_t + off
+                        for c, off in ((gt, gt_off), (head, 0.0), (hand, 0.0))
+                        if c is not None and c.stop_t is not None
+                    ),
+                    default=math.inf,
+                )
+                last_block = t_hi > stop
                 if last_block:
-                    arr = arr[arr[:, 0] <= min(stops)]
+                    arr = arr[arr[:, 0] <= stop]
                     if len(arr) == 0:
                         break
                 tg = arr[:, 0]
