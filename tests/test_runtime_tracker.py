@@ -236,20 +236,13 @@ def test_head_poses_beyond_float32_go_lost_at_hand_off_not_crash(model_dir: Path
     """A head position finite in float64 but beyond float32 (1e39 m; the headset protocol now refuses
     |p| > 1e4 m, the Python API does not) makes the network's S input inf: the hand-off goes LOST and
     counts it instead of raising out of the engine."""
-    from hoov_edge.headset.protocol import Pose
+    from dataclasses import replace
 
+    pos = session.head.pos.copy()
+    pos[:, 0] = 1e39
+    far = replace(session, head=replace(session.head, pos=pos))
     tr = Tracker(StepEngine.from_dir(model_dir))
-    frames = frames_from_session(session)
-    t, acc, gyro = session.imu.t, session.imu.acc, session.imu.gyro
-    j, states = 0, []
-    for i in range(len(t)):
-        while j < len(frames) and frames[j].t <= t[i]:
-            f = frames[j]
-            head = None if f.head is None else Pose(p=(1e39, f.head.p[1], f.head.p[2]), q=f.head.q)
-            tr.on_frame(f.t, head, f.hand_tracked, f.hand)
-            j += 1
-        o, _ = tr.on_imu(float(t[i]), tuple(acc[i]), tuple(gyro[i]))
-        assert o is None or all(math.isfinite(v) for v in o.pos)
-        states.append(tr.state)
+    outs, states = feed(tr, far)
+    assert all(math.isfinite(v) for o in outs for v in o.pos)
     assert tr.stats.bad_handoffs >= 1 and tr.stats.steps == 0
     assert OUT_OF_VIEW not in states and LOST in states
