@@ -307,3 +307,51 @@ def test_bounded_history_gives_the_same_s() -> None:
     np.testing.assert_array_equal(runs[0][1], runs[1][1])
     with pytest.raises(ValueError, match="max_history"):
         StreamingFusion(max_history=2)
+
+
+def test_the_rails_follow_the_stated_full_scale_and_keep_the_filter_state() -> None:
+    """``set_imu_ranges`` before the first sample gives what a config with those rails gives; mid-stream
+    it moves the rails and nothing else (the EKF's state carries over); unchanged scales are a no-op.
+    ``imu_ranges_of`` / ``fuse_config_for`` read a session's meta and refuse a damaged value."""
+    from hoov_edge.fusion.ekf import DEG, GRAVITY
+    from hoov_edge.fusion.pipeline import fuse_config_for, imu_ranges_of
+
+    s = synth_session(dur=6.0, seed=4)
+    s["acc"] = np.clip(s["acc"] * 1.6, -1.02 * GRAVITY, 1.02 * GRAVITY)  # a +-1 g sensor at its rails
+    cfg = FusionConfig().with_imu_ranges(1.0, 500.0)
+    assert (cfg.ekf.acc_range, cfg.ekf.gyro_range) == (GRAVITY, 500.0 * DEG)
+    assert FusionConfig().with_imu_ranges(8, 2000) == FusionConfig()  # the defaults, the same floats
+    ref = _batch(s, cfg)
+    assert ref.stats["ekf_acc_saturated"] > 100
+    sf, sf_cfg = StreamingFusion(), StreamingFusion(cfg)
+    assert sf.set_imu_ranges(1.0, 500.0) and not sf.set_imu_ranges(1.0, None)
+    assert sf.config == cfg
+    imu = list(zip(s["imu_t"], s["acc"], s["gyro"], strict=True))
+    q = np.array([sf.push_imu(t, a, w).ekf_quat for t, a, w in imu])
+    np.testing.assert_array_equal(q, np.array([sf_cfg.push_imu(t, a, w).ekf_quat for t, a, w in imu]))
+    half = len(q) // 2
+    sf2 = StreamingFusion()
+    for i in range(half):
+        sf2.push_imu(s["imu_t"][i], s["acc"][i], s["gyro"][i])
+    before = sf2.ekf.state
+    assert sf2.set_imu_ranges(1.0, 500.0)
+    after = sf2.ekf.state
+    assert (after.q, after.b, after.p, after.awl, after.stats) == (
+        before.q,
+        before.b,
+        before.p,
+        before.awl,
+        before.stats,
+    )
+    assert sf2.ekf.config.acc_range == GRAVITY
+    n0 = sf2.ekf.stats["acc_saturated"]
+    for i in range(half, len(q)):
+        sf2.push_imu(s["imu_t"][i], s["acc"][i], s["gyro"][i])
+    assert sf2.ekf.stats["acc_saturated"] > n0
+    meta = {"device": {"acc_full_scale_g": 4, "gyro_full_scale_dps": 1000}}
+    assert imu_ranges_of(meta) == (4.0, 1000.0) and imu_ranges_of({}) == (None, None)
+    assert fuse_config_for(meta).ekf.acc_range == 4 * GRAVITY
+    assert fuse_config_for({"device": {}}) == FusionConfig()
+    for bad in (-8, 0, float("nan"), "8", True):
+        with pytest.raises(ValueError, match="acc_full_scale_g must be a positive number"):
+            imu_ranges_of({"device": {"acc_full_scale_g": bad}})

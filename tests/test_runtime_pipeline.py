@@ -241,3 +241,31 @@ def test_haptic_active_batches_fire_no_pinch() -> None:
     assert [round(e.t, 6) for e in one.pinch_events] == [round(e.t, 6) for e in clean.pinch_events[1:]]
     every = event_loop.run(run(times))
     assert every.stats.pinches == 0 and every.tracker.fusion.pinch.suppressed == len(times)
+
+
+def test_the_fusion_takes_its_rails_from_the_hello_as_offline_from_the_meta(engine: StepEngine) -> None:
+    """A band at +-2 g: the replay's HELLO says so (the session's meta states it), the runtime's EKF flags
+    the samples at its rails, and it still equals the offline evaluation, which reads the meta. The same
+    session fused with the default +-8 g rails gives other poses, so the rails did reach both paths."""
+    from dataclasses import replace
+
+    from hoov_edge.fusion.ekf import GRAVITY
+
+    base = simulate_session(13, SimConfig(duration=8.0))
+    raw = np.clip(base.imu.raw_acc, -8191, 8191)  # +-2 g at the session's 8 g sensitivity (peaks ~2.9 g)
+    sens = float(base.meta["device"]["acc_sensitivity"])
+    imu = replace(base.imu, raw_acc=raw.astype(np.int16), acc=raw * sens)
+    meta = dict(base.meta, device=dict(base.meta["device"], acc_full_scale_g=2))
+    short = replace(base, imu=imu, meta=meta)
+    res = asyncio.run(replay_through_runtime(short, engine, speed=None))
+    p = res.pipeline
+    assert res.transport.hello.accel_fs_g == 2 and res.transport.imu_ranges_stated
+    ekf = p.tracker.fusion.ekf
+    assert ekf.config.acc_range == 2 * GRAVITY
+    assert ekf.stats["acc_saturated"] > 0
+    fused = offline_fused(short)
+    assert fused.stats["ekf_acc_saturated"] == ekf.stats["acc_saturated"]
+    _assert_model_poses_equal(p, offline_poses(engine, fused))
+    plain = offline_fused(replace(short, meta=base.meta))  # states 8 g: the default rails
+    assert plain.stats["ekf_acc_saturated"] == 0
+    assert not np.array_equal(plain.ekf_quat, fused.ekf_quat)

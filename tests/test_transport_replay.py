@@ -1,9 +1,12 @@
-"""ReplayTransport's two ways of handing over messages: its queue, and a sink (paced, with backpressure)."""
+"""ReplayTransport's two ways of handing over messages (its queue, and a sink: paced, with backpressure) and
+the full scales its HELLO announces."""
 
 from __future__ import annotations
 
 import asyncio
 import time
+
+import pytest
 
 from hoov_edge.sim.generator import SimConfig, simulate_session
 from hoov_edge.transport.base import LinkEvent, Received
@@ -76,3 +79,24 @@ def test_sink_removed_mid_replay_falls_back_to_the_queue() -> None:
     tr, got, queued = asyncio.run(body())
     batches = [r.msg for r in got + queued if isinstance(r.msg, ImuBatch)]
     assert batches == tr.batches and sum(isinstance(r.msg, ImuBatch) for r in got) == 50
+
+
+def test_the_replay_hello_announces_the_full_scale_the_session_states() -> None:
+    """The replay's HELLO carries the session's stated full scales (so the runtime's rails are those
+    offline fusion uses); a session that states none is carried at +-16 g and says so (``stated``
+    False: the fusion keeps its defaults); a scale the wire cannot announce is one clear error."""
+    from types import SimpleNamespace
+
+    from hoov_edge.transport.replay import wire_ranges
+
+    def sess(**dev: object) -> SimpleNamespace:
+        return SimpleNamespace(meta={"device": dev})
+
+    assert wire_ranges(sess()) == (16, 2000, False)
+    assert wire_ranges(SimpleNamespace(meta={})) == (16, 2000, False)
+    assert wire_ranges(sess(acc_full_scale_g=4, gyro_full_scale_dps=500)) == (4, 500, True)
+    assert wire_ranges(sess(acc_full_scale_g=2.0)) == (2, 2000, True)  # gyro unstated: the default
+    with pytest.raises(ValueError, match="announces"):
+        wire_ranges(sess(acc_full_scale_g=6))
+    with pytest.raises(ValueError, match="positive number"):
+        wire_ranges(sess(gyro_full_scale_dps=-1))

@@ -41,7 +41,13 @@ from numpy.typing import NDArray
 
 from hoov_edge.data.segments import out_of_view_segments
 from hoov_edge.fusion import features as F
-from hoov_edge.fusion.pipeline import FUSION_VERSION, FusionConfig, fuse_session, segment_features
+from hoov_edge.fusion.pipeline import (
+    FUSION_VERSION,
+    FusionConfig,
+    fuse_config_for,
+    fuse_session,
+    segment_features,
+)
 
 if TYPE_CHECKING:
     from hoov_edge.data.session import Session
@@ -463,7 +469,7 @@ def session_windows(
         session.hand.pos,
         session.hand.quat,
         session.hand.tracked,
-        fusion,
+        fuse_config_for(session.meta, fusion),
     )
     try:
         body = body_id_of(session.meta)

@@ -18,7 +18,7 @@ from hoov_edge import geometry as g
 from hoov_edge.data.dataset import Window
 from hoov_edge.data.segments import out_of_view_segments
 from hoov_edge.fusion import features as F
-from hoov_edge.fusion.pipeline import fuse_session, segment_features
+from hoov_edge.fusion.pipeline import fuse_config_for, fuse_session, segment_features
 
 if TYPE_CHECKING:
     from types import SimpleNamespace
@@ -47,8 +47,9 @@ def windows_from_session(
 ) -> list[Window]:
     imu, head, hand, gt = session.imu, session.head, session.hand, session.gt
     fused = fuse_session(
-        imu.t, imu.acc, imu.gyro, head.t, head.pos, head.quat, hand.t, hand.pos, hand.quat, hand.tracked
-    )
+        imu.t, imu.acc, imu.gyro, head.t, head.pos, head.quat, hand.t, hand.pos, hand.quat, hand.tracked,
+        fuse_config_for(getattr(session, "meta", None)),
+    )  # fmt: skip
     out: list[Window] = []
     for start, end in out_of_view_segments(fused):  # the runtime tracker's hand-off rule
         tokens = min((end - start) // STEP, max_tokens)

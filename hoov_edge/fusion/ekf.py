@@ -585,6 +585,15 @@ class OrientationEKF(_native.CompiledBacked):
         self._state = EKFState()
         self._attach_default(native)
 
+    def reconfigure(self, config: EKFConfig) -> None:
+        """Continue with ``config`` (e.g. the rails of a band that changed its full scale); the state,
+        statistics included, carries over."""
+        s = self.state
+        native = self._c is not None
+        self.config = config
+        self._state = s
+        self._attach_default(native)
+
     def attach(self, mod: ModuleType) -> None:
         """Continue on the compiled kernels of ``mod`` (the current state carries over)."""
         c = mod.Ekf(native_config(self.config))

@@ -97,7 +97,14 @@ def evaluate_file(
     orientation_sigma_deg: float = 1.0,
     config: EKFConfig | None = None,
 ) -> tuple[broad.OrientationErrors, NDArray]:
+    """A file's orientation errors; the EKF of a session file (``.mcap``) has its rails at the full scale
+    the session states (``fusion.pipeline.fuse_config_for``), as every other offline path."""
     t, gyro, acc, gt, mask = broad.read_any(path)
+    if filt == "ekf" and Path(path).suffix.lower() == ".mcap":
+        from hoov_edge.data.session import read_meta
+        from hoov_edge.fusion.pipeline import FusionConfig, fuse_config_for
+
+        config = fuse_config_for(read_meta(path), FusionConfig(ekf=config or EKFConfig())).ekf
     q = run_filter(filt, t, gyro, acc, gt, orientation_hz, orientation_sigma_deg, config=config)
     return broad.orientation_errors(q, gt, mask, t), q
 

@@ -26,7 +26,7 @@ from __future__ import annotations
 import bisect
 import heapq
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from hoov_edge import geometry as g
 from hoov_edge.fusion import features as F
 from hoov_edge.fusion import native as _native
-from hoov_edge.fusion.ekf import EKFConfig, OrientationEKF
+from hoov_edge.fusion.ekf import DEG, GRAVITY, EKFConfig, OrientationEKF
 from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig, MountEstimator
 from hoov_edge.fusion.pinch import PinchConfig, PinchDetector
 from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleConfig
@@ -50,7 +50,9 @@ from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleCo
 #    nominal (MountConfig.prior_weight): the same inputs give the same features on every machine.
 # 5: clipped accelerometer samples enter the EKF's gravity low-pass at their measured value
 #    (EKFConfig.acc_clip_in) instead of being left out.
-FUSION_VERSION = 5
+# 6: the EKF's rails (acc_range, gyro_range) follow the full scale a recording states in
+#    meta.device (fuse_config_for) as they follow the band's HELLO live, instead of always +-8 g / 2000 dps.
+FUSION_VERSION = 6
 
 
 @dataclass(frozen=True)
@@ -71,6 +73,16 @@ class FusionConfig:
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
 
+    def with_imu_ranges(self, acc_fs_g: float | None, gyro_fs_dps: float | None) -> FusionConfig:
+        """This config with the EKF's rails at a sensor's full scale (accelerometer +-g, gyro +-dps; None
+        keeps that one): samples at 98 % of it are the clipped ones (``EKFConfig.acc_range``)."""
+        ekf = self.ekf
+        if acc_fs_g is not None:
+            ekf = replace(ekf, acc_range=float(acc_fs_g) * GRAVITY)
+        if gyro_fs_dps is not None:
+            ekf = replace(ekf, gyro_range=float(gyro_fs_dps) * DEG)
+        return self if ekf == self.ekf else replace(self, ekf=ekf)
+
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> FusionConfig:
         d = dict(d)
@@ -83,6 +95,32 @@ class FusionConfig:
             nominal_mount=None if d.get("nominal_mount") is None else tuple(d.pop("nominal_mount")),
             **{k: v for k, v in d.items() if k not in ("fixed_mount", "nominal_mount")},
         )
+
+
+IMU_RANGE_KEYS = ("acc_full_scale_g", "gyro_full_scale_dps")  # meta.device: the sensor's +-g / +-dps
+
+
+def imu_ranges_of(meta: object) -> tuple[float | None, float | None]:
+    """The full scales a session states in ``meta.device`` (``acc_full_scale_g``, ``gyro_full_scale_dps``;
+    None where it states none). ValueError for a stated value that is not a positive finite number."""
+    dev = meta.get("device") if isinstance(meta, dict) else None
+    out: list[float | None] = []
+    for k in IMU_RANGE_KEYS:
+        v = dev.get(k) if isinstance(dev, dict) else None
+        if v is None:
+            out.append(None)
+            continue
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+            raise ValueError(f"meta.device.{k} must be a positive number, got {v!r}")
+        out.append(float(v))
+    return out[0], out[1]
+
+
+def fuse_config_for(meta: object, config: FusionConfig | None = None) -> FusionConfig:
+    """``config`` (default: the defaults) for a session with ``meta``: the EKF's rails at the full scale
+    the session states (the live runtime takes them from the band's HELLO), unchanged where it states
+    none. Every offline path (training windows, evaluation, the replay reference) fuses with this."""
+    return (config or FusionConfig()).with_imu_ranges(*imu_ranges_of(meta))
 
 
 @dataclass(slots=True)
@@ -284,6 +322,16 @@ class StreamingFusion:
             "heading_updates": 0,
             "mount_pairs": 0,
         }
+
+    def set_imu_ranges(self, acc_fs_g: float | None, gyro_fs_dps: float | None) -> bool:
+        """The sensor's full scale (+-g, +-dps; None keeps that one), e.g. from the band's HELLO: the EKF's
+        rails follow it from the next sample on, its state carries over. True if the rails changed."""
+        cfg = self.config.with_imu_ranges(acc_fs_g, gyro_fs_dps)
+        if cfg == self.config:
+            return False
+        self.config = cfg
+        self.ekf.reconfigure(cfg.ekf)
+        return True
 
     # ------------------------------------------------------------------------------------ headset input
     def _queue(self, t: float, kind: int, payload: tuple) -> None:

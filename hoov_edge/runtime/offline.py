@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hoov_edge.fusion.pipeline import FusedStream, FusionConfig, fuse_session
+from hoov_edge.fusion.pipeline import FusedStream, FusionConfig, fuse_config_for, fuse_session
 from hoov_edge.headset.client import frames_from_session
 from hoov_edge.headset.protocol import Frame, encode, parse_message
 from hoov_edge.runtime.resample_imu import resample_imu
@@ -47,7 +47,7 @@ def offline_fused(
     t, acc, gyro, head, hand = runtime_inputs(session)
     if resample_to is not None:
         t, acc, gyro = resample_imu(t, acc, gyro, resample_to)
-    return fuse_session(t, acc, gyro, *head, *hand, config=config)
+    return fuse_session(t, acc, gyro, *head, *hand, config=fuse_config_for(session.meta, config))
 
 
 def offline_evaluate(

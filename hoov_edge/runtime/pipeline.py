@@ -373,9 +373,11 @@ class Pipeline:
                 log.warning("%s", why)
             self.stats.pinch_warning = why
             self.tracker.set_stream_rate(msg.sample_rate_hz)
+            if self.transport.imu_ranges_stated:
+                self.tracker.set_imu_ranges(msg.accel_fs_g, msg.gyro_fs_dps)
             self._configure_resampling(msg.sample_rate_hz)
             if self.recorder is not None:
-                self.recorder.device(msg)
+                self.recorder.device(msg, self.transport.imu_ranges_stated)
         elif isinstance(msg, DeviceStatus):
             self.stats.device_status = {
                 "battery_mv": msg.battery_mv,

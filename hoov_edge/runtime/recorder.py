@@ -37,24 +37,23 @@ class Recorder:
         self.frame_rows = 0
         self._device_written = False
 
-    def device(self, hello: DeviceHello | None) -> None:
-        """Record the wristband's HELLO (scales) in the session meta once."""
+    def device(self, hello: DeviceHello | None, ranges_stated: bool = True) -> None:
+        """Record the wristband's HELLO (scales) in the session meta once; its full scales only where they
+        are the sensor's (``Transport.imu_ranges_stated``), as the fusion used them."""
         if self._device_written or hello is None:
             return
         g0 = 9.80665
-        self.writer.update_meta(
-            {
-                "device": {
-                    "firmware": hello.firmware_version,
-                    "device_id": int(hello.device_id),
-                    "acc_sensitivity": hello.accel_sens_ng * 1e-9 * g0,
-                    "gyro_sensitivity": hello.gyro_sens_udps * 1e-6 * math.pi / 180.0,
-                    "acc_full_scale_g": int(hello.accel_fs_g),
-                    "gyro_full_scale_dps": int(hello.gyro_fs_dps),
-                    "odr_true_hz": hello.sample_rate_hz,
-                }
-            }
-        )
+        device: dict[str, object] = {
+            "firmware": hello.firmware_version,
+            "device_id": int(hello.device_id),
+            "acc_sensitivity": hello.accel_sens_ng * 1e-9 * g0,
+            "gyro_sensitivity": hello.gyro_sens_udps * 1e-6 * math.pi / 180.0,
+            "odr_true_hz": hello.sample_rate_hz,
+        }
+        if ranges_stated:
+            device["acc_full_scale_g"] = int(hello.accel_fs_g)
+            device["gyro_full_scale_dps"] = int(hello.gyro_fs_dps)
+        self.writer.update_meta({"device": device})
         self._device_written = True
 
     def imu(

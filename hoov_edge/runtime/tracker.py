@@ -153,6 +153,10 @@ class Tracker:
             )
         self.sample_rate = float(hz)
 
+    def set_imu_ranges(self, acc_fs_g: float, gyro_fs_dps: float) -> None:
+        """The band's full scales (HELLO): the fusion's rails follow it."""
+        self.fusion.set_imu_ranges(acc_fs_g, gyro_fs_dps)
+
     # ================================================================================ headset
     def on_frame(self, t: float, head: Any, tracked: bool, hand: Any) -> list[PoseOut]:
         """One headset frame (already on the stream timeline). Returns the headset pose to forward."""

@@ -82,6 +82,9 @@ class Transport(ABC):
     name: str = "transport"
     #: True when ``host_time`` is already the stream timeline (replay), so no clock fit is wanted.
     stream_timeline: bool = False
+    #: True when the HELLO's full scales are the sensor's (a band): the fusion's rails follow them. A replay
+    #: of a session that states none encodes at a wide scale and keeps the fusion's defaults.
+    imu_ranges_stated: bool = True
 
     def __init__(self, max_queue: int = 4096) -> None:
         self.stats = TransportStats()
