@@ -688,3 +688,28 @@ def test_partial_headsets_warn_and_kept_hand_rows_are_not_called_skipped(sim, tm
         assert rep.headset == "recorded" and len(rep.warnings) == 1 and why in rep.warnings[0]
         assert "WARNING: " + rep.warnings[0] in rep.summary()
         assert read_session(tmp_path / f"{gone}.mcap").meta["import"]["warnings"] == rep.warnings
+
+
+def test_imu_full_scale_is_stated_and_fuses_with_those_rails(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``--imu-full-scale G,DPS`` states the IMU's full scales in ``meta.device``; the fusion of that
+    recording (``orientation-eval`` here) flags the samples at those rails; a bad value is one clear
+    error and writes nothing."""
+    from hoov_edge.fusion.orient_eval import evaluate_file
+
+    arrays = _broad_arrays()
+    p = tmp_path / "trial.npz"
+    np.savez(p, **arrays)
+    out, plain = tmp_path / "fs.mcap", tmp_path / "plain.mcap"
+    assert _import("broad", str(p), "-o", str(out), "--user", "broad-10", "--imu-full-scale", "1,250") == 0
+    assert _import("broad", str(p), "-o", str(plain), "--user", "broad-10") == 0
+    dev = read_session(out).meta["device"]
+    assert (dev["acc_full_scale_g"], dev["gyro_full_scale_dps"]) == (1.0, 250.0)
+    assert "acc_full_scale_g" not in read_session(plain).meta["device"]
+    _, q1 = evaluate_file(out)
+    _, q0 = evaluate_file(plain)
+    assert not np.array_equal(q1, q0)  # +-1 g rails: the samples beyond 0.98 g are flagged
+    for bad in ("16", "16,x", "0,2000", "16,-5"):
+        capsys.readouterr()
+        bad_out = tmp_path / "bad.mcap"
+        assert _import("broad", str(p), "-o", str(bad_out), "--user", "b", "--imu-full-scale", bad) == 2
+        assert "--imu-full-scale" in capsys.readouterr().err and not bad_out.exists()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -108,6 +109,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument(
         "--block-rows", type=int, default=1 << 16, help="rows read and written per block (memory bound)"
     )
+    p.add_argument(
+        "--imu-full-scale",
+        metavar="G,DPS",
+        help="the IMU's full scales, e.g. 16,2000: stated in the session, the fusion's clipping rails "
+        "(default: none stated, the fusion assumes +-8 g / +-2000 dps)",
+    )
     p.add_argument("--json", action="store_true", help="print the import report as JSON")
     p.add_argument(
         "--foxglove-rate", type=float, default=30.0, help="Hz of the Foxglove pose channels (0: none)"
@@ -156,6 +163,19 @@ def _foxglove(args: argparse.Namespace) -> int:
         return 2
     print(f"foxglove: {args.out}: {n} Foxglove messages ({'with' if pred else 'without'} HOOV's prediction)")
     return 0
+
+
+def _full_scale(text: str | None) -> tuple[float, float] | None:
+    """``--imu-full-scale G,DPS`` -> (g, dps); ValueError for anything but two positive numbers."""
+    if text is None:
+        return None
+    try:
+        g_fs, dps = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ValueError(f"--imu-full-scale wants G,DPS (e.g. 16,2000), got {text!r}") from None
+    if not (math.isfinite(g_fs) and math.isfinite(dps) and g_fs > 0 and dps > 0):
+        raise ValueError(f"--imu-full-scale wants two positive numbers, got {text!r}")
+    return g_fs, dps
 
 
 def _import(args: argparse.Namespace) -> int:
@@ -231,6 +251,7 @@ def _import(args: argparse.Namespace) -> int:
             hand_noise=tuple(args.hand_noise),
             schedule_seed=args.schedule_seed,
             foxglove_rate=args.foxglove_rate,
+            imu_full_scale=_full_scale(args.imu_full_scale),
         )
         if args.block_rows < 16:
             raise ImportFailed("--block-rows must be >= 16")

@@ -99,6 +99,9 @@ class ImportOptions:
     schedule_out_s: tuple[float, float] = (1.0, 5.0)
     schedule_in_s: tuple[float, float] = (2.0, 4.0)
     foxglove_rate: float = 30.0  # Hz of the Foxglove pose channels (0: none)
+    # the IMU's full scales (+-g, +-dps): meta.device.acc_full_scale_g / gyro_full_scale_dps, the EKF's
+    # rails (fusion.pipeline.fuse_config_for); None states none (the fusion assumes +-8 g / +-2000 dps)
+    imu_full_scale: tuple[float, float] | None = None
     extra_meta: dict[str, object] = field(default_factory=dict)
 
 
@@ -624,6 +627,14 @@ def write_recording(
         device = session_meta["device"]
         assert isinstance(device, dict)
         device["mount_quat_wrist"] = mount.tolist()
+    if opts.imu_full_scale is not None:
+        fs_g, fs_dps = opts.imu_full_scale
+        if not (math.isfinite(fs_g) and math.isfinite(fs_dps) and fs_g > 0 and fs_dps > 0):
+            raise ImportFailed(f"IMU full scale must be two positive numbers (g, dps): {opts.imu_full_scale}")
+        device = session_meta["device"]
+        assert isinstance(device, dict)
+        device["acc_full_scale_g"] = float(fs_g)
+        device["gyro_full_scale_dps"] = float(fs_dps)
     if synth is not None:
         session_meta["headset"] = synth.meta()
     resampler = ImuResampler(opts.rate, opts.imu_max_gap_s)
