@@ -269,3 +269,28 @@ def test_the_fusion_takes_its_rails_from_the_hello_as_offline_from_the_meta(engi
     plain = offline_fused(replace(short, meta=base.meta))  # states 8 g: the default rails
     assert plain.stats["ekf_acc_saturated"] == 0
     assert not np.array_equal(plain.ekf_quat, fused.ekf_quat)
+
+
+def test_a_band_that_ignores_the_full_scale_config_is_given_up_on(engine: StepEngine) -> None:
+    """``imu_full_scale`` with a band that never answers the CONFIG (the replay's "wristband" records
+    commands and does not act on them): the runtime asks ``config_tries`` times, ``hello_retry_s`` apart,
+    dropping the samples meanwhile (counted), then keeps the band's +-8 g, with its rails, and tracks on.
+    A scale the protocol cannot carry is refused when the pipeline is made."""
+    from hoov_edge.fusion.ekf import GRAVITY
+    from hoov_edge.runtime.pipeline import Pipeline
+    from hoov_edge.transport.codec import ConfigCommand
+    from hoov_edge.transport.replay import ReplayTransport
+
+    short = simulate_session(13, SimConfig(duration=8.0))
+    cfg = PipelineConfig(keep_outputs=True, imu_full_scale=(16, 2000), config_tries=2, hello_retry_s=0.5)
+    res = asyncio.run(replay_through_runtime(short, engine, speed=None, config=cfg))
+    p = res.pipeline
+    sent = [c for c in res.transport.commands if isinstance(c, ConfigCommand)]
+    assert len(sent) == p.stats.configs_sent == 2 and p.stats.config_refused == 0
+    assert (sent[0].accel_fs_g, sent[0].gyro_fs_dps, sent[0].samples_per_frame) == (16, 2000, 4)
+    dropped = p.stats.samples_before_full_scale
+    assert 0.9 * 427 <= dropped <= 1.6 * 427  # ~1 s: two tries 0.5 s apart, then given up
+    assert p.stats.imu_samples == len(short.imu) - dropped
+    assert p.tracker.fusion.ekf.config.acc_range == 8 * GRAVITY and p.tracker.stats.steps > 0
+    with pytest.raises(ValueError, match="imu_full_scale"):
+        Pipeline(ReplayTransport(short), config=PipelineConfig(imu_full_scale=(3, 2000)))

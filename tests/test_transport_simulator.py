@@ -9,6 +9,7 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from hoov_edge.transport.base import LinkEvent
@@ -158,3 +159,52 @@ def test_record_with_the_firmware_sims_knock_shake_flags_the_shaken_samples(
         main(["run", "--simulate", "--knock-shake", "5", "--port", "0"])
     with pytest.raises(SystemExit, match="within"):
         main([*argv, "--knock-shake", "nan"])
+
+
+def test_imu_full_scale_reconfigures_the_band_and_the_fusion_follows(
+    sim_binary: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``record --firmware-sim --imu-full-scale 16,2000``: the runtime sends one CONFIG, the real firmware
+    core switches its (fake) LSM6DSOX to +-16 g and answers a HELLO saying so; the samples of the old
+    scale are dropped, so the recording holds one scale and states it with its sensitivity (the
+    accelerometer still reads ~1 g: raw x the stated sensitivity). Live, the fusion's rails are +-16 g.
+    Without the option the band stays at its +-8 g."""
+    from hoov_edge.cli import main
+    from hoov_edge.data.session import read_session
+    from hoov_edge.fusion.ekf import GRAVITY
+    from hoov_edge.headset.server import HeadsetServer
+    from hoov_edge.runtime.live import Runtime
+    from hoov_edge.runtime.pipeline import PipelineConfig
+
+    monkeypatch.setenv("HOOV_SIM", str(sim_binary))
+    out = tmp_path / "fs16.mcap"
+    argv = ["record", "--out", str(out), "--firmware-sim", "--duration", "3", "--port", "0"]
+    assert main([*argv, "--imu-full-scale", "16,2000"]) == 0
+    s = read_session(out)
+    dev = s.meta["device"]
+    assert (dev["acc_full_scale_g"], dev["gyro_full_scale_dps"]) == (16, 2000)
+    assert dev["acc_sensitivity"] == pytest.approx(488e-6 * GRAVITY) and dev["full_scale_changes"] == 1
+    assert s.imu.raw_acc is not None and len(s.imu) > 800
+    a = np.asarray(s.imu.raw_acc, np.float64) * dev["acc_sensitivity"]
+    assert np.median(np.linalg.norm(a, axis=1)) == pytest.approx(GRAVITY, rel=0.1)
+    assert main(argv) == 0
+    d8 = read_session(out).meta["device"]
+    assert d8["acc_full_scale_g"] == 8 and "full_scale_changes" not in d8
+    with pytest.raises(SystemExit):
+        main([*argv, "--imu-full-scale", "3,2000"])  # not a scale the band has
+
+    async def live() -> tuple[float, int, int, int]:
+        with FirmwareSimulator(sim_binary, duration_s=0) as sim:
+            cfg = PipelineConfig(imu_full_scale=(16, 2000))
+            rt = Runtime(sim.transport(), False, server=HeadsetServer(port=0), config=cfg)
+            await rt.start()
+            asyncio.get_running_loop().call_later(2.0, rt.stop)
+            await rt.run(on_status=None)
+            p = rt.pipeline
+            return (
+                p.tracker.fusion.ekf.config.acc_range, p.stats.configs_sent, p.stats.config_refused,
+                p.stats.imu_samples,
+            )  # fmt: skip
+
+    rails, sent, refused, n = asyncio.run(live())
+    assert rails == 16 * GRAVITY and sent == 1 and refused == 0 and n > 500

@@ -43,6 +43,14 @@ def _add_source(p: argparse.ArgumentParser, replay: bool = True) -> None:
     )
     g.add_argument("--firmware-sim", action="store_true", help="the firmware host simulator on a pty")
     p.add_argument(
+        "--imu-full-scale",
+        type=_full_scale,
+        default=None,
+        metavar="G,DPS",
+        help="ask the band for these full scales (CONFIG), e.g. 16,2000 for fast throws; accel 2/4/8/16 g, "
+        "gyro 125/250/500/1000/2000 dps (default: keep the band's, +-8 g / +-2000 dps on stock firmware)",
+    )
+    p.add_argument(
         "--knock-shake",
         type=float,
         default=0.0,
@@ -50,6 +58,20 @@ def _add_source(p: argparse.ArgumentParser, replay: bool = True) -> None:
         help="--firmware-sim: FAKE coupling of the simulated band's actuator into its accelerometer "
         "(m/s^2 at 170 Hz while a knock plays), to watch HAPTIC_ACTIVE hold those samples back",
     )
+
+
+def _full_scale(text: str) -> tuple[int, int]:
+    """``G,DPS`` -> (g, dps), each one the wire's HELLO / CONFIG can carry (PROTOCOL.md)."""
+    from hoov_edge.transport.codec import ACCEL_SENS_NG, GYRO_SENS_UDPS
+
+    try:
+        g_fs, dps = (int(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"want G,DPS (e.g. 16,2000), got {text!r}") from None
+    if g_fs not in ACCEL_SENS_NG or dps not in GYRO_SENS_UDPS:
+        acc, gyr = "/".join(map(str, ACCEL_SENS_NG)), "/".join(map(str, GYRO_SENS_UDPS))
+        raise argparse.ArgumentTypeError(f"accel +-{acc} g and gyro +-{gyr} dps, got {text!r}")
+    return g_fs, dps
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -239,7 +261,7 @@ async def _run_live(
         engine if engine is not None else False,
         server=server,
         recorder=recorder,
-        config=pipeline_config(getattr(args, "pinch_mode", None)),
+        config=pipeline_config(getattr(args, "pinch_mode", None), getattr(args, "imu_full_scale", None)),
     )
     try:
         await rt.start()
@@ -299,9 +321,29 @@ async def _run_live(
     )
     link = pipe.link_counts()
     print(format_link_counts(link), file=sys.stderr)
+    print(full_scale_line(pipe), file=sys.stderr)
     if recorder is not None:
         recorder.link(link)
     return 0
+
+
+def full_scale_line(p: Pipeline) -> str:
+    """The band's full scales at the end (the fusion's rails), and what became of ``--imu-full-scale``."""
+    h = p.device_hello
+    line = (
+        "wristband full scale: unknown (no HELLO)"
+        if h is None
+        else (f"wristband full scale: +-{h.accel_fs_g} g / +-{h.gyro_fs_dps} dps")
+    )
+    want = p.config.imu_full_scale
+    if want is not None and (h is None or (h.accel_fs_g, h.gyro_fs_dps) != tuple(want)):
+        why = (
+            "refused by the band"
+            if p.stats.config_refused
+            else f"{p.stats.configs_sent} CONFIG sent, not applied"
+        )
+        line += f" (asked for +-{want[0]} g / +-{want[1]} dps: {why})"
+    return line
 
 
 def format_link_counts(c: dict[str, object]) -> str:
@@ -318,13 +360,16 @@ def format_link_counts(c: dict[str, object]) -> str:
 
 
 # ---------------------------------------------------------------------------------------------- commands
-def pipeline_config(pinch_mode: str | None = None) -> PipelineConfig:
-    """The runtime's configuration with the command line's pinch mode (None: the default)."""
+def pipeline_config(
+    pinch_mode: str | None = None, imu_full_scale: tuple[int, int] | None = None
+) -> PipelineConfig:
+    """The runtime's configuration with the command line's pinch mode and full scales (None: the
+    defaults)."""
     from dataclasses import replace
 
     from hoov_edge.runtime.pipeline import PipelineConfig
 
-    cfg = PipelineConfig()
+    cfg = PipelineConfig(imu_full_scale=imu_full_scale)
     if pinch_mode is not None:
         fusion = cfg.tracker.fusion
         cfg.tracker.fusion = replace(fusion, pinch=replace(fusion.pinch, mode=pinch_mode))

@@ -46,10 +46,14 @@ from hoov_edge.runtime.tracker import PoseOut, Tracker, TrackerConfig
 from hoov_edge.transport.base import LinkEvent, Received, Transport
 from hoov_edge.transport.clock import ClockModel, DeviceTimeline, IdentityClock, StreamHealth
 from hoov_edge.transport.codec import (
+    ACCEL_SENS_NG,
+    ACK_OK,
+    GYRO_SENS_UDPS,
     IMU_FLAG_HAPTIC_ACTIVE,
     IMU_FLAG_STREAM_START,
     PING_FLAG_HELLO,
     Ack,
+    ConfigCommand,
     DeviceHello,
     DeviceStatus,
     HapticCommand,
@@ -75,6 +79,11 @@ class PipelineConfig:
     haptic_amplitude: int = 200
     haptic_decay_pct: int = 10
     hello_retry_s: float = 1.0  # IMU batches but no HELLO yet: ask again (PING, HELLO flag) this often
+    # ask the band for these full scales (+-g, +-dps; CONFIG) while its HELLO reports others, dropping its
+    # samples meanwhile (one scale per stream): at most config_tries CONFIGs, hello_retry_s of its samples
+    # apart, then keep what the band has; None: keep the band's (PROTOCOL.md section 6)
+    imu_full_scale: tuple[int, int] | None = None
+    config_tries: int = 3
     keep_outputs: bool = False  # keep every pose/pinch output in memory (tests, demo, bench)
     measure_cpu: bool = False  # also time each block on the thread CPU clock (bench; 2 syscalls/block)
     direct: bool = True  # transport messages straight into the merge (Transport.set_sink), not its queue
@@ -112,6 +121,9 @@ class PipelineStats:
     pinch_warning: str | None = None  # why the pinch detector cannot work at the wristband's rate
     samples_before_hello: int = 0  # IMU samples dropped because no HELLO (no scales) had arrived yet
     hello_requests: int = 0  # PINGs with the HELLO flag this pipeline sent for them
+    configs_sent: int = 0  # CONFIGs sent for imu_full_scale
+    config_refused: int = 0  # ... answered with an ACK status other than OK (the band keeps its scales)
+    samples_before_full_scale: int = 0  # IMU samples dropped while the band had not yet the scales asked for
     # per block of samples handed to the tracker: blocks that complete a model step (their whole time),
     # the others (their time per sample); e2e: a step block's frame receive -> its poses handed over
     step_latency_s: deque[float] = field(default_factory=lambda: deque(maxlen=4096))
@@ -125,12 +137,14 @@ class PipelineStats:
 @dataclass(slots=True)
 class StreamMarker:
     """A wristband stream event in the merge, in order with the samples: ``gap`` (``n_lost`` samples
-    lost just before the next one) or ``link_lost``; ``t``: its place on the stream timeline."""
+    lost just before the next one), ``link_lost`` or ``imu_ranges`` (a HELLO with other full scales
+    ``ranges``: +-g, +-dps, for the samples received after it); ``t``: its place on the stream timeline."""
 
     t: float
     kind: str
     n_lost: int = 0
     recv_wall: float = 0.0
+    ranges: tuple[int, int] = (0, 0)
 
 
 @dataclass
@@ -164,6 +178,12 @@ class Pipeline:
         self.lockstep = (
             bool(transport.stream_timeline) if self.config.lockstep is None else bool(self.config.lockstep)
         )
+        fs = self.config.imu_full_scale
+        if fs is not None and (len(fs) != 2 or fs[0] not in ACCEL_SENS_NG or fs[1] not in GYRO_SENS_UDPS):
+            raise ValueError(
+                f"imu_full_scale {fs!r}: accel one of {sorted(ACCEL_SENS_NG)} g, gyro one of "
+                f"{sorted(GYRO_SENS_UDPS)} dps (PROTOCOL.md CONFIG)"
+            )
         fast_replay = bool(transport.stream_timeline) and getattr(transport, "speed", 1.0) is None
         want = self.config.coalesce_poses
         self._coalesce = fast_replay if want is None else bool(want)
@@ -202,6 +222,11 @@ class Pipeline:
         self._ping_id = 0x8000  # (the transport's own PINGs on open count up from 1)
         self._rate_window: deque[tuple[float, int]] = deque(maxlen=256)
         self._next_hello_ask = -math.inf  # monotonic time of the next HELLO request allowed
+        self._since_config = 0  # samples dropped since the last CONFIG (imu_full_scale)
+        self._config_id = 0x4000
+        self._scale_pending = False  # the band reports other scales than imu_full_scale: samples dropped
+        self._scale_gave_up = False
+        self._ranges: tuple[int, int] | None = None  # full scales of the last HELLO put into the merge
         self._last_processed_t = -math.inf
         self._imu_watermark = -math.inf  # time of the last IMU sample received (stream timeline)
         self._latency_visible = float(getattr(self.tracker, "frame_latency", 0.0))
@@ -373,8 +398,16 @@ class Pipeline:
                 log.warning("%s", why)
             self.stats.pinch_warning = why
             self.tracker.set_stream_rate(msg.sample_rate_hz)
-            if self.transport.imu_ranges_stated:
-                self.tracker.set_imu_ranges(msg.accel_fs_g, msg.gyro_fs_dps)
+            ranges = (int(msg.accel_fs_g), int(msg.gyro_fs_dps))
+            if self.transport.imu_ranges_stated and ranges != self._ranges:
+                # the fusion's rails, in order with the samples: those received after this HELLO
+                self._ranges = ranges
+                self._imu.append(
+                    StreamMarker(self._imu_watermark, "imu_ranges", recv_wall=r.host_time, ranges=ranges)
+                )
+                self._n_waiting += 1
+            want = self.config.imu_full_scale
+            self._scale_pending = want is not None and ranges != tuple(want) and not self._scale_gave_up
             self._configure_resampling(msg.sample_rate_hz)
             if self.recorder is not None:
                 self.recorder.device(msg, self.transport.imu_ranges_stated)
@@ -389,6 +422,14 @@ class Pipeline:
         elif isinstance(msg, Ack):
             if msg.cmd_type == HapticCommand.TYPE:
                 self.stats.haptic_acks += 1
+            elif msg.cmd_type == ConfigCommand.TYPE and msg.status != ACK_OK:
+                self.stats.config_refused += 1
+                self._scale_pending, self._scale_gave_up = False, True  # the band said no: keep its scales
+                log.warning(
+                    "the wristband refused the full scale %s (ACK status %d)",
+                    self.config.imu_full_scale,
+                    msg.status,
+                )
         elif isinstance(msg, LinkEvent):
             self._link_up = bool(msg.connected)
             if not msg.connected:  # in order with the samples still waiting in the merge
@@ -406,7 +447,39 @@ class Pipeline:
         self._send_command(Ping(id=self._ping_id, flags=PING_FLAG_HELLO))
         self.stats.hello_requests += 1
 
-    def _send_command(self, cmd: HapticCommand | Ping) -> bool:
+    def _config_tick(self, n: int) -> None:
+        """``n`` samples of a band that reports other full scales than ``imu_full_scale`` were dropped: a
+        CONFIG with those (its other fields as its HELLO reports them, the status period the firmware's
+        1 s) at the first and then every ``hello_retry_s`` of its samples (the band's time, whatever the
+        replay speed), at most ``config_tries`` times; then keep the band's scales. The band answers ACK
+        and, where it applied it, a HELLO with the new scales, which ends the wait."""
+        want, hello = self.config.imu_full_scale, self.device_hello
+        if want is None or hello is None:
+            return
+        due = (
+            self.stats.configs_sent == 0
+            or self._since_config >= self.config.hello_retry_s * hello.sample_rate_hz
+        )
+        self._since_config += n
+        if not due:
+            return
+        if self.stats.configs_sent >= self.config.config_tries:
+            self._scale_pending, self._scale_gave_up = False, True
+            log.warning(
+                "the wristband kept +-%d g / +-%d dps after %d CONFIGs asking for +-%d g / +-%d dps",
+                hello.accel_fs_g, hello.gyro_fs_dps, self.stats.configs_sent, want[0], want[1],
+            )  # fmt: skip
+            return
+        self._since_config = n
+        self._config_id = (self._config_id + 1) & 0xFFFF
+        cmd = ConfigCommand(
+            id=self._config_id, stream_enable=1, samples_per_frame=hello.samples_per_frame,
+            status_period_ms=1000, accel_fs_g=int(want[0]), gyro_fs_dps=int(want[1]),
+        )  # fmt: skip
+        self._send_command(cmd)
+        self.stats.configs_sent += 1
+
+    def _send_command(self, cmd: HapticCommand | Ping | ConfigCommand) -> bool:
         """One command to the wristband from the loop thread: written at once where the transport can
         (serial ``send_now``: its result), else sent by a task (True: handed over)."""
         send_now = getattr(self.transport, "send_now", None)
@@ -448,6 +521,10 @@ class Pipeline:
         if self.device_hello is None:  # PROTOCOL.md section 6: no scales before a HELLO
             self.stats.samples_before_hello += b.n
             self._ask_hello(recv_wall)
+            return
+        if self._scale_pending:  # not yet at the full scale asked for: one scale per stream
+            self.stats.samples_before_full_scale += b.n
+            self._config_tick(b.n)
             return
         tb = self.timeline.add_batch(
             b.first_sample_index, b.n, b.t0, b.period_ns, recv_wall, seq=b.seq,
@@ -529,6 +606,8 @@ class Pipeline:
                 self._n_waiting -= 1
                 if head.kind == "gap":
                     self.tracker.gap(head.n_lost)
+                elif head.kind == "imu_ranges":
+                    self.tracker.set_imu_ranges(*head.ranges)
                 else:
                     self.tracker.link_lost()
                 continue

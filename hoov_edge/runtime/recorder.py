@@ -36,11 +36,18 @@ class Recorder:
         self.imu_rows = 0
         self.frame_rows = 0
         self._device_written = False
+        self._ranges: tuple[int, int] | None = None
+        self._changes = 0
 
     def device(self, hello: DeviceHello | None, ranges_stated: bool = True) -> None:
-        """Record the wristband's HELLO (scales) in the session meta once; its full scales only where they
-        are the sensor's (``Transport.imu_ranges_stated``), as the fusion used them."""
-        if self._device_written or hello is None:
+        """Record the wristband's HELLO (scales) in the session meta: its sensitivities, and its full
+        scales where they are the sensor's (``Transport.imu_ranges_stated``), as the fusion used them.
+        A later HELLO with other full scales (a CONFIG: ``--imu-full-scale``, whose samples before the
+        switch the pipeline drops) replaces them and is counted (``full_scale_changes``)."""
+        if hello is None:
+            return
+        ranges = (int(hello.accel_fs_g), int(hello.gyro_fs_dps))
+        if self._device_written and (not ranges_stated or ranges == self._ranges):
             return
         g0 = 9.80665
         device: dict[str, object] = {
@@ -51,8 +58,11 @@ class Recorder:
             "odr_true_hz": hello.sample_rate_hz,
         }
         if ranges_stated:
-            device["acc_full_scale_g"] = int(hello.accel_fs_g)
-            device["gyro_full_scale_dps"] = int(hello.gyro_fs_dps)
+            device["acc_full_scale_g"], device["gyro_full_scale_dps"] = ranges
+        if self._device_written:
+            self._changes += 1
+            device["full_scale_changes"] = self._changes
+        self._ranges = ranges
         self.writer.update_meta({"device": device})
         self._device_written = True
 
