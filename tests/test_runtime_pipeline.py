@@ -259,7 +259,7 @@ def test_the_fusion_takes_its_rails_from_the_hello_as_offline_from_the_meta(engi
     short = replace(base, imu=imu, meta=meta)
     res = asyncio.run(replay_through_runtime(short, engine, speed=None))
     p = res.pipeline
-    assert res.transport.hello.accel_fs_g == 2 and res.transport.imu_ranges_stated
+    assert res.transport.hello.accel_fs_g == 2 and res.transport.imu_ranges == (2.0, 2000.0)
     ekf = p.tracker.fusion.ekf
     assert ekf.config.acc_range == 2 * GRAVITY
     assert ekf.stats["acc_saturated"] > 0

@@ -81,10 +81,11 @@ def test_sink_removed_mid_replay_falls_back_to_the_queue() -> None:
     assert batches == tr.batches and sum(isinstance(r.msg, ImuBatch) for r in got) == 50
 
 
-def test_the_replay_hello_announces_the_full_scale_the_session_states() -> None:
-    """The replay's HELLO carries the session's stated full scales (so the runtime's rails are those
-    offline fusion uses); a session that states none is carried at +-16 g and says so (``stated``
-    False: the fusion keeps its defaults); a scale the wire cannot announce is one clear error."""
+def test_the_replay_hello_announces_a_scale_that_holds_the_stated_one() -> None:
+    """The replay's HELLO carries the smallest wire scales that hold the session's stated full scales
+    (+-16 g / +-2000 dps where it states none), and the transport names the stated ones as the fusion's
+    rails (``imu_ranges``: None each where unstated, i.e. the fusion's defaults, as offline). A damaged
+    stated value is one clear error."""
     from types import SimpleNamespace
 
     from hoov_edge.transport.replay import wire_ranges
@@ -92,11 +93,15 @@ def test_the_replay_hello_announces_the_full_scale_the_session_states() -> None:
     def sess(**dev: object) -> SimpleNamespace:
         return SimpleNamespace(meta={"device": dev})
 
-    assert wire_ranges(sess()) == (16, 2000, False)
-    assert wire_ranges(SimpleNamespace(meta={})) == (16, 2000, False)
-    assert wire_ranges(sess(acc_full_scale_g=4, gyro_full_scale_dps=500)) == (4, 500, True)
-    assert wire_ranges(sess(acc_full_scale_g=2.0)) == (2, 2000, True)  # gyro unstated: the default
-    with pytest.raises(ValueError, match="announces"):
-        wire_ranges(sess(acc_full_scale_g=6))
+    assert wire_ranges(sess()) == (16, 2000)
+    assert wire_ranges(SimpleNamespace(meta={})) == (16, 2000)
+    assert wire_ranges(sess(acc_full_scale_g=4, gyro_full_scale_dps=500)) == (4, 500)
+    assert wire_ranges(sess(acc_full_scale_g=2.0)) == (2, 2000)
+    assert wire_ranges(sess(acc_full_scale_g=6, gyro_full_scale_dps=300)) == (8, 500)  # another IMU's
+    assert wire_ranges(sess(acc_full_scale_g=24)) == (16, 2000)  # beyond the wire: its widest
     with pytest.raises(ValueError, match="positive number"):
         wire_ranges(sess(gyro_full_scale_dps=-1))
+    s = simulate_session(3, SimConfig(duration=1.0))
+    assert ReplayTransport(s).imu_ranges == (8.0, 2000.0) and ReplayTransport(s).hello.accel_fs_g == 8
+    s.meta["device"] = {k: v for k, v in s.meta["device"].items() if "full_scale" not in k}
+    assert ReplayTransport(s).imu_ranges == (None, None)

@@ -138,13 +138,14 @@ class PipelineStats:
 class StreamMarker:
     """A wristband stream event in the merge, in order with the samples: ``gap`` (``n_lost`` samples
     lost just before the next one), ``link_lost`` or ``imu_ranges`` (a HELLO with other full scales
-    ``ranges``: +-g, +-dps, for the samples received after it); ``t``: its place on the stream timeline."""
+    ``ranges``: +-g, +-dps, None: the fusion's default, for the samples received after it); ``t``: its
+    place on the stream timeline."""
 
     t: float
     kind: str
     n_lost: int = 0
     recv_wall: float = 0.0
-    ranges: tuple[int, int] = (0, 0)
+    ranges: tuple[float | None, float | None] = (None, None)
 
 
 @dataclass
@@ -226,7 +227,7 @@ class Pipeline:
         self._config_id = 0x4000
         self._scale_pending = False  # the band reports other scales than imu_full_scale: samples dropped
         self._scale_gave_up = False
-        self._ranges: tuple[int, int] | None = None  # full scales of the last HELLO put into the merge
+        self._ranges: tuple[float | None, float | None] | None = None  # the last rails put into the merge
         self._last_processed_t = -math.inf
         self._imu_watermark = -math.inf  # time of the last IMU sample received (stream timeline)
         self._latency_visible = float(getattr(self.tracker, "frame_latency", 0.0))
@@ -398,8 +399,9 @@ class Pipeline:
                 log.warning("%s", why)
             self.stats.pinch_warning = why
             self.tracker.set_stream_rate(msg.sample_rate_hz)
-            ranges = (int(msg.accel_fs_g), int(msg.gyro_fs_dps))
-            if self.transport.imu_ranges_stated and ranges != self._ranges:
+            band = (int(msg.accel_fs_g), int(msg.gyro_fs_dps))
+            ranges = self.transport.imu_ranges or band
+            if ranges != self._ranges:
                 # the fusion's rails, in order with the samples: those received after this HELLO
                 self._ranges = ranges
                 self._imu.append(
@@ -407,10 +409,10 @@ class Pipeline:
                 )
                 self._n_waiting += 1
             want = self.config.imu_full_scale
-            self._scale_pending = want is not None and ranges != tuple(want) and not self._scale_gave_up
+            self._scale_pending = want is not None and band != tuple(want) and not self._scale_gave_up
             self._configure_resampling(msg.sample_rate_hz)
             if self.recorder is not None:
-                self.recorder.device(msg, self.transport.imu_ranges_stated)
+                self.recorder.device(msg, ranges)
         elif isinstance(msg, DeviceStatus):
             self.stats.device_status = {
                 "battery_mv": msg.battery_mv,

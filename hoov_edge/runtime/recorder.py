@@ -36,18 +36,21 @@ class Recorder:
         self.imu_rows = 0
         self.frame_rows = 0
         self._device_written = False
-        self._ranges: tuple[int, int] | None = None
+        self._ranges: tuple[float | None, float | None] | None = None
         self._changes = 0
 
-    def device(self, hello: DeviceHello | None, ranges_stated: bool = True) -> None:
-        """Record the wristband's HELLO (scales) in the session meta: its sensitivities, and its full
-        scales where they are the sensor's (``Transport.imu_ranges_stated``), as the fusion used them.
-        A later HELLO with other full scales (a CONFIG: ``--imu-full-scale``, whose samples before the
-        switch the pipeline drops) replaces them and is counted (``full_scale_changes``)."""
+    def device(
+        self, hello: DeviceHello | None, ranges: tuple[float | None, float | None] | None = None
+    ) -> None:
+        """Record the wristband's HELLO (scales) in the session meta: its sensitivities, and as its full
+        scales ``ranges``, the fusion's rails (default: the HELLO's; None each: none stated). A later
+        HELLO with other full scales (a CONFIG: ``--imu-full-scale``, whose samples before the switch the
+        pipeline drops) replaces them and is counted (``full_scale_changes``)."""
         if hello is None:
             return
-        ranges = (int(hello.accel_fs_g), int(hello.gyro_fs_dps))
-        if self._device_written and (not ranges_stated or ranges == self._ranges):
+        if ranges is None:
+            ranges = (int(hello.accel_fs_g), int(hello.gyro_fs_dps))
+        if self._device_written and ranges == self._ranges:
             return
         g0 = 9.80665
         device: dict[str, object] = {
@@ -57,8 +60,9 @@ class Recorder:
             "gyro_sensitivity": hello.gyro_sens_udps * 1e-6 * math.pi / 180.0,
             "odr_true_hz": hello.sample_rate_hz,
         }
-        if ranges_stated:
-            device["acc_full_scale_g"], device["gyro_full_scale_dps"] = ranges
+        for key, v in zip(("acc_full_scale_g", "gyro_full_scale_dps"), ranges, strict=True):
+            if v is not None:
+                device[key] = int(v) if float(v).is_integer() else float(v)
         if self._device_written:
             self._changes += 1
             device["full_scale_changes"] = self._changes

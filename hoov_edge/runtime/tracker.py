@@ -153,7 +153,7 @@ class Tracker:
             )
         self.sample_rate = float(hz)
 
-    def set_imu_ranges(self, acc_fs_g: float, gyro_fs_dps: float) -> None:
+    def set_imu_ranges(self, acc_fs_g: float | None, gyro_fs_dps: float | None) -> None:
         """The band's full scales (HELLO): the fusion's rails follow it."""
         self.fusion.set_imu_ranges(acc_fs_g, gyro_fs_dps)
 

@@ -82,9 +82,10 @@ class Transport(ABC):
     name: str = "transport"
     #: True when ``host_time`` is already the stream timeline (replay), so no clock fit is wanted.
     stream_timeline: bool = False
-    #: True when the HELLO's full scales are the sensor's (a band): the fusion's rails follow them. A replay
-    #: of a session that states none encodes at a wide scale and keeps the fusion's defaults.
-    imu_ranges_stated: bool = True
+    #: The sensor's full scales (+-g, +-dps; None each: the fusion's default) where the HELLO's are only the
+    #: wire's (a replay: the session's stated ones, ``fusion.pipeline.imu_ranges_of``); None: a band, whose
+    #: HELLO states them. The fusion's rails follow these.
+    imu_ranges: tuple[float | None, float | None] | None = None
 
     def __init__(self, max_queue: int = 4096) -> None:
         self.stats = TransportStats()

@@ -50,26 +50,17 @@ def _sens_from_meta(session: Any) -> tuple[int, int] | None:
     return (ng, udps) if ng > 0 and udps > 0 else None
 
 
-def wire_ranges(session: object) -> tuple[int, int, bool]:
-    """(accel_fs_g, gyro_fs_dps, stated) of a session's replay HELLO: the full scales its meta states
-    (``fusion.pipeline.imu_ranges_of``; one left unstated is the fusion's default, +-8 g / +-2000 dps),
-    or, where it states neither, +-16 g / +-2000 dps (the widest the wire carries the values in) with
-    ``stated`` False, so that the fusion keeps its defaults, as it does offline. ValueError for a stated
-    scale the wire cannot announce."""
+def wire_ranges(session: object) -> tuple[int, int]:
+    """(accel_fs_g, gyro_fs_dps) of a session's replay HELLO: the smallest scales the wire has that hold
+    the full scales the session states (``fusion.pipeline.imu_ranges_of``), +-16 g / +-2000 dps where it
+    states none or more. Only the wire's encoding: the fusion's rails are the stated scales
+    (``ReplayTransport.imu_ranges``), as offline."""
     from hoov_edge.fusion.pipeline import imu_ranges_of
 
     acc_g, gyro_dps = imu_ranges_of(getattr(session, "meta", None))
-    if acc_g is None and gyro_dps is None:
-        return 16, 2000, False
-    a = 8.0 if acc_g is None else acc_g
-    w = 2000.0 if gyro_dps is None else gyro_dps
-    if a not in ACCEL_SENS_NG or w not in GYRO_SENS_UDPS:
-        raise ValueError(
-            f"session states full scales +-{a:g} g / +-{w:g} dps; the wire's HELLO (PROTOCOL.md) announces "
-            f"+-{'/'.join(str(v) for v in sorted(ACCEL_SENS_NG))} g and "
-            f"+-{'/'.join(str(v) for v in sorted(GYRO_SENS_UDPS))} dps"
-        )
-    return int(a), int(w), True
+    a = max(ACCEL_SENS_NG) if acc_g is None else min((v for v in ACCEL_SENS_NG if v >= acc_g), default=16)
+    w = 2000 if gyro_dps is None else min((v for v in GYRO_SENS_UDPS if v >= gyro_dps), default=2000)
+    return a, w
 
 
 def session_to_wire(
@@ -78,7 +69,7 @@ def session_to_wire(
     """-> (HELLO, IMU batches, stream_offset s). Device tick 0 = the session's first IMU time. The full
     scales: ``accel_fs_g`` / ``gyro_fs_dps`` where given, else :func:`wire_ranges`."""
     if accel_fs_g is None or gyro_fs_dps is None:
-        a, w, _ = wire_ranges(session)
+        a, w = wire_ranges(session)
         accel_fs_g = a if accel_fs_g is None else accel_fs_g
         gyro_fs_dps = w if gyro_fs_dps is None else gyro_fs_dps
     imu = session.imu
@@ -187,7 +178,9 @@ class ReplayTransport(Transport):
             self.source = "session"
         self.session = session
         self.speed = speed
-        self.imu_ranges_stated = wire_ranges(session)[2]
+        from hoov_edge.fusion.pipeline import imu_ranges_of
+
+        self.imu_ranges = imu_ranges_of(session.meta if isinstance(session.meta, dict) else None)
         self.hello, self.batches, self.stream_offset = session_to_wire(session, samples_per_frame)
         self.hello_every_s = hello_every_s
         self._task: asyncio.Task[None] | None = None
