@@ -162,7 +162,7 @@ def test_record_with_the_firmware_sims_knock_shake_flags_the_shaken_samples(
 
 
 def test_imu_full_scale_reconfigures_the_band_and_the_fusion_follows(
-    sim_binary: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    sim_binary: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """``record --firmware-sim --imu-full-scale 16,2000``: the runtime sends one CONFIG, the real firmware
     core switches its (fake) LSM6DSOX to +-16 g and answers a HELLO saying so; the samples of the old
@@ -180,6 +180,7 @@ def test_imu_full_scale_reconfigures_the_band_and_the_fusion_follows(
     out = tmp_path / "fs16.mcap"
     argv = ["record", "--out", str(out), "--firmware-sim", "--duration", "3", "--port", "0"]
     assert main([*argv, "--imu-full-scale", "16,2000"]) == 0
+    assert "wristband full scale: +-16 g / +-2000 dps" in capsys.readouterr().err
     s = read_session(out)
     dev = s.meta["device"]
     assert (dev["acc_full_scale_g"], dev["gyro_full_scale_dps"]) == (16, 2000)

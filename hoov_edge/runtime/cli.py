@@ -343,6 +343,10 @@ def full_scale_line(p: Pipeline) -> str:
             else f"{p.stats.configs_sent} CONFIG sent, not applied"
         )
         line += f" (asked for +-{want[0]} g / +-{want[1]} dps: {why})"
+    if p.stats.samples_before_full_scale:
+        line += (
+            f"; {p.stats.samples_before_full_scale} samples dropped before the band had the scale asked for"
+        )
     return line
 
 
