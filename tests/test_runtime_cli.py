@@ -49,6 +49,24 @@ def test_run_with_a_damaged_model_is_one_clear_error(tmp_path: Path, model_dir: 
         main(["run", "--model", str(d), "--simulate", "--duration", "2", "--port", "0"])
 
 
+def test_run_on_a_damaged_recording_is_one_clear_error(tmp_path: Path, model_dir: Path) -> None:
+    """A file that is no session, a session whose stated full scale is not a number, a missing file:
+    ``run --replay`` names the file and the reason, no traceback."""
+    from hoov_edge.data.session import write_session
+    from hoov_edge.sim.generator import SimConfig, simulate_session
+
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"not a session")
+    s = simulate_session(3, SimConfig(duration=1.0))
+    s.meta["device"]["acc_full_scale_g"] = "sixteen"
+    bad_fs = tmp_path / "fs.mcap"
+    write_session(bad_fs, s)
+    for path, why in ((junk, "bad magic"), (bad_fs, "acc_full_scale_g must be a positive number"),
+                      (tmp_path / "none.mcap", "No such file")):  # fmt: skip
+        with pytest.raises(SystemExit, match=f"cannot replay {path}: .*{why}"):
+            main(["run", "--model", str(model_dir), "--replay", str(path), "--port", "0", "--quiet"])
+
+
 def test_help_lists_runtime_commands(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit):
         main(["--help"])

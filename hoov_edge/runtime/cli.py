@@ -215,7 +215,10 @@ def _transport(args: argparse.Namespace) -> tuple[Transport, Session | None, Cal
 
         return BleTransport(name=args.ble or None), None, None
     if getattr(args, "replay", None):
-        tr = ReplayTransport(args.replay, speed=speed)
+        try:
+            tr = ReplayTransport(args.replay, speed=speed)
+        except (OSError, ValueError) as exc:  # (SessionFormatError is a ValueError)
+            raise SystemExit(f"error: cannot replay {args.replay}: {exc}") from None
         return tr, None, None
     if args.firmware_sim:
         from hoov_edge.transport.simulator import FirmwareSimulator
