@@ -186,6 +186,7 @@ def test_imu_full_scale_reconfigures_the_band_and_the_fusion_follows(
     assert (dev["acc_full_scale_g"], dev["gyro_full_scale_dps"]) == (16, 2000)
     assert dev["acc_sensitivity"] == pytest.approx(488e-6 * GRAVITY) and dev["full_scale_changes"] == 1
     assert s.imu.raw_acc is not None and len(s.imu) > 800
+    assert s.meta["link"]["samples_before_full_scale"] > 0 and s.meta["link"]["samples"] == len(s.imu)
     a = np.asarray(s.imu.raw_acc, np.float64) * dev["acc_sensitivity"]
     assert np.median(np.linalg.norm(a, axis=1)) == pytest.approx(GRAVITY, rel=0.1)
     assert main(argv) == 0

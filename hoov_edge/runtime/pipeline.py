@@ -503,6 +503,7 @@ class Pipeline:
             "restarts": h.restarts,
             "samples_before_hello": self.stats.samples_before_hello,
             "hello_requests": self.stats.hello_requests,
+            "samples_before_full_scale": self.stats.samples_before_full_scale,
             "decode_errors": dict(sorted(ts.decode_errors.items())),
             "queue_drops": ts.queue_drops,
             "disconnects": ts.disconnects,
