@@ -200,3 +200,59 @@ def test_no_matching_device_keeps_scanning_without_error() -> None:
         await tr.close()
 
     asyncio.run(body())
+
+
+def test_a_full_scale_config_over_a_small_mtu_reads_the_new_hello_from_the_info_characteristic() -> None:
+    """``imu_full_scale`` over BLE at an ATT MTU below 39: the band (FAKE here) accepts the CONFIG and
+    ACKs it, but its new HELLO does not fit a notification. The runtime reads the info characteristic
+    after the ACK, so it learns the new scales: its SI conversion and the fusion's rails are +-16 g, and
+    it stops dropping samples after one CONFIG."""
+    from dataclasses import replace
+
+    from hoov_edge.fusion.ekf import GRAVITY
+    from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
+    from hoov_edge.transport.codec import ACK_OK, Ack, ConfigCommand
+
+    radio, scanner, base = _fakes()
+    radio.advertise("44:44", "HOOV", [BLE_SERVICE_UUID], -50)
+    info = {"hello": HELLO}
+
+    class SmallMtuBand(base):  # type: ignore[misc, valid-type]
+        async def read_gatt_char(self, uuid: str, **kw: Any) -> bytearray:
+            assert uuid == BLE_INFO_UUID
+            return bytearray(encode(info["hello"]))
+
+        async def write_gatt_char(self, uuid: str, data: Any, response: bool | None = None) -> None:
+            await super().write_gatt_char(uuid, data, response)
+            cmd = decode(bytes(data))
+            if isinstance(cmd, ConfigCommand):  # applied; the ACK fits, the HELLO does not
+                info["hello"] = replace(HELLO, accel_fs_g=cmd.accel_fs_g, accel_sens_ng=488000)
+                radio.notify(
+                    encode(Ack(cmd_type=ConfigCommand.TYPE, cmd_id=cmd.id, status=ACK_OK, t_rx=0, t_start=0))
+                )
+
+    async def body() -> Pipeline:
+        tr = BleTransport(scanner=scanner, client_factory=SmallMtuBand, reconnect_s=0.01)
+        pipe = Pipeline(tr, config=PipelineConfig(imu_full_scale=(16, 2000)))
+        stop = asyncio.Event()
+        task = asyncio.create_task(pipe.run(stop=stop, headset_grace_s=0.0))
+        end = time.monotonic() + 3.0
+        while radio.client is None and time.monotonic() < end:
+            await asyncio.sleep(0.01)
+        for i in range(400):  # ~0.9 s of 4-sample batches at 427 Hz
+            radio.notify(encode(_batch(i)))
+            await asyncio.sleep(0.002)
+        stop.set()
+        await task
+        return pipe
+
+    pipe = asyncio.run(body())
+    assert pipe.stats.configs_sent == 1 and pipe.stats.config_refused == 0
+    assert pipe.device_hello is not None and pipe.device_hello.accel_fs_g == 16
+    assert pipe.tracker.fusion.ekf.config.acc_range == 16 * GRAVITY
+    assert (
+        0
+        < pipe.stats.samples_before_full_scale
+        < pipe.stats.samples_before_full_scale + pipe.stats.imu_samples
+    )
+    assert pipe.stats.imu_samples > 0

@@ -227,6 +227,7 @@ class Pipeline:
         self._config_id = 0x4000
         self._scale_pending = False  # the band reports other scales than imu_full_scale: samples dropped
         self._scale_gave_up = False
+        self._config_acked = False  # a CONFIG was ACKed OK and no HELLO has come since: scales unknown
         self._ranges: tuple[float | None, float | None] | None = None  # the last rails put into the merge
         self._last_processed_t = -math.inf
         self._imu_watermark = -math.inf  # time of the last IMU sample received (stream timeline)
@@ -394,6 +395,7 @@ class Pipeline:
             if self.device_hello is None or msg.tick_ns != self.device_hello.tick_ns:
                 self.timeline.set_tick_ns(msg.tick_ns)
             self.device_hello = msg
+            self._config_acked = False
             why = rate_warning(self.tracker.config.fusion.pinch, msg.sample_rate_hz)
             if why is not None and why != self.stats.pinch_warning:
                 log.warning("%s", why)
@@ -424,6 +426,8 @@ class Pipeline:
         elif isinstance(msg, Ack):
             if msg.cmd_type == HapticCommand.TYPE:
                 self.stats.haptic_acks += 1
+            elif msg.cmd_type == ConfigCommand.TYPE and msg.status == ACK_OK:
+                self._config_acked = True  # the band has switched: its HELLO (next, normally) says to what
             elif msg.cmd_type == ConfigCommand.TYPE and msg.status != ACK_OK:
                 self.stats.config_refused += 1
                 self._scale_pending, self._scale_gave_up = False, True  # the band said no: keep its scales
@@ -454,7 +458,9 @@ class Pipeline:
         CONFIG with those (its other fields as its HELLO reports them, the status period the firmware's
         1 s) at the first and then every ``hello_retry_s`` of its samples (the band's time, whatever the
         replay speed), at most ``config_tries`` times; then keep the band's scales. The band answers ACK
-        and, where it applied it, a HELLO with the new scales, which ends the wait."""
+        and, where it applied it, a HELLO with the new scales, which ends the wait. A band that ACKed a
+        CONFIG but whose HELLO has not come (BLE below an ATT MTU of 39 cannot notify it) is asked for it
+        instead, every ``hello_retry_s``, and its samples stay dropped: their scale is unknown."""
         want, hello = self.config.imu_full_scale, self.device_hello
         if want is None or hello is None:
             return
@@ -464,6 +470,10 @@ class Pipeline:
         )
         self._since_config += n
         if not due:
+            return
+        if self._config_acked:  # the band took a CONFIG but its HELLO has not come: its scales are unknown
+            self._since_config = n
+            self._request_hello()
             return
         if self.stats.configs_sent >= self.config.config_tries:
             self._scale_pending, self._scale_gave_up = False, True
@@ -480,6 +490,18 @@ class Pipeline:
         )  # fmt: skip
         self._send_command(cmd)
         self.stats.configs_sent += 1
+
+    def _request_hello(self) -> None:
+        """Ask for the band's HELLO now: read it where the transport can (BLE's info characteristic: at
+        an ATT MTU below 39 a HELLO is never notified), else a PING with the HELLO flag."""
+        refresh = getattr(self.transport, "refresh_hello", None)
+        if refresh is not None:
+            task = asyncio.get_running_loop().create_task(refresh())
+            task.add_done_callback(lambda _t: None)
+        else:
+            self._ping_id = (self._ping_id + 1) & 0xFFFF
+            self._send_command(Ping(id=self._ping_id, flags=PING_FLAG_HELLO))
+        self.stats.hello_requests += 1
 
     def _send_command(self, cmd: HapticCommand | Ping | ConfigCommand) -> bool:
         """One command to the wristband from the loop thread: written at once where the transport can

@@ -130,6 +130,20 @@ class BleTransport(Transport):
             return
         self._deliver(msg, now)
 
+    async def refresh_hello(self) -> bool:
+        """Read the *info* characteristic again and deliver the HELLO it holds (after an accepted CONFIG:
+        at an ATT MTU below 39 the band cannot notify its new HELLO, PROTOCOL.md section 5)."""
+        client = self._client
+        if client is None:
+            return False
+        try:
+            info = await client.read_gatt_char(BLE_INFO_UUID)
+        except Exception:  # bleak: BleakError, OSError; the disconnect callback follows
+            self.stats.send_errors += 1
+            return False
+        self._on_notify(None, info)
+        return True
+
     async def _session(self, device: BLEDevice) -> None:
         self._disconnected.clear()
         client = self._client_factory(device, disconnected_callback=self._on_disconnect)
