@@ -294,3 +294,37 @@ def test_a_band_that_ignores_the_full_scale_config_is_given_up_on(engine: StepEn
     assert p.tracker.fusion.ekf.config.acc_range == 8 * GRAVITY and p.tracker.stats.steps > 0
     with pytest.raises(ValueError, match="imu_full_scale"):
         Pipeline(ReplayTransport(short), config=PipelineConfig(imu_full_scale=(3, 2000)))
+
+
+def test_a_band_that_refuses_the_full_scale_keeps_its_own_and_streams_at_once() -> None:
+    """A band (FAKE: a replay whose "wristband" answers a CONFIG with ACK status BAD_PARAM) that refuses
+    ``imu_full_scale``: one CONFIG, no retry, the band's +-8 g kept with its rails, and only the samples
+    up to the refusal dropped; ``run``'s end line says so."""
+    from hoov_edge.fusion.ekf import GRAVITY
+    from hoov_edge.headset.server import HeadsetServer
+    from hoov_edge.runtime.cli import full_scale_line
+    from hoov_edge.runtime.live import Runtime
+    from hoov_edge.transport.codec import ACK_BAD_PARAM, Ack, ConfigCommand
+    from hoov_edge.transport.replay import ReplayTransport
+
+    class RefusingBand(ReplayTransport):
+        async def send(self, msg):  # type: ignore[no-untyped-def]
+            if isinstance(msg, ConfigCommand):
+                self._deliver(Ack(cmd_type=msg.TYPE, cmd_id=msg.id, status=ACK_BAD_PARAM, t_rx=0, t_start=0))
+            return await super().send(msg)
+
+    short = simulate_session(13, SimConfig(duration=6.0))
+
+    async def body() -> Runtime:
+        cfg = PipelineConfig(imu_full_scale=(16, 2000))
+        rt = Runtime(RefusingBand(short, speed=4.0), False, server=HeadsetServer(port=0), config=cfg)
+        await rt.start()
+        await rt.run(on_status=None)
+        return rt
+
+    p = asyncio.run(body()).pipeline
+    assert p.stats.configs_sent == 1 and p.stats.config_refused == 1
+    assert p.tracker.fusion.ekf.config.acc_range == 8 * GRAVITY
+    assert 0 < p.stats.samples_before_full_scale < 0.3 * 427  # dropped only until the refusal came back
+    assert p.stats.imu_samples == len(short.imu) - p.stats.samples_before_full_scale
+    assert "refused by the band" in full_scale_line(p)
