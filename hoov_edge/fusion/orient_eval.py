@@ -97,14 +97,19 @@ def evaluate_file(
     orientation_sigma_deg: float = 1.0,
     config: EKFConfig | None = None,
 ) -> tuple[broad.OrientationErrors, NDArray]:
-    """A file's orientation errors; the EKF of a session file (``.mcap``) has its rails at the full scale
-    the session states (``fusion.pipeline.fuse_config_for``), as every other offline path."""
-    t, gyro, acc, gt, mask = broad.read_any(path)
-    if filt == "ekf" and Path(path).suffix.lower() == ".mcap":
-        from hoov_edge.data.session import read_meta
+    """A file's orientation errors; the EKF of a session file (``.mcap``, read once) has its rails at the
+    full scale the session states (``fusion.pipeline.fuse_config_for``, on the meta with its updates:
+    ``record`` writes the HELLO's scales as one), as every other offline path."""
+    if Path(path).suffix.lower() == ".mcap":
+        from hoov_edge.data.session import orientation_eval_arrays, read_session
         from hoov_edge.fusion.pipeline import FusionConfig, fuse_config_for
 
-        config = fuse_config_for(read_meta(path), FusionConfig(ekf=config or EKFConfig())).ekf
+        session = read_session(path)
+        t, gyro, acc, gt, mask = orientation_eval_arrays(session)
+        if filt == "ekf":
+            config = fuse_config_for(session.meta, FusionConfig(ekf=config or EKFConfig())).ekf
+    else:
+        t, gyro, acc, gt, mask = broad.read_any(path)
     q = run_filter(filt, t, gyro, acc, gt, orientation_hz, orientation_sigma_deg, config=config)
     return broad.orientation_errors(q, gt, mask, t), q
 
