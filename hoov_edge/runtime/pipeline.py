@@ -449,6 +449,10 @@ class Pipeline:
         if now < self._next_hello_ask:
             return
         self._next_hello_ask = now + self.config.hello_retry_s
+        self._ping_hello()
+
+    def _ping_hello(self) -> None:
+        """One PING with the HELLO flag (counted in ``hello_requests``)."""
         self._ping_id = (self._ping_id + 1) & 0xFFFF
         self._send_command(Ping(id=self._ping_id, flags=PING_FLAG_HELLO))
         self.stats.hello_requests += 1
@@ -495,12 +499,11 @@ class Pipeline:
         """Ask for the band's HELLO now: read it where the transport can (BLE's info characteristic: at
         an ATT MTU below 39 a HELLO is never notified), else a PING with the HELLO flag."""
         refresh = getattr(self.transport, "refresh_hello", None)
-        if refresh is not None:
-            task = asyncio.get_running_loop().create_task(refresh())
-            task.add_done_callback(lambda _t: None)
-        else:
-            self._ping_id = (self._ping_id + 1) & 0xFFFF
-            self._send_command(Ping(id=self._ping_id, flags=PING_FLAG_HELLO))
+        if refresh is None:
+            self._ping_hello()
+            return
+        task = asyncio.get_running_loop().create_task(refresh())
+        task.add_done_callback(lambda _t: None)
         self.stats.hello_requests += 1
 
     def _send_command(self, cmd: HapticCommand | Ping | ConfigCommand) -> bool:

@@ -58,8 +58,9 @@ def wire_ranges(session: object) -> tuple[int, int]:
     from hoov_edge.fusion.pipeline import imu_ranges_of
 
     acc_g, gyro_dps = imu_ranges_of(getattr(session, "meta", None))
-    a = max(ACCEL_SENS_NG) if acc_g is None else min((v for v in ACCEL_SENS_NG if v >= acc_g), default=16)
-    w = 2000 if gyro_dps is None else min((v for v in GYRO_SENS_UDPS if v >= gyro_dps), default=2000)
+    a_max, w_max = max(ACCEL_SENS_NG), max(GYRO_SENS_UDPS)
+    a = a_max if acc_g is None else min((v for v in ACCEL_SENS_NG if v >= acc_g), default=a_max)
+    w = w_max if gyro_dps is None else min((v for v in GYRO_SENS_UDPS if v >= gyro_dps), default=w_max)
     return a, w
 
 
@@ -180,7 +181,7 @@ class ReplayTransport(Transport):
         self.speed = speed
         from hoov_edge.fusion.pipeline import imu_ranges_of
 
-        self.imu_ranges = imu_ranges_of(session.meta if isinstance(session.meta, dict) else None)
+        self.imu_ranges = imu_ranges_of(getattr(session, "meta", None))
         self.hello, self.batches, self.stream_offset = session_to_wire(session, samples_per_frame)
         self.hello_every_s = hello_every_s
         self._task: asyncio.Task[None] | None = None

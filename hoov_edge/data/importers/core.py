@@ -628,13 +628,15 @@ def write_recording(
         assert isinstance(device, dict)
         device["mount_quat_wrist"] = mount.tolist()
     if opts.imu_full_scale is not None:
-        fs_g, fs_dps = opts.imu_full_scale
-        if not (math.isfinite(fs_g) and math.isfinite(fs_dps) and fs_g > 0 and fs_dps > 0):
-            raise ImportFailed(f"IMU full scale must be two positive numbers (g, dps): {opts.imu_full_scale}")
+        from hoov_edge.fusion.pipeline import IMU_RANGE_KEYS, imu_ranges_of
+
         device = session_meta["device"]
         assert isinstance(device, dict)
-        device["acc_full_scale_g"] = float(fs_g)
-        device["gyro_full_scale_dps"] = float(fs_dps)
+        device.update((k, float(v)) for k, v in zip(IMU_RANGE_KEYS, opts.imu_full_scale, strict=True))
+        try:
+            imu_ranges_of(session_meta)  # the fusion's own check of a stated full scale
+        except ValueError as exc:
+            raise ImportFailed(f"IMU full scale {opts.imu_full_scale}: {exc}") from None
     if synth is not None:
         session_meta["headset"] = synth.meta()
     resampler = ImuResampler(opts.rate, opts.imu_max_gap_s)
