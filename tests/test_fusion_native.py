@@ -347,11 +347,15 @@ def test_kernel_source_builds_warning_free_and_cppcheck_clean(tmp_path) -> None:
     check_extension_source(Path(native.__file__).with_name("_ckernels.c"), tmp_path)
 
 
+GYRO_P = ((1.006, 0.004, -0.002), (0.004, 0.993, 0.001), (-0.002, 0.001, 0.991))  # a gyro calibration
+
+
+@pytest.mark.parametrize("cal", [False, True])
 @pytest.mark.parametrize("nat", [False, True])
-def test_push_block_equals_push_imu(nat: bool) -> None:
+def test_push_block_equals_push_imu(nat: bool, cal: bool) -> None:
     """``push_block`` over blocks of 1..12 samples (frames pushed between blocks, as the runtime does) gives
     every sample's result, the X rows, the history and the statistics of one ``push_imu`` per sample, bit
-    for bit; non-finite samples included."""
+    for bit; non-finite samples included; with a gyro calibration too."""
     from hoov_edge.fusion.pipeline import (
         COL_EKF_Q,
         COL_HEAD_FLAG,
@@ -389,7 +393,8 @@ def test_push_block_equals_push_imu(nat: bool) -> None:
             sf.push_hand(s.hand.t[k], s.hand.pos[k], s.hand.quat[k], bool(s.hand.tracked[k]))
             cur[1] += 1
 
-    ref = StreamingFusion(FusionConfig(), native=nat)
+    cfg = FusionConfig(gyro_correction=GYRO_P if cal else None)
+    ref = StreamingFusion(cfg, native=nat)
     res, rows, cur = [], [], [0, 0]
     tl, al, gl = t.tolist(), acc.tolist(), gyro.tolist()
     for i in range(n):
@@ -405,7 +410,7 @@ def test_push_block_equals_push_imu(nat: bool) -> None:
             rows.append(ref.current_x().tobytes())
         elif r.x is not None:
             rows.append(r.x.tobytes())
-    sf = StreamingFusion(FusionConfig(), native=nat)
+    sf = StreamingFusion(cfg, native=nat)
     got, xrows, cur = [], [], [0, 0]
     for a, b in itertools.pairwise(cuts):
         feed(sf, a, cur)
@@ -435,3 +440,21 @@ def test_push_block_equals_push_imu(nat: bool) -> None:
     assert (
         sf.last is not None and ref.last is not None and _bits(sf.last.ekf_quat) == _bits(ref.last.ekf_quat)
     )
+    if cal:  # the calibration is applied: reading P w is feeding the samples P w, and differs from w
+        from hoov_edge.fusion import gyrocal
+
+        def last_q(gyro_rows: list) -> tuple:
+            f, c = StreamingFusion(FusionConfig(), native=nat), [0, 0]
+            for i in range(n):
+                if i in cuts:
+                    feed(f, i, c)
+                if i == e:
+                    f.end_out_of_view()
+                f.push_imu(tl[i], al[i], gyro_rows[i])
+                if i == h:
+                    f.begin_out_of_view()
+            assert f.last is not None
+            return _bits(f.last.ekf_quat)
+
+        assert last_q(gyrocal.apply(GYRO_P, gyro).tolist()) == _bits(ref.last.ekf_quat)
+        assert last_q(gl) != _bits(ref.last.ekf_quat)

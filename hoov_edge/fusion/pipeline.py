@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
 from hoov_edge.fusion import features as F
+from hoov_edge.fusion import gyrocal
 from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.ekf import DEG, GRAVITY, EKFConfig, OrientationEKF
 from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig, MountEstimator
@@ -55,6 +56,9 @@ from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleCo
 FUSION_VERSION = 6
 
 
+GyroMatrix = tuple[tuple[float, float, float], ...]  # a gyro calibration P, three rows
+
+
 @dataclass(frozen=True)
 class FusionConfig:
     ekf: EKFConfig = field(default_factory=EKFConfig)
@@ -69,6 +73,9 @@ class FusionConfig:
     nominal_mount: tuple[float, float, float, float] | None = NOMINAL_MOUNT
     mount_fallback_deg: float = 40.0
     history: int = 256  # IMU samples of EKF history kept for the latency compensation
+    # the sensor's gyro calibration P (3x3 rows, symmetric, near identity; hoov_edge.fusion.gyrocal):
+    # every gyro sample is read as P w before anything else; None: as measured
+    gyro_correction: GyroMatrix | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -93,8 +100,17 @@ class FusionConfig:
             pinch=PinchConfig(**d.pop("pinch", {})),
             fixed_mount=None if d.get("fixed_mount") is None else tuple(d.pop("fixed_mount")),
             nominal_mount=None if d.get("nominal_mount") is None else tuple(d.pop("nominal_mount")),
+            gyro_correction=_matrix_or_none(d.pop("gyro_correction", None)),
             **{k: v for k, v in d.items() if k not in ("fixed_mount", "nominal_mount")},
         )
+
+
+def _matrix_or_none(m: object, what: str = "gyro_correction") -> GyroMatrix | None:
+    """A gyro correction as a tuple of three row tuples (checked: :func:`gyrocal.check_matrix`), or None."""
+    if m is None:
+        return None
+    a = gyrocal.check_matrix(m, what)
+    return tuple((float(r[0]), float(r[1]), float(r[2])) for r in a)
 
 
 IMU_RANGE_KEYS = ("acc_full_scale_g", "gyro_full_scale_dps")  # meta.device: the sensor's +-g / +-dps
@@ -119,8 +135,22 @@ def imu_ranges_of(meta: object) -> tuple[float | None, float | None]:
 def fuse_config_for(meta: object, config: FusionConfig | None = None) -> FusionConfig:
     """``config`` (default: the defaults) for a session with ``meta``: the EKF's rails at the full scale
     the session states (the live runtime takes them from the band's HELLO), unchanged where it states
-    none. Every offline path (training windows, evaluation, the replay reference) fuses with this."""
-    return (config or FusionConfig()).with_imu_ranges(*imu_ranges_of(meta))
+    none, and the gyro calibration it states (``meta.device.gyro_correction``) unless ``config`` has
+    one. Every offline path (training windows, evaluation, the replay reference) fuses with this."""
+    cfg = (config or FusionConfig()).with_imu_ranges(*imu_ranges_of(meta))
+    p = gyro_correction_of(meta)
+    return cfg if p is None or cfg.gyro_correction is not None else replace(cfg, gyro_correction=p)
+
+
+GYRO_CORRECTION_KEY = "gyro_correction"  # meta.device: the sensor's gyro calibration P (3 rows of 3)
+
+
+def gyro_correction_of(meta: object) -> GyroMatrix | None:
+    """The gyro calibration a session states in ``meta.device.gyro_correction`` (None where it states
+    none); ValueError for one that is not a plausible calibration (:func:`gyrocal.check_matrix`)."""
+    dev = meta.get("device") if isinstance(meta, dict) else None
+    m = dev.get(GYRO_CORRECTION_KEY) if isinstance(dev, dict) else None
+    return _matrix_or_none(m, f"meta.device.{GYRO_CORRECTION_KEY}")
 
 
 @dataclass(slots=True)
@@ -147,9 +177,11 @@ class ImuBlock:
     s); ``start``: the first sample not yet processed (the runtime's merge advances it); ``finite``:
     per-sample all-six-finite flags, None when every sample is finite; ``haptic``: the wristband's
     actuator ran during these samples (its IMU batch flag ``HAPTIC_ACTIVE``): no pinch event fires on
-    them (:attr:`PinchDetector.inhibit <hoov_edge.fusion.pinch.PinchDetector.inhibit>`)."""
+    them (:attr:`PinchDetector.inhibit <hoov_edge.fusion.pinch.PinchDetector.inhibit>`); ``corrected``:
+    the gyro calibration (``FusionConfig.gyro_correction``) the gyro columns have been read through by
+    :meth:`StreamingFusion.push_block` (None: as measured)."""
 
-    __slots__ = ("finite", "haptic", "imu", "recv_wall", "start", "t")
+    __slots__ = ("corrected", "finite", "haptic", "imu", "recv_wall", "start", "t")
 
     def __init__(
         self, t: list[float], imu: NDArray[np.float64], recv_wall: float = 0.0, all_finite: bool = False
@@ -164,6 +196,7 @@ class ImuBlock:
         self.recv_wall = recv_wall
         self.start = 0
         self.haptic = False
+        self.corrected: object = None  # the gyro calibration imu's gyro columns were read through
         self.finite: list[bool] | None = None
         if not all_finite:
             fin = np.isfinite(imu).all(axis=1)
@@ -288,6 +321,8 @@ class StreamingFusion:
         self.block_events = 0  # pinch events in the last push_block call
         self._x_rows_c = None if mod is None else mod.x_rows
         self._delay = cfg.resample.delay
+        self._gyro_p = _matrix_or_none(cfg.gyro_correction)
+        self._gyro_p_arr = None if self._gyro_p is None else np.array(self._gyro_p, np.float64)
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
         self._nominal = None if cfg.nominal_mount is None else g.lq_normalize(_t4(cfg.nominal_mount))
         self._q_mount: tuple = self._fixed or self._nominal or (1.0, 0.0, 0.0, 0.0)
@@ -433,6 +468,8 @@ class StreamingFusion:
         t = float(t)
         acc_t = (float(acc[0]), float(acc[1]), float(acc[2]))  # type: ignore[index]
         gyro_t = (float(gyro[0]), float(gyro[1]), float(gyro[2]))  # type: ignore[index]
+        if self._gyro_p is not None:
+            gyro_t = gyrocal.apply_one(self._gyro_p, *gyro_t)
         self.stats["imu_samples"] += 1
         if self._pending:
             self._apply_due(t)
@@ -473,6 +510,8 @@ class StreamingFusion:
         Afterwards :attr:`last` is the last sample's result (with ``x`` None)."""
         if i0 >= i1:
             return 0
+        if self._gyro_p is not None and blk.corrected is not self._gyro_p:
+            self._correct(blk)
         t = blk.t
         if self._pending:
             self._apply_due(t[i0])
@@ -503,6 +542,14 @@ class StreamingFusion:
         self._last_block = (blk, out[k1 - 1].copy())  # ``last`` on demand
         self._last_k = k1 - 1
         return n
+
+    def _correct(self, blk: ImuBlock) -> None:
+        """The block's gyro read through the calibration, once: a new array (a recorder keeping the old
+        one keeps the measured values), the same floats as :meth:`push_imu` gives each sample."""
+        imu = blk.imu.copy()
+        imu[:, 3:6] = gyrocal.apply(self._gyro_p_arr, imu[:, 3:6])
+        blk.imu = imu
+        blk.corrected = self._gyro_p
 
     @property
     def last(self) -> ImuResult | None:
@@ -735,7 +782,7 @@ def fuse_session(
     return FusedStream(
         t=ti,
         acc=acc,
-        gyro=gyro,
+        gyro=gyro if sf._gyro_p is None else gyrocal.apply(sf._gyro_p, gyro),  # the gyro the fusion read
         ekf_quat=o_q,
         wrist_quat=o_w,
         mount_quat=o_m,
