@@ -1,10 +1,12 @@
-"""``hoov-edge orientation-eval``, ``pinch-eval`` and ``stress-eval`` (the benchmark: ``bench fusion``)."""
+"""``hoov-edge orientation-eval``, ``pinch-eval``, ``stress-eval`` and ``gyro-calibrate`` (the benchmark:
+``bench fusion``)."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -49,11 +51,41 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     _add_ekf_option(p)
     p.add_argument(
+        "--gyro-calibration",
+        type=Path,
+        metavar="FILE",
+        help="read the gyro through this calibration (gyro-calibrate's output) instead of the one a "
+        "session states (meta.device.gyro_correction) or none",
+    )
+    p.add_argument(
         "--loo",
         action="store_true",
         help="leave-one-trial-out choice of the inclination defaults over the files (+ simulated stress)",
     )
     p.set_defaults(func=_orientation_eval)
+
+    p = sub.add_parser(
+        "gyro-calibrate",
+        help="fit a gyro's scale / cross-axis correction against a reference orientation (motion capture)",
+        description="Fits the symmetric correction P (w_c = P w) of a gyro from recordings that carry a "
+        "reference orientation of a rigid body holding the sensor: session files with ground truth (an "
+        "imported motion-capture recording) or BROAD-style .npz/.mat trials. Several files of one sensor "
+        "are combined (inverse-variance mean). Rotate the sensor about all three axes; a fit that does "
+        "not determine every entry to --max-std is refused. Use the result with `run/record "
+        "--gyro-calibration`, `import --gyro-calibration` or `orientation-eval --gyro-calibration`.",
+    )
+    p.add_argument("files", nargs="+", type=Path, metavar="FILE")
+    p.add_argument("-o", "--out", type=Path, help="write the calibration (JSON) here")
+    p.add_argument("--span", type=float, default=1.0, metavar="S", help="interval length of the fit, s")
+    p.add_argument(
+        "--max-std",
+        type=float,
+        default=0.002,
+        metavar="X",
+        help="refuse a fit whose largest standard error of an entry of P exceeds X (default 0.002)",
+    )
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_gyro_calibrate)
 
     p = sub.add_parser(
         "pinch-eval",
@@ -132,6 +164,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="the same motion without the sensor error model (no noise, bias, scale, cross-axis or "
         "clipping): what is left is the filter's own error",
     )
+    p.add_argument(
+        "--gyro-calibrated",
+        action="store_true",
+        help="read each session's gyro through the calibration fitted (gyro-calibrate's fit) on a "
+        "simulated 180 s calibration recording of the same sensor against an optical reference",
+    )
     p.add_argument("--json", action="store_true")
     _add_ekf_option(p)
     p.set_defaults(func=_stress_eval)
@@ -179,12 +217,22 @@ def _orientation_eval(args: argparse.Namespace) -> int:
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    correction = None
+    if args.gyro_calibration is not None:
+        from hoov_edge.fusion import gyrocal
+
+        try:
+            correction = gyrocal.load(args.gyro_calibration).matrix
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
     rows = []
     for f in args.files:
         try:
             err, q = evaluate_file(
-                f, args.filter, args.orientation_updates, args.orientation_sigma, config=cfg
-            )
+                f, args.filter, args.orientation_updates, args.orientation_sigma, config=cfg,
+                gyro_correction=correction,
+            )  # fmt: skip
         except (ValueError, OSError) as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 1
@@ -201,6 +249,7 @@ def _orientation_eval(args: argparse.Namespace) -> int:
         f"filter: {args.filter}"
         + (f", orientation updates {args.orientation_updates:g} Hz" if args.orientation_updates else "")
         + (f"; EKF overrides {', '.join(args.ekf)}" if args.ekf else "")
+        + (f"; gyro read through {args.gyro_calibration}" if args.gyro_calibration else "")
     )
     w = max([len(r["file"]) for r in rows] + [20])
     head_row = f"{'file':{w}s} {'incl':>7s} {'heading':>8s} {'total':>7s}  (RMS deg)"
@@ -263,28 +312,77 @@ def _stress_eval(args: argparse.Namespace) -> int:
     try:
         seeds = _seed_list(args.seeds)
         kinds = tuple(k.strip() for k in args.kinds.split(",") if k.strip())
-        rows = stress_eval(seeds, kinds, args.duration, args.filter, config=cfg, ideal=args.ideal)
+        rows = stress_eval(
+            seeds, kinds, args.duration, args.filter, config=cfg, ideal=args.ideal,
+            gyro_calibrated=args.gyro_calibrated,
+        )  # fmt: skip
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     if args.json:
-        print(json.dumps({"filter": args.filter, "ideal": args.ideal, "sessions": rows}, indent=2))
+        out = {"filter": args.filter, "ideal": args.ideal, "gyro_calibrated": args.gyro_calibrated}
+        out["sessions"] = rows
+        print(json.dumps(out, indent=2))
         return 0
     extra = f"; EKF overrides {', '.join(args.ekf)}" if args.ekf else ""
     extra += "; ideal sensor (no error model)" if args.ideal else ""
+    extra += "; gyro calibrated on a separate recording of each sensor" if args.gyro_calibrated else ""
     print(f"filter: {args.filter}; inclination error (deg), {args.duration:g} s sessions{extra}")
     print(f"{'kind':12s} {'seed':>4s} {'p99 motion':>10s} {'max >=2 s after':>15s} {'acc floor':>9s} "
           f"{'max':>6s} {'last 10 s':>9s} {'clipped a/g':>11s}")  # fmt: skip
     for r in rows:
         print(f"{r['kind']:12s} {r['seed']:4d} {r['p99_motion_deg']:10.2f} {r['max_after_deg']:15.2f} "
               f"{r['acc_floor_deg']:9.2f} {r['max_deg']:6.1f} {r['last_10s_mean_deg']:9.2f} "
-              f"{r['clipped_acc']:6d}/{r['clipped_gyro']}")  # fmt: skip
+              f"{r['clipped_acc']:6d}/{r['clipped_gyro']}"
+              f"{_cal_note(r) if args.gyro_calibrated else ''}")  # fmt: skip
     for kind in kinds:
         sel = [r for r in rows if r["kind"] == kind]
         p99 = np.array([r["p99_motion_deg"] for r in sel], float)
         aft = np.array([r["max_after_deg"] for r in sel], float)
         flo = np.array([r["acc_floor_deg"] for r in sel], float)
         print(f"{kind:12s} mean {np.nanmean(p99):10.2f} {np.nanmean(aft):15.2f} {np.nanmean(flo):9.2f}")
+    return 0
+
+
+def _cal_note(r: Mapping[str, object]) -> str:
+    err = r["gyro_cal_error"]
+    return f"  gyro calibration: {r['gyro_cal_failed'] or f'error {err:.4f}'}"
+
+
+def _gyro_calibrate(args: argparse.Namespace) -> int:
+    from hoov_edge.fusion import gyrocal
+
+    if not (args.span > 0 and args.max_std > 0):
+        print("error: --span and --max-std must be positive", file=sys.stderr)
+        return 2
+    fits, failed = [], []
+    for f in args.files:
+        try:
+            fits.append(gyrocal.fit_file(f, span=args.span, max_std=args.max_std))
+        except (ValueError, OSError) as exc:  # CalibrationFailed is a ValueError
+            failed.append(f"{exc}")
+    for msg in failed:
+        print(f"skipped: {msg}", file=sys.stderr)
+    if not fits:
+        print("error: no file gave a calibration", file=sys.stderr)
+        return 1
+    cal = gyrocal.combine(fits) if len(fits) > 1 else fits[0]
+    if args.out is not None:
+        gyrocal.save(cal, args.out)
+    if args.json:
+        print(json.dumps({"calibration": cal.to_dict(), "fits": [c.to_dict() for c in fits],
+                          "skipped": failed}, indent=2))  # fmt: skip
+        return 0
+    print("gyro calibration P (w_c = P w); scale: how much each axis reads too high")
+    for c in [*fits, cal] if len(fits) > 1 else fits:
+        name = ", ".join(c.sources) if c is not cal or len(fits) == 1 else f"combined ({len(fits)} files)"
+        sx, sy, sz = c.scale_percent()
+        m = c.array
+        print(f"{name}: scale x {sx:+.3f} % y {sy:+.3f} % z {sz:+.3f} %; cross xy {m[0, 1]:+.4f} "
+              f"xz {m[0, 2]:+.4f} yz {m[1, 2]:+.4f}; std {c.std_max:.4f}; residual {c.residual_deg:.3f} deg "
+              f"over {c.intervals} intervals")  # fmt: skip
+    if args.out is not None:
+        print(f"written: {args.out}")
     return 0
 
 

@@ -96,20 +96,30 @@ def evaluate_file(
     orientation_hz: float = 0.0,
     orientation_sigma_deg: float = 1.0,
     config: EKFConfig | None = None,
+    gyro_correction: object = None,
 ) -> tuple[broad.OrientationErrors, NDArray]:
     """A file's orientation errors; the EKF of a session file (``.mcap``, read once) has its rails at the
     full scale the session states (``fusion.pipeline.fuse_config_for``, on the meta with its updates:
-    ``record`` writes the HELLO's scales as one), as every other offline path."""
+    ``record`` writes the HELLO's scales as one), as every other offline path, and its gyro is read
+    through the calibration the session states; ``gyro_correction`` (a 3x3 P) replaces that one and
+    applies to every file."""
     if Path(path).suffix.lower() == ".mcap":
         from hoov_edge.data.session import orientation_eval_arrays, read_session
         from hoov_edge.fusion.pipeline import FusionConfig, fuse_config_for
 
         session = read_session(path)
         t, gyro, acc, gt, mask = orientation_eval_arrays(session)
+        fc = fuse_config_for(session.meta, FusionConfig(ekf=config or EKFConfig()))
         if filt == "ekf":
-            config = fuse_config_for(session.meta, FusionConfig(ekf=config or EKFConfig())).ekf
+            config = fc.ekf
+        if gyro_correction is None:
+            gyro_correction = fc.gyro_correction
     else:
         t, gyro, acc, gt, mask = broad.read_any(path)
+    if gyro_correction is not None:
+        from hoov_edge.fusion import gyrocal
+
+        gyro = gyrocal.apply(gyrocal.check_matrix(gyro_correction), gyro)
     q = run_filter(filt, t, gyro, acc, gt, orientation_hz, orientation_sigma_deg, config=config)
     return broad.orientation_errors(q, gt, mask, t), q
 
@@ -127,6 +137,15 @@ class StressRow(TypedDict):
     last_10s_mean_deg: float
     clipped_acc: int
     clipped_gyro: int
+    # gyro_calibrated: the fit's largest entry error against the sensor's true correction, and its
+    # standard error (NaN when not calibrated); the failure message when the fit refused
+    gyro_cal_error: float
+    gyro_cal_std: float
+    gyro_cal_failed: str
+
+
+#: the calibration recording of a stress seed's sensor is simulated with this seed offset (other motion)
+CAL_SEED_OFFSET = 7919
 
 
 class LooResult(TypedDict):
@@ -145,20 +164,44 @@ def stress_eval(
     config: EKFConfig | None = None,
     settle: float = 2.0,
     ideal: bool = False,
+    gyro_calibrated: bool = False,
 ) -> list[StressRow]:
     """Inclination error of a filter on simulated stress sessions (``hoov_edge.sim.stress``), per session:
     p99 during the bouts, the largest error at rest from ``settle`` s after a bout, and the
     accelerometer floor there (median angle between the measured specific force, offset included, and
     the true up direction: what any accelerometer-based tilt estimate is limited to at rest).
-    ``ideal``: the same motion without the sensor error model, so only the filter's own error is left."""
-    from hoov_edge.sim.stress import StressConfig, motion_masks, simulate_stress
+    ``ideal``: the same motion without the sensor error model, so only the filter's own error is left.
+    ``gyro_calibrated``: each session's gyro is read through the calibration
+    (:func:`hoov_edge.fusion.gyrocal.fit`) of a simulated calibration recording of the same sensor
+    (:func:`hoov_edge.sim.stress.simulate_gyro_calibration`: 180 s of other motion, an optical reference);
+    where the fit refuses, the session runs uncalibrated and the row says why."""
+    from hoov_edge.fusion import gyrocal
+    from hoov_edge.sim.stress import (
+        StressConfig,
+        motion_masks,
+        simulate_gyro_calibration,
+        simulate_stress,
+        stress_device,
+    )
 
     rows: list[StressRow] = []
     for kind in kinds:
         for seed in seeds:
-            s = simulate_stress(seed, StressConfig(kind=kind, duration=duration, ideal=ideal))
+            scfg = StressConfig(kind=kind, duration=duration, ideal=ideal)
+            s = simulate_stress(seed, scfg)
             assert s.gt is not None and s.gt.imu_quat is not None
             t, gyro, acc, gt = s.imu.t, s.imu.gyro, s.imu.acc, s.gt.imu_quat
+            cal_err, cal_std, cal_failed = math.nan, math.nan, ""
+            if gyro_calibrated:
+                rec = simulate_gyro_calibration(seed + CAL_SEED_OFFSET, stress_device(seed, scfg))
+                try:
+                    cal = gyrocal.fit(rec.imu_t, rec.gyro, rec.ref_t, rec.ref_quat)
+                except gyrocal.CalibrationFailed as exc:
+                    cal_failed = str(exc)
+                else:
+                    cal_err = float(np.max(np.abs(cal.array - rec.true_correction)))
+                    cal_std = cal.std_max
+                    gyro = gyrocal.apply(cal.array, gyro)
             q = run_filter(filt, t, gyro, acc, config=config)
             e = g.quat_canonical(g.quat_mul(gt, g.quat_conj(q)))
             incl = np.degrees(2.0 * np.arccos(np.clip(np.sqrt(e[:, 0] ** 2 + e[:, 2] ** 2), 0.0, 1.0)))
@@ -179,6 +222,9 @@ def stress_eval(
                     "last_10s_mean_deg": float(np.mean(incl[t >= t[-1] - 10.0])),
                     "clipped_acc": int(clip["acc"]),
                     "clipped_gyro": int(clip["gyro"]),
+                    "gyro_cal_error": cal_err,
+                    "gyro_cal_std": cal_std,
+                    "gyro_cal_failed": cal_failed,
                 }
             )
     return rows

@@ -205,8 +205,12 @@ def stress_kinematics(pos: list[_Channel], ang: list[_Channel], r0: F64, t: F64)
     return rm, w, f
 
 
-def simulate_stress(seed: int, config: StressConfig | None = None) -> Session:
-    """One stress session (see the module docstring); deterministic for (seed, config)."""
+def simulate_stress(
+    seed: int, config: StressConfig | None = None, device: imu.ImuDevice | None = None
+) -> Session:
+    """One stress session (see the module docstring); deterministic for (seed, config). ``device``: this
+    sensor instead of the session's own draw (the motion and the noise stay those of ``seed``), e.g. the
+    device of another seed (:func:`stress_device`) for a calibration session of the same sensor."""
     cfg = config or StressConfig()
     cfg.validate()
     seed = int(seed)
@@ -214,6 +218,8 @@ def simulate_stress(seed: int, config: StressConfig | None = None) -> Session:
     pos, ang, labels = _plan(rng, cfg)
     r0 = geo.quat_to_matrix(geo.quat_from_rotvec(_unit(rng) * float(rng.uniform(0.0, math.pi))))
     dev = imu.sample_device(rng, sample_body(seed), ideal=cfg.ideal, odr=cfg.imu_rate)
+    if device is not None:
+        dev = device
     t_true, t_rep = imu.sample_times(rng, dev, 0.0, cfg.duration)
     rm, w, f = stress_kinematics(pos, ang, r0, t_true)
     acc_m, gyro_m, raw_a, raw_g = imu.apply_errors(rng, t_true, f, w, dev)
@@ -237,6 +243,56 @@ def simulate_stress(seed: int, config: StressConfig | None = None) -> Session:
         },
     }
     return Session(imu=ImuStream(t_rep, acc_m, gyro_m, raw_a, raw_g, None), gt=gt, labels=labels, meta=meta)
+
+
+def stress_device(seed: int, config: StressConfig | None = None) -> imu.ImuDevice:
+    """The sensor :func:`simulate_stress` draws for ``seed`` (its errors: scale, cross-axis, offsets)."""
+    cfg = config or StressConfig()
+    cfg.validate()
+    seed = int(seed)
+    rng = np.random.default_rng(np.random.SeedSequence([seed & 0xFFFFFFFF, seed >> 32, 0x57E5]))
+    _plan(rng, cfg)
+    _unit(rng), rng.uniform(0.0, math.pi)
+    return imu.sample_device(rng, sample_body(seed), ideal=cfg.ideal, odr=cfg.imu_rate)
+
+
+@dataclass
+class GyroCalibrationRecording:
+    """A calibration recording of one sensor: its raw IMU stream and a reference orientation of a rigid
+    body carrying it (as an optical motion-capture system gives it)."""
+
+    imu_t: F64
+    gyro: F64
+    ref_t: F64
+    ref_quat: F64
+    true_correction: F64  # the symmetric factor P of the sensor's M^-1 (what a fit should find)
+
+
+def simulate_gyro_calibration(
+    seed: int,
+    device: imu.ImuDevice,
+    duration: float = 180.0,
+    ref_rate: float = 120.0,
+    ref_noise_deg: float = 0.1,
+    ref_latency: float = 0.01,
+) -> GyroCalibrationRecording:
+    """``duration`` s of the ``mixed`` stress motion recorded by ``device`` (clipping included), with a
+    reference orientation at ``ref_rate`` Hz: the true orientation ``ref_latency`` s before each frame
+    time, seen through a random fixed rotation (the marker body's frame) with white noise of
+    ``ref_noise_deg`` per axis (BROAD's optical reference leaves ~0.1 deg of residual against its IMU)."""
+    s = simulate_stress(seed, StressConfig(kind="mixed", duration=duration), device=device)
+    assert s.gt is not None and s.gt.imu_quat is not None
+    rng = np.random.default_rng(np.random.SeedSequence([int(seed) & 0xFFFFFFFF, 0xCA11B]))
+    gt_t, gq = s.gt.t, s.gt.imu_quat
+    ft = np.arange(gt_t[0] + 0.1, gt_t[-1] - 0.1, 1.0 / ref_rate)
+    k = np.clip(np.searchsorted(gt_t, ft - ref_latency), 1, len(gt_t) - 1)
+    u = np.clip((ft - ref_latency - gt_t[k - 1]) / (gt_t[k] - gt_t[k - 1]), 0.0, 1.0)
+    q = geo.slerp(gq[k - 1], gq[k], u)
+    body = geo.quat_from_rotvec(_unit(rng) * float(rng.uniform(0.0, math.pi)))
+    noise = geo.quat_from_rotvec(rng.normal(0.0, math.radians(ref_noise_deg), (len(ft), 3)))
+    ref = geo.quat_mul(geo.quat_mul(q, body), noise)
+    _, s_, vt = np.linalg.svd(np.linalg.inv(device.gyro_M))
+    return GyroCalibrationRecording(s.imu.t, s.imu.gyro, ft, ref, vt.T @ np.diag(s_) @ vt)
 
 
 def motion_masks(session: Session, settle: float = 2.0) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
