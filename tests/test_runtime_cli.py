@@ -21,10 +21,18 @@ def model_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_record_then_run_on_the_recording(
     tmp_path: Path, model_dir: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    """``record`` (with a gyro calibration, which it states in the meta), then ``run --replay`` on it."""
+    from hoov_edge.fusion import gyrocal
+    from hoov_edge.fusion.pipeline import gyro_correction_of
+
+    cal = gyrocal.GyroCalibration(matrix=((1.004, 0.001, 0.0), (0.001, 0.997, 0.0), (0.0, 0.0, 1.002)))
+    gyrocal.save(cal, tmp_path / "band.json")
     out = tmp_path / "rec.mcap"
-    rc = main(["record", "--out", str(out), "--simulate", "--duration", "4", "--port", "0", "--seed", "3"])
+    argv = ["record", "--out", str(out), "--simulate", "--duration", "4", "--port", "0", "--seed", "3"]
+    rc = main([*argv, "--gyro-calibration", str(tmp_path / "band.json")])
     assert rc == 0
     s = read_session(out)
+    assert gyro_correction_of(s.meta) == cal.matrix
     assert len(s.imu) > 0.9 * 4 * 427 and s.imu.raw_acc is not None and s.imu.t_host is not None
     assert len(s.head) > 0.9 * 4 * 70 and len(s.hand) == len(s.head)
     assert np.all(np.diff(s.imu.t) > 0)
@@ -50,8 +58,9 @@ def test_run_with_a_damaged_model_is_one_clear_error(tmp_path: Path, model_dir: 
 
 
 def test_run_on_a_damaged_recording_is_one_clear_error(tmp_path: Path, model_dir: Path) -> None:
-    """A file that is no session, a session whose stated full scale is not a number, a missing file:
-    ``run --replay`` names the file and the reason, no traceback."""
+    """A file that is no session, a session whose stated full scale is not a number or whose gyro
+    calibration is not one, a missing file: ``run --replay`` names the file and the reason, no
+    traceback; so does a damaged ``--gyro-calibration`` file."""
     from hoov_edge.data.session import write_session
     from hoov_edge.sim.generator import SimConfig, simulate_session
 
@@ -61,10 +70,19 @@ def test_run_on_a_damaged_recording_is_one_clear_error(tmp_path: Path, model_dir
     s.meta["device"]["acc_full_scale_g"] = "sixteen"
     bad_fs = tmp_path / "fs.mcap"
     write_session(bad_fs, s)
+    s.meta["device"]["acc_full_scale_g"] = 8
+    s.meta["device"]["gyro_correction"] = [[1.0, 0.01, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    bad_cal = tmp_path / "cal.mcap"
+    write_session(bad_cal, s)
     for path, why in ((junk, "bad magic"), (bad_fs, "acc_full_scale_g must be a positive number"),
+                      (bad_cal, "gyro_correction: must be symmetric"),
                       (tmp_path / "none.mcap", "No such file")):  # fmt: skip
         with pytest.raises(SystemExit, match=f"cannot replay {path}: .*{why}"):
             main(["run", "--model", str(model_dir), "--replay", str(path), "--port", "0", "--quiet"])
+    (tmp_path / "band.json").write_text("{}")
+    with pytest.raises(SystemExit, match=r"band\.json: not a gyro calibration file"):
+        main(["run", "--model", str(model_dir), "--replay", str(bad_fs), "--gyro-calibration",
+              str(tmp_path / "band.json"), "--port", "0", "--quiet"])  # fmt: skip
 
 
 def test_help_lists_runtime_commands(capsys: pytest.CaptureFixture[str]) -> None:

@@ -115,6 +115,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="the IMU's full scales, e.g. 16,2000: stated in the session, the fusion's clipping rails "
         "(default: none stated, the fusion assumes +-8 g / +-2000 dps)",
     )
+    p.add_argument(
+        "--gyro-calibration",
+        type=Path,
+        metavar="FILE",
+        help="the IMU's gyro calibration (`hoov-edge gyro-calibrate`): stated in the session, the fusion "
+        "reads the gyro through it",
+    )
     p.add_argument("--json", action="store_true", help="print the import report as JSON")
     p.add_argument(
         "--foxglove-rate", type=float, default=30.0, help="Hz of the Foxglove pose channels (0: none)"
@@ -163,6 +170,18 @@ def _foxglove(args: argparse.Namespace) -> int:
         return 2
     print(f"foxglove: {args.out}: {n} Foxglove messages ({'with' if pred else 'without'} HOOV's prediction)")
     return 0
+
+
+def _gyro_calibration(path: Path | None) -> tuple[tuple[float, float, float], ...] | None:
+    if path is None:
+        return None
+    from hoov_edge.data.importers.core import ImportFailed
+    from hoov_edge.fusion import gyrocal
+
+    try:
+        return gyrocal.load(path).matrix
+    except ValueError as exc:
+        raise ImportFailed(str(exc)) from None
 
 
 def _full_scale(text: str | None) -> tuple[float, float] | None:
@@ -252,6 +271,7 @@ def _import(args: argparse.Namespace) -> int:
             schedule_seed=args.schedule_seed,
             foxglove_rate=args.foxglove_rate,
             imu_full_scale=_full_scale(args.imu_full_scale),
+            gyro_correction=_gyro_calibration(args.gyro_calibration),
         )
         if args.block_rows < 16:
             raise ImportFailed("--block-rows must be >= 16")

@@ -51,6 +51,14 @@ def _add_source(p: argparse.ArgumentParser, replay: bool = True) -> None:
         "gyro 125/250/500/1000/2000 dps (default: keep the band's, +-8 g / +-2000 dps on stock firmware)",
     )
     p.add_argument(
+        "--gyro-calibration",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="read the band's gyro through this calibration (`hoov-edge gyro-calibrate`; recorded in the "
+        "session's meta). Default: none, or for --replay the one the session states",
+    )
+    p.add_argument(
         "--knock-shake",
         type=float,
         default=0.0,
@@ -257,6 +265,7 @@ async def _run_live(
     from hoov_edge.runtime.engine import ModelMismatchError
     from hoov_edge.runtime.live import Runtime
 
+    correction = _gyro_correction(args)
     transport, session, cleanup = _transport(args)
     server = make_server(args, say=lambda m: print(m, file=sys.stderr))
     rt = Runtime(
@@ -264,7 +273,9 @@ async def _run_live(
         engine if engine is not None else False,
         server=server,
         recorder=recorder,
-        config=pipeline_config(getattr(args, "pinch_mode", None), getattr(args, "imu_full_scale", None)),
+        config=pipeline_config(
+            getattr(args, "pinch_mode", None), getattr(args, "imu_full_scale", None), correction
+        ),
     )
     try:
         await rt.start()
@@ -368,10 +379,12 @@ def format_link_counts(c: dict[str, object]) -> str:
 
 # ---------------------------------------------------------------------------------------------- commands
 def pipeline_config(
-    pinch_mode: str | None = None, imu_full_scale: tuple[int, int] | None = None
+    pinch_mode: str | None = None,
+    imu_full_scale: tuple[int, int] | None = None,
+    gyro_correction: tuple[tuple[float, float, float], ...] | None = None,
 ) -> PipelineConfig:
-    """The runtime's configuration with the command line's pinch mode and full scales (None: the
-    defaults)."""
+    """The runtime's configuration with the command line's pinch mode, full scales and gyro calibration
+    (None: the defaults)."""
     from dataclasses import replace
 
     from hoov_edge.runtime.pipeline import PipelineConfig
@@ -380,7 +393,22 @@ def pipeline_config(
     if pinch_mode is not None:
         fusion = cfg.tracker.fusion
         cfg.tracker.fusion = replace(fusion, pinch=replace(fusion.pinch, mode=pinch_mode))
+    if gyro_correction is not None:
+        cfg.tracker.fusion = replace(cfg.tracker.fusion, gyro_correction=gyro_correction)
     return cfg
+
+
+def _gyro_correction(args: argparse.Namespace) -> tuple[tuple[float, float, float], ...] | None:
+    """``--gyro-calibration FILE`` read (one clear error for a damaged file), or None."""
+    path = getattr(args, "gyro_calibration", None)
+    if path is None:
+        return None
+    from hoov_edge.fusion import gyrocal
+
+    try:
+        return gyrocal.load(path).matrix
+    except ValueError as exc:
+        raise SystemExit(f"error: {exc}") from None
 
 
 def _cmd_run(args: argparse.Namespace) -> int:

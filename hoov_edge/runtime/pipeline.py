@@ -22,7 +22,7 @@ import math
 import time
 from collections import deque
 from collections.abc import Awaitable, Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -201,6 +201,13 @@ class Pipeline:
         self._si_finite = True  # all six factors finite: so is every sample
         self._ingest_error: Exception | None = None  # raised while merging a directly delivered message
         self.resampler: ImuResampler | None = None
+        fusion = self.config.tracker.fusion
+        stated = getattr(transport, "gyro_correction", None)  # a replay's (its session's), as offline
+        if fusion.gyro_correction is None and stated is not None:
+            tracker_cfg = replace(self.config.tracker, fusion=replace(fusion, gyro_correction=stated))
+            self.config = replace(self.config, tracker=tracker_cfg)
+        if self.recorder is not None:
+            self.recorder.gyro_correction = self.config.tracker.fusion.gyro_correction
         make = tracker_factory or Tracker
         self.tracker = make(engine=engine, config=self.config.tracker)
         self.stats = PipelineStats()

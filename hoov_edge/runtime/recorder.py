@@ -38,6 +38,8 @@ class Recorder:
         self._device_written = False
         self._ranges: tuple[float | None, float | None] | None = None
         self._changes = 0
+        # the gyro calibration the runtime reads the band through (meta.device.gyro_correction), or None
+        self.gyro_correction: tuple[tuple[float, float, float], ...] | None = None
 
     def device(
         self, hello: DeviceHello | None, ranges: tuple[float | None, float | None] | None = None
@@ -63,6 +65,8 @@ class Recorder:
         for key, v in zip(("acc_full_scale_g", "gyro_full_scale_dps"), ranges, strict=True):
             if v is not None:
                 device[key] = int(v) if float(v).is_integer() else float(v)
+        if self.gyro_correction is not None:
+            device["gyro_correction"] = [list(r) for r in self.gyro_correction]
         if self._device_written:
             self._changes += 1
             device["full_scale_changes"] = self._changes

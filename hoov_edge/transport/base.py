@@ -86,6 +86,9 @@ class Transport(ABC):
     #: wire's (a replay: the session's stated ones, ``fusion.pipeline.imu_ranges_of``); None: a band, whose
     #: HELLO states them. The fusion's rails follow these.
     imu_ranges: tuple[float | None, float | None] | None = None
+    #: The gyro calibration the stream states (a replay: the session's ``meta.device.gyro_correction``,
+    #: ``fusion.pipeline.gyro_correction_of``); the runtime reads the gyro through it unless given its own.
+    gyro_correction: tuple[tuple[float, float, float], ...] | None = None
 
     def __init__(self, max_queue: int = 4096) -> None:
         self.stats = TransportStats()

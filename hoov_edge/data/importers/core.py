@@ -102,6 +102,8 @@ class ImportOptions:
     # the IMU's full scales (+-g, +-dps): meta.device.acc_full_scale_g / gyro_full_scale_dps, the EKF's
     # rails (fusion.pipeline.fuse_config_for); None states none (the fusion assumes +-8 g / +-2000 dps)
     imu_full_scale: tuple[float, float] | None = None
+    # the IMU's gyro calibration P (3 rows of 3; hoov_edge.fusion.gyrocal): meta.device.gyro_correction
+    gyro_correction: tuple[tuple[float, float, float], ...] | None = None
     extra_meta: dict[str, object] = field(default_factory=dict)
 
 
@@ -637,6 +639,16 @@ def write_recording(
             imu_ranges_of(session_meta)  # the fusion's own check of a stated full scale
         except ValueError as exc:
             raise ImportFailed(f"IMU full scale {opts.imu_full_scale}: {exc}") from None
+    if opts.gyro_correction is not None:
+        from hoov_edge.fusion.pipeline import GYRO_CORRECTION_KEY, gyro_correction_of
+
+        device = session_meta["device"]
+        assert isinstance(device, dict)
+        device[GYRO_CORRECTION_KEY] = [[float(v) for v in r] for r in opts.gyro_correction]
+        try:
+            gyro_correction_of(session_meta)
+        except ValueError as exc:
+            raise ImportFailed(str(exc)) from None
     if synth is not None:
         session_meta["headset"] = synth.meta()
     resampler = ImuResampler(opts.rate, opts.imu_max_gap_s)
