@@ -4,26 +4,27 @@ A MEMS gyro measures ``w_m = M w + b`` with ``M = I + E``, ``E`` a few per mille
 per axis and cross-axis coupling (the LSM6DSOX class; ``hoov_edge.sim.imu``). Under fast rotation that
 error integrates straight into the orientation: at 770 dps, 1 % is 7.7 deg/s, faster than any
 gravity-based tilt correction can take out under linear acceleration. Gravity observes ``M`` poorly
-(docs/fusion.md); a reference orientation (optical motion capture, or the headset's tracked wrist while
-the hand is in view) observes it well.
+(docs/fusion.md); a reference orientation (optical motion capture of a rigid body carrying the sensor)
+observes it well.
 
-The fit. For pairs of reference samples ``a < b`` about ``span`` s apart, the reference's relative
-rotation ``r = rotvec(R_a^T R_b)`` (its body frame) is compared with the rotation the raw gyro integrates
-over the same time, ``q = rotvec(Q_a^* Q_b)`` (sensor frame). To first order in ``E``,
-``r = B q - c dt`` with ``B = R_mount M^-1`` and ``c`` the bias in the reference frame; linear least
-squares gives ``B`` and ``c`` (rows whose residual exceeds 5x the median are dropped once: occlusion
-glitches). The polar decomposition ``B = U P`` (``U`` a rotation, ``P`` symmetric positive definite)
-separates what the reference frame cannot tell from a mount rotation (``U``, together with the
-antisymmetric part of ``E``) from what it can: ``P``, the scale and symmetric cross-axis part of
-``M^-1``. The correction is ``w_c = P w_m``. The antisymmetric part left in is a rotation of the gyro's
-axes against the accelerometer's by at most ~0.5 deg, which the simulated stress shows to be harmless.
+The fit (:func:`fit`). Over intervals ``[a, b]`` of about ``span`` s between reference samples, the
+rotation the gyro integrates, read through ``P`` and less a constant bias, is compared with the
+reference's relative rotation seen through the sensor-to-reference rotation. Gauss-Newton over the six
+entries of a symmetric ``P``, the bias and that rotation, started from ``P = I`` and the rotation that
+best maps the gyro's relative rotation vectors onto the reference's (Kabsch). Its linearisation is exact
+in the motion: a rate error ``d(tau)`` moves the rotation at ``b`` by ``D(b)^T int_a^b D(tau) d(tau)
+dtau`` (``D`` the integrated rotation), from cumulative sums over the whole stream. Intervals whose
+residual exceeds 5x the median are dropped once the rotation has converged (occlusion glitches).
 
-The reference must move rigidly with the sensor: a rigid body carrying the band, or a wrist frame that
-turns with the forearm (keep the hand straight while calibrating against hand tracking).
+Why symmetric: ``M^-1 = U P`` (polar decomposition, ``U`` a rotation). Against a reference whose frame on
+the sensor is unknown, ``U`` (with the antisymmetric part of ``E``) cannot be told from that frame; ``P``
+(the scales and the symmetric cross-axis part) can. The correction is ``w_c = P w_m``. What is left is a
+rotation of the gyro's axes against the accelerometer's by at most ~0.5 deg, which the simulated stress
+shows to be harmless.
 
-Bias, clock offset (estimated by cross-correlating the rates, ``hoov_edge.data.importers.core``) and
-the reference's latency are nuisance terms; intervals holding a gap, a clipped or a non-finite gyro
-sample are left out. numpy only.
+The reference must move rigidly with the sensor. The clock offset is estimated by cross-correlating the
+rates (``hoov_edge.data.importers.core.estimate_clock_offset``); intervals holding an IMU gap, a clipped
+or a non-finite gyro sample are left out. numpy only.
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ class GyroCalibration:
 
     matrix: tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
     # fit statistics (informative; the correction is ``matrix`` alone)
-    std_max: float = math.nan  # largest standard error of an entry of B
+    std_max: float = math.nan  # largest standard error of an entry of P (1 sigma, intervals overlap)
     residual_deg: float = math.nan  # RMS residual per interval and axis, deg
     intervals: int = 0
     span_s: float = math.nan
