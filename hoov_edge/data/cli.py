@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from hoov_edge.data.importers.core import Block
     from hoov_edge.evaluate.runner import Predictor
+    from hoov_edge.fusion.gyrocal import Matrix3
 
 FORMAT_HELP = """formats:
   csv DIR        the documented layout: DIR/imu.csv [gt.csv head.csv hand.csv] (docs/session-format.md)
@@ -172,7 +173,7 @@ def _foxglove(args: argparse.Namespace) -> int:
     return 0
 
 
-def _gyro_calibration(path: Path | None) -> tuple[tuple[float, float, float], ...] | None:
+def _gyro_calibration(path: Path | None) -> Matrix3 | None:
     if path is None:
         return None
     from hoov_edge.data.importers.core import ImportFailed

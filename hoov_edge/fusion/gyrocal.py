@@ -43,6 +43,9 @@ F64 = NDArray[np.float64]
 
 FORMAT = "hoov-edge.gyro-calibration/1"
 
+Row3 = tuple[float, float, float]
+Matrix3 = tuple[Row3, Row3, Row3]  # a correction P as three rows of Python floats
+
 
 class CalibrationFailed(ValueError):
     """The data do not determine the calibration (too little rotation, no reference, a bad file)."""
@@ -52,7 +55,7 @@ class CalibrationFailed(ValueError):
 class GyroCalibration:
     """``matrix``: the 3x3 correction ``P`` (row-major; ``w_c = P w_m``), symmetric, near identity."""
 
-    matrix: tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
+    matrix: Matrix3
     # fit statistics (informative; the correction is ``matrix`` alone)
     std_max: float = math.nan  # largest standard error of an entry of P (1 sigma, intervals overlap)
     residual_deg: float = math.nan  # RMS residual per interval and axis, deg
@@ -113,17 +116,15 @@ def load(path: str | Path) -> GyroCalibration:
     if not isinstance(d, dict) or d.get("format") != FORMAT:
         raise ValueError(f"{p}: not a gyro calibration file (format must be {FORMAT!r})")
     a = check_matrix(d.get("matrix"), f"{p}: matrix")
-    return GyroCalibration(matrix=_tuple3(a), sources=tuple(str(s) for s in d.get("sources", [])))
+    return GyroCalibration(matrix=rows(a), sources=tuple(str(s) for s in d.get("sources", [])))
 
 
 def save(cal: GyroCalibration, path: str | Path) -> None:
     Path(path).write_text(json.dumps(cal.to_dict(), indent=2) + "\n")
 
 
-Row3 = tuple[float, float, float]
-
-
-def _tuple3(a: F64) -> tuple[Row3, Row3, Row3]:
+def rows(a: F64) -> Matrix3:
+    """A 3x3 array as three row tuples of Python floats (the form configs and metadata carry)."""
     r0, r1, r2 = ((float(a[i, 0]), float(a[i, 1]), float(a[i, 2])) for i in range(3))
     return (r0, r1, r2)
 
@@ -139,7 +140,7 @@ def apply(matrix: object, gyro: F64) -> F64:
     return out
 
 
-def apply_one(matrix: tuple, x: float, y: float, z: float) -> tuple[float, float, float]:
+def apply_one(matrix: Matrix3, x: float, y: float, z: float) -> tuple[float, float, float]:
     """:func:`apply` for one sample in Python floats (the same operations in the same order)."""
     r0, r1, r2 = matrix
     return (
@@ -176,6 +177,16 @@ class _Intervals:
     dt: F64
 
 
+def _ends(t: F64, w: F64, iv: _Intervals) -> tuple[F64, F64, F64, F64]:
+    """Rates ``w`` integrated (:func:`_integrate`) and read at the intervals' ends: (cumulative rotation
+    (N, 4), the rate of each step (N - 1, 3), the rotation at each a, at each b)."""
+    q = _integrate(t, w)
+    wstep = 0.5 * (w[1:] + w[:-1])  # the rate of each step, as _integrate holds it
+    qa = g.quat_mul(q[iv.ka], g.quat_from_rotvec(wstep[iv.ka] * iv.ha[:, None]))
+    qb = g.quat_mul(q[iv.kb], g.quat_from_rotvec(wstep[iv.kb] * iv.hb[:, None]))
+    return q, wstep, qa, qb
+
+
 def _cum_at(c: F64, k: NDArray[np.int64], h: F64, rate: F64) -> F64:
     """A cumulative integral ``c`` (N, ...) with integrand ``rate`` (N - 1, ...) per step, at step k + h."""
     return c[k] + rate[k] * h.reshape((-1,) + (1,) * (rate.ndim - 1))
@@ -187,23 +198,18 @@ def _residuals_and_design(t: F64, wm: F64, p: F64, bias: F64, mount: F64, iv: _I
     respect to the six symmetric entries of a correction dP (``P <- (I + dP) P``), the bias and the mount
     (right-multiplied, sensor frame). First order in the corrections, exact in the motion: a rate error
     d(tau) changes the rotation at b by ``D(b)^T int_a^b D(tau) d(tau) dtau`` (D: sensor -> start)."""
-    wc = apply(p, wm) - bias
-    q = _integrate(t, wc)
+    q, wstep, qa, qb = _ends(t, apply(p, wm) - bias, iv)
     dt = np.diff(t)
-    wstep = 0.5 * (wc[1:] + wc[:-1])  # (N-1, 3) the rate of each step
-    qa = g.quat_mul(q[iv.ka], g.quat_from_rotvec(wstep[iv.ka] * iv.ha[:, None]))
-    qb = g.quat_mul(q[iv.kb], g.quat_from_rotvec(wstep[iv.kb] * iv.hb[:, None]))
     q_g = g.quat_mul(g.quat_conj(qa), qb)  # sensor frame
     q_r = g.quat_mul(g.quat_mul(g.quat_conj(mount), iv.q_ref), mount)  # the reference's, sensor frame
     err = g.quat_to_rotvec(g.quat_mul(g.quat_conj(q_g), q_r))  # = the rotation the gyro lacks at b
     dmat = g.quat_to_matrix(q)  # (N, 3, 3)
     dstep = 0.5 * (dmat[1:] + dmat[:-1])
-    # G[:, :, i, j] = int D[:, :, i] w_j, H = int D
-    rg = dstep[:, :, :, None] * (wstep + bias)[:, None, None, :] * dt[:, None, None, None]
-    rh = dstep * dt[:, None, None]
-    cg = np.concatenate((np.zeros((1, 3, 3, 3)), np.cumsum(rg, axis=0)), axis=0)
-    ch = np.concatenate((np.zeros((1, 3, 3)), np.cumsum(rh, axis=0)), axis=0)
-    rgs, rhs = rg / dt[:, None, None, None], rh / dt[:, None, None]
+    # G[:, :, i, j] = int D[:, :, i] w_j, H = int D: per-step integrands, then their cumulative sums
+    rgs = dstep[:, :, :, None] * (wstep + bias)[:, None, None, :]
+    rhs = dstep
+    cg = np.concatenate((np.zeros((1, 3, 3, 3)), np.cumsum(rgs * dt[:, None, None, None], axis=0)), axis=0)
+    ch = np.concatenate((np.zeros((1, 3, 3)), np.cumsum(rhs * dt[:, None, None], axis=0)), axis=0)
     ga = _cum_at(cg, iv.ka, iv.ha, rgs)
     gb = _cum_at(cg, iv.kb, iv.hb, rgs)
     ha = _cum_at(ch, iv.ka, iv.ha, rhs)
@@ -337,7 +343,7 @@ def fit(
     except ValueError as exc:
         raise CalibrationFailed(f"{exc} (is the reference rigid with the sensor?)") from None
     return GyroCalibration(
-        matrix=_tuple3(p),
+        matrix=rows(p),
         std_max=std_max,
         residual_deg=float(np.degrees(np.sqrt(np.mean(res * res)))),
         intervals=n,
@@ -351,10 +357,7 @@ def fit(
 def _initial_mount(t: F64, w: F64, iv: _Intervals) -> F64:
     """The sensor -> reference rotation that best maps the gyro's relative rotation vectors onto the
     reference's (Kabsch; the intervals' rotation vectors below 0.8 pi)."""
-    q = _integrate(t, w)
-    wstep = 0.5 * (w[1:] + w[:-1])
-    qa = g.quat_mul(q[iv.ka], g.quat_from_rotvec(wstep[iv.ka] * iv.ha[:, None]))
-    qb = g.quat_mul(q[iv.kb], g.quat_from_rotvec(wstep[iv.kb] * iv.hb[:, None]))
+    _, _, qa, qb = _ends(t, w, iv)
     gs = g.quat_to_rotvec(g.quat_mul(g.quat_conj(qa), qb))
     rs = g.quat_to_rotvec(iv.q_ref)
     ok = (np.linalg.norm(gs, axis=1) < 0.8 * math.pi) & (np.linalg.norm(rs, axis=1) < 0.8 * math.pi)
@@ -377,7 +380,7 @@ def combine(cals: list[GyroCalibration]) -> GyroCalibration:
     m = sum(wi * c.array for wi, c in zip(w, cals, strict=True)) / w.sum()
     m = 0.5 * (m + m.T)
     return GyroCalibration(
-        matrix=_tuple3(m),
+        matrix=rows(m),
         std_max=float(1.0 / math.sqrt(w.sum())),
         residual_deg=float(np.sqrt(np.mean([c.residual_deg**2 for c in cals]))),
         intervals=sum(c.intervals for c in cals),

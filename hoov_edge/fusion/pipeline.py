@@ -56,9 +56,6 @@ from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleCo
 FUSION_VERSION = 6
 
 
-GyroMatrix = tuple[tuple[float, float, float], ...]  # a gyro calibration P, three rows
-
-
 @dataclass(frozen=True)
 class FusionConfig:
     ekf: EKFConfig = field(default_factory=EKFConfig)
@@ -75,7 +72,7 @@ class FusionConfig:
     history: int = 256  # IMU samples of EKF history kept for the latency compensation
     # the sensor's gyro calibration P (3x3 rows, symmetric, near identity; hoov_edge.fusion.gyrocal):
     # every gyro sample is read as P w before anything else; None: as measured
-    gyro_correction: GyroMatrix | None = None
+    gyro_correction: gyrocal.Matrix3 | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -105,12 +102,9 @@ class FusionConfig:
         )
 
 
-def _matrix_or_none(m: object, what: str = "gyro_correction") -> GyroMatrix | None:
-    """A gyro correction as a tuple of three row tuples (checked: :func:`gyrocal.check_matrix`), or None."""
-    if m is None:
-        return None
-    a = gyrocal.check_matrix(m, what)
-    return tuple((float(r[0]), float(r[1]), float(r[2])) for r in a)
+def _matrix_or_none(m: object, what: str = "gyro_correction") -> gyrocal.Matrix3 | None:
+    """A gyro correction as three row tuples (checked: :func:`gyrocal.check_matrix`), or None."""
+    return None if m is None else gyrocal.rows(gyrocal.check_matrix(m, what))
 
 
 IMU_RANGE_KEYS = ("acc_full_scale_g", "gyro_full_scale_dps")  # meta.device: the sensor's +-g / +-dps
@@ -145,7 +139,7 @@ def fuse_config_for(meta: object, config: FusionConfig | None = None) -> FusionC
 GYRO_CORRECTION_KEY = "gyro_correction"  # meta.device: the sensor's gyro calibration P (3 rows of 3)
 
 
-def gyro_correction_of(meta: object) -> GyroMatrix | None:
+def gyro_correction_of(meta: object) -> gyrocal.Matrix3 | None:
     """The gyro calibration a session states in ``meta.device.gyro_correction`` (None where it states
     none); ValueError for one that is not a plausible calibration (:func:`gyrocal.check_matrix`)."""
     dev = meta.get("device") if isinstance(meta, dict) else None

@@ -17,6 +17,7 @@ from hoov_edge.runtime import loop as event_loop
 
 if TYPE_CHECKING:
     from hoov_edge.data.session import Session
+    from hoov_edge.fusion.gyrocal import Matrix3
     from hoov_edge.headset.server import HeadsetServer
     from hoov_edge.runtime.engine import StepEngine
     from hoov_edge.runtime.pipeline import Pipeline, PipelineConfig
@@ -381,7 +382,7 @@ def format_link_counts(c: dict[str, object]) -> str:
 def pipeline_config(
     pinch_mode: str | None = None,
     imu_full_scale: tuple[int, int] | None = None,
-    gyro_correction: tuple[tuple[float, float, float], ...] | None = None,
+    gyro_correction: Matrix3 | None = None,
 ) -> PipelineConfig:
     """The runtime's configuration with the command line's pinch mode, full scales and gyro calibration
     (None: the defaults)."""
@@ -398,7 +399,7 @@ def pipeline_config(
     return cfg
 
 
-def _gyro_correction(args: argparse.Namespace) -> tuple[tuple[float, float, float], ...] | None:
+def _gyro_correction(args: argparse.Namespace) -> Matrix3 | None:
     """``--gyro-calibration FILE`` read (one clear error for a damaged file), or None."""
     path = getattr(args, "gyro_calibration", None)
     if path is None:

@@ -21,6 +21,7 @@ from hoov_edge._types import F64
 from hoov_edge.data.session import SessionWriter
 
 if TYPE_CHECKING:
+    from hoov_edge.fusion.gyrocal import Matrix3
     from hoov_edge.headset.protocol import Frame
     from hoov_edge.transport.codec import DeviceHello
 
@@ -39,7 +40,7 @@ class Recorder:
         self._ranges: tuple[float | None, float | None] | None = None
         self._changes = 0
         # the gyro calibration the runtime reads the band through (meta.device.gyro_correction), or None
-        self.gyro_correction: tuple[tuple[float, float, float], ...] | None = None
+        self.gyro_correction: Matrix3 | None = None
 
     def device(
         self, hello: DeviceHello | None, ranges: tuple[float | None, float | None] | None = None

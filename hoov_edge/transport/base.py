@@ -19,8 +19,12 @@ import time
 from abc import ABC, abstractmethod
 from collections.abc import AsyncIterator, Awaitable, Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from hoov_edge.transport.codec import Message
+
+if TYPE_CHECKING:
+    from hoov_edge.fusion.gyrocal import Matrix3
 
 
 @dataclass(frozen=True)
@@ -88,7 +92,7 @@ class Transport(ABC):
     imu_ranges: tuple[float | None, float | None] | None = None
     #: The gyro calibration the stream states (a replay: the session's ``meta.device.gyro_correction``,
     #: ``fusion.pipeline.gyro_correction_of``); the runtime reads the gyro through it unless given its own.
-    gyro_correction: tuple[tuple[float, float, float], ...] | None = None
+    gyro_correction: Matrix3 | None = None
 
     def __init__(self, max_queue: int = 4096) -> None:
         self.stats = TransportStats()

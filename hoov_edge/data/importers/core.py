@@ -40,6 +40,7 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -47,6 +48,9 @@ from numpy.typing import NDArray
 from hoov_edge import geometry as g
 from hoov_edge.data.importers import frames as fr
 from hoov_edge.data.session import SessionWriter
+
+if TYPE_CHECKING:
+    from hoov_edge.fusion.gyrocal import Matrix3
 
 F64 = NDArray[np.float64]
 MODEL_RATE = 427.0  # Hz, the networks' IMU rate (hoov_edge.model.config.ModelConfig.sample_rate)
@@ -103,7 +107,7 @@ class ImportOptions:
     # rails (fusion.pipeline.fuse_config_for); None states none (the fusion assumes +-8 g / +-2000 dps)
     imu_full_scale: tuple[float, float] | None = None
     # the IMU's gyro calibration P (3 rows of 3; hoov_edge.fusion.gyrocal): meta.device.gyro_correction
-    gyro_correction: tuple[tuple[float, float, float], ...] | None = None
+    gyro_correction: Matrix3 | None = None
     extra_meta: dict[str, object] = field(default_factory=dict)
 
 
