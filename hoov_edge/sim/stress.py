@@ -205,6 +205,20 @@ def stress_kinematics(pos: list[_Channel], ang: list[_Channel], r0: F64, t: F64)
     return rm, w, f
 
 
+def _draw(
+    seed: int, cfg: StressConfig
+) -> tuple[np.random.Generator, list[_Channel], list[_Channel], list[Label], F64, imu.ImuDevice]:
+    """A session's draws before its sampling, in their order: (the rng after them, the position and
+    angle channels, the labels, the start rotation, the sensor)."""
+    cfg.validate()
+    seed = int(seed)
+    rng = np.random.default_rng(np.random.SeedSequence([seed & 0xFFFFFFFF, seed >> 32, 0x57E5]))
+    pos, ang, labels = _plan(rng, cfg)
+    r0 = geo.quat_to_matrix(geo.quat_from_rotvec(_unit(rng) * float(rng.uniform(0.0, math.pi))))
+    dev = imu.sample_device(rng, sample_body(seed), ideal=cfg.ideal, odr=cfg.imu_rate)
+    return rng, pos, ang, labels, r0, dev
+
+
 def simulate_stress(
     seed: int, config: StressConfig | None = None, device: imu.ImuDevice | None = None
 ) -> Session:
@@ -212,12 +226,8 @@ def simulate_stress(
     sensor instead of the session's own draw (the motion and the noise stay those of ``seed``), e.g. the
     device of another seed (:func:`stress_device`) for a calibration session of the same sensor."""
     cfg = config or StressConfig()
-    cfg.validate()
     seed = int(seed)
-    rng = np.random.default_rng(np.random.SeedSequence([seed & 0xFFFFFFFF, seed >> 32, 0x57E5]))
-    pos, ang, labels = _plan(rng, cfg)
-    r0 = geo.quat_to_matrix(geo.quat_from_rotvec(_unit(rng) * float(rng.uniform(0.0, math.pi))))
-    dev = imu.sample_device(rng, sample_body(seed), ideal=cfg.ideal, odr=cfg.imu_rate)
+    rng, pos, ang, labels, r0, dev = _draw(seed, cfg)
     if device is not None:
         dev = device
     t_true, t_rep = imu.sample_times(rng, dev, 0.0, cfg.duration)
@@ -247,13 +257,7 @@ def simulate_stress(
 
 def stress_device(seed: int, config: StressConfig | None = None) -> imu.ImuDevice:
     """The sensor :func:`simulate_stress` draws for ``seed`` (its errors: scale, cross-axis, offsets)."""
-    cfg = config or StressConfig()
-    cfg.validate()
-    seed = int(seed)
-    rng = np.random.default_rng(np.random.SeedSequence([seed & 0xFFFFFFFF, seed >> 32, 0x57E5]))
-    _plan(rng, cfg)
-    _unit(rng), rng.uniform(0.0, math.pi)
-    return imu.sample_device(rng, sample_body(seed), ideal=cfg.ideal, odr=cfg.imu_rate)
+    return _draw(seed, config or StressConfig())[5]
 
 
 @dataclass
