@@ -374,8 +374,10 @@ def _gyro_calibrate(args: argparse.Namespace) -> int:
                           "skipped": failed}, indent=2))  # fmt: skip
         return 0
     print("gyro calibration P (w_c = P w); scale: how much each axis reads too high")
-    for c in [*fits, cal] if len(fits) > 1 else fits:
-        name = ", ".join(c.sources) if c is not cal or len(fits) == 1 else f"combined ({len(fits)} files)"
+    named = [(", ".join(c.sources), c) for c in fits]
+    if len(fits) > 1:
+        named.append((f"combined ({len(fits)} files)", cal))
+    for name, c in named:
         sx, sy, sz = c.scale_percent()
         m = c.array
         print(f"{name}: scale x {sx:+.3f} % y {sy:+.3f} % z {sz:+.3f} %; cross xy {m[0, 1]:+.4f} "
