@@ -348,6 +348,8 @@ def test_kernel_source_builds_warning_free_and_cppcheck_clean(tmp_path) -> None:
 
 
 GYRO_P = ((1.006, 0.004, -0.002), (0.004, 0.993, 0.001), (-0.002, 0.001, 0.991))  # a gyro calibration
+# an accelerometer calibration: (P, offset m/s^2)
+ACC_C = (((0.995, 0.003, 0.0), (0.003, 1.004, -0.002), (0.0, -0.002, 1.001)), (0.15, -0.08, 0.19))
 
 
 @pytest.mark.parametrize("cal", [False, True])
@@ -355,7 +357,7 @@ GYRO_P = ((1.006, 0.004, -0.002), (0.004, 0.993, 0.001), (-0.002, 0.001, 0.991))
 def test_push_block_equals_push_imu(nat: bool, cal: bool) -> None:
     """``push_block`` over blocks of 1..12 samples (frames pushed between blocks, as the runtime does) gives
     every sample's result, the X rows, the history and the statistics of one ``push_imu`` per sample, bit
-    for bit; non-finite samples included; with a gyro calibration too."""
+    for bit; non-finite samples included; with gyro and accelerometer calibrations too."""
     from hoov_edge.fusion.pipeline import (
         COL_EKF_Q,
         COL_HEAD_FLAG,
@@ -393,7 +395,7 @@ def test_push_block_equals_push_imu(nat: bool, cal: bool) -> None:
             sf.push_hand(s.hand.t[k], s.hand.pos[k], s.hand.quat[k], bool(s.hand.tracked[k]))
             cur[1] += 1
 
-    cfg = FusionConfig(gyro_correction=GYRO_P if cal else None)
+    cfg = FusionConfig(gyro_correction=GYRO_P if cal else None, acc_correction=ACC_C if cal else None)
     ref = StreamingFusion(cfg, native=nat)
     res, rows, cur = [], [], [0, 0]
     tl, al, gl = t.tolist(), acc.tolist(), gyro.tolist()
@@ -440,21 +442,23 @@ def test_push_block_equals_push_imu(nat: bool, cal: bool) -> None:
     assert (
         sf.last is not None and ref.last is not None and _bits(sf.last.ekf_quat) == _bits(ref.last.ekf_quat)
     )
-    if cal:  # the calibration is applied: reading P w is feeding the samples P w, and differs from w
-        from hoov_edge.fusion import gyrocal
+    if cal:  # the calibrations are applied: reading P w is feeding the samples P w, and differs from w
+        from hoov_edge.fusion import acccal, gyrocal
 
-        def last_q(gyro_rows: list) -> tuple:
+        def last_q(gyro_rows: list, acc_rows: list) -> tuple:
             f, c = StreamingFusion(FusionConfig(), native=nat), [0, 0]
             for i in range(n):
                 if i in cuts:
                     feed(f, i, c)
                 if i == e:
                     f.end_out_of_view()
-                f.push_imu(tl[i], al[i], gyro_rows[i])
+                f.push_imu(tl[i], acc_rows[i], gyro_rows[i])
                 if i == h:
                     f.begin_out_of_view()
             assert f.last is not None
             return _bits(f.last.ekf_quat)
 
-        assert last_q(gyrocal.apply(GYRO_P, gyro).tolist()) == _bits(ref.last.ekf_quat)
-        assert last_q(gl) != _bits(ref.last.ekf_quat)
+        acc_c = acccal.apply(ACC_C, acc).tolist()
+        assert last_q(gyrocal.apply(GYRO_P, gyro).tolist(), acc_c) == _bits(ref.last.ekf_quat)
+        assert last_q(gl, acc_c) != _bits(ref.last.ekf_quat)
+        assert last_q(gyrocal.apply(GYRO_P, gyro).tolist(), al) != _bits(ref.last.ekf_quat)

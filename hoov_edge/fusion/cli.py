@@ -1,5 +1,5 @@
-"""``hoov-edge orientation-eval``, ``pinch-eval``, ``stress-eval`` and ``gyro-calibrate`` (the benchmark:
-``bench fusion``)."""
+"""``hoov-edge orientation-eval``, ``pinch-eval``, ``stress-eval``, ``gyro-calibrate`` and
+``acc-calibrate`` (the benchmark: ``bench fusion``)."""
 
 from __future__ import annotations
 
@@ -58,6 +58,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "session states (meta.device.gyro_correction) or none",
     )
     p.add_argument(
+        "--acc-calibration",
+        type=Path,
+        metavar="FILE",
+        help="read the accelerometer through this calibration (acc-calibrate's output) instead of the one a "
+        "session states (meta.device.acc_correction) or none",
+    )
+    p.add_argument(
         "--loo",
         action="store_true",
         help="leave-one-trial-out choice of the inclination defaults over the files (+ simulated stress)",
@@ -86,6 +93,25 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_gyro_calibrate)
+
+    p = sub.add_parser(
+        "acc-calibrate",
+        help="fit an accelerometer's offsets and scale / cross-axis correction from rests in many poses",
+        description="Fits the correction f_c = P (a - o) (P symmetric, o the zero-g offsets) of an "
+        "accelerometer from recordings in which the sensor rests, still, in many orientations: at rest "
+        "|f| = g. No reference is needed: set the band down (a table, >= 2 s each) on each of its six faces "
+        "and in a dozen poses between them, then record or import that as a session file (or give "
+        "BROAD-style .npz/.mat trials). The rests of all files are fitted together (one sensor). A fit that "
+        "does not determine every unknown is refused. Use the result with `run/record --acc-calibration`, "
+        "`import --acc-calibration` or `orientation-eval --acc-calibration`.",
+    )
+    p.add_argument("files", nargs="+", type=Path, metavar="FILE")
+    p.add_argument("-o", "--out", type=Path, help="write the calibration (JSON) here")
+    p.add_argument(
+        "--min-rests", type=int, default=12, metavar="N", help="refuse fewer rests than N (default 12)"
+    )
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_acc_calibrate)
 
     p = sub.add_parser(
         "pinch-eval",
@@ -170,6 +196,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="read each session's gyro through the calibration fitted (gyro-calibrate's fit) on a "
         "simulated 180 s calibration recording of the same sensor against an optical reference",
     )
+    p.add_argument(
+        "--acc-calibrated",
+        action="store_true",
+        help="read each session's accelerometer through the calibration fitted (acc-calibrate's fit) on a "
+        "simulated recording of the same sensor rested in 24 poses",
+    )
     p.add_argument("--json", action="store_true")
     _add_ekf_option(p)
     p.set_defaults(func=_stress_eval)
@@ -217,21 +249,25 @@ def _orientation_eval(args: argparse.Namespace) -> int:
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    correction = None
-    if args.gyro_calibration is not None:
-        from hoov_edge.fusion import gyrocal
+    correction, acc_correction = None, None
+    try:
+        if args.gyro_calibration is not None:
+            from hoov_edge.fusion import gyrocal
 
-        try:
             correction = gyrocal.load(args.gyro_calibration).matrix
-        except ValueError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
+        if args.acc_calibration is not None:
+            from hoov_edge.fusion import acccal
+
+            acc_correction = acccal.load(args.acc_calibration).correction
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     rows = []
     for f in args.files:
         try:
             err, q = evaluate_file(
                 f, args.filter, args.orientation_updates, args.orientation_sigma, config=cfg,
-                gyro_correction=correction,
+                gyro_correction=correction, acc_correction=acc_correction,
             )  # fmt: skip
         except (ValueError, OSError) as exc:
             print(f"error: {exc}", file=sys.stderr)
@@ -250,6 +286,7 @@ def _orientation_eval(args: argparse.Namespace) -> int:
         + (f", orientation updates {args.orientation_updates:g} Hz" if args.orientation_updates else "")
         + (f"; EKF overrides {', '.join(args.ekf)}" if args.ekf else "")
         + (f"; gyro read through {args.gyro_calibration}" if args.gyro_calibration else "")
+        + (f"; accelerometer read through {args.acc_calibration}" if args.acc_calibration else "")
     )
     w = max([len(r["file"]) for r in rows] + [20])
     head_row = f"{'file':{w}s} {'incl':>7s} {'heading':>8s} {'total':>7s}  (RMS deg)"
@@ -314,19 +351,22 @@ def _stress_eval(args: argparse.Namespace) -> int:
         kinds = tuple(k.strip() for k in args.kinds.split(",") if k.strip())
         rows = stress_eval(
             seeds, kinds, args.duration, args.filter, config=cfg, ideal=args.ideal,
-            gyro_calibrated=args.gyro_calibrated,
+            gyro_calibrated=args.gyro_calibrated, acc_calibrated=args.acc_calibrated,
         )  # fmt: skip
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     if args.json:
-        out = {"filter": args.filter, "ideal": args.ideal, "gyro_calibrated": args.gyro_calibrated}
+        out = {"filter": args.filter, "ideal": args.ideal, "gyro_calibrated": args.gyro_calibrated,
+               "acc_calibrated": args.acc_calibrated}  # fmt: skip
         out["sessions"] = rows
         print(json.dumps(out, indent=2))
         return 0
     extra = f"; EKF overrides {', '.join(args.ekf)}" if args.ekf else ""
     extra += "; ideal sensor (no error model)" if args.ideal else ""
     extra += "; gyro calibrated on a separate recording of each sensor" if args.gyro_calibrated else ""
+    if args.acc_calibrated:
+        extra += "; accelerometer calibrated on a separate recording of each sensor"
     print(f"filter: {args.filter}; inclination error (deg), {args.duration:g} s sessions{extra}")
     print(f"{'kind':12s} {'seed':>4s} {'p99 motion':>10s} {'max >=2 s after':>15s} {'acc floor':>9s} "
           f"{'max':>6s} {'last 10 s':>9s} {'clipped a/g':>11s}")  # fmt: skip
@@ -334,7 +374,8 @@ def _stress_eval(args: argparse.Namespace) -> int:
         print(f"{r['kind']:12s} {r['seed']:4d} {r['p99_motion_deg']:10.2f} {r['max_after_deg']:15.2f} "
               f"{r['acc_floor_deg']:9.2f} {r['max_deg']:6.1f} {r['last_10s_mean_deg']:9.2f} "
               f"{r['clipped_acc']:6d}/{r['clipped_gyro']}"
-              f"{_cal_note(r) if args.gyro_calibrated else ''}")  # fmt: skip
+              f"{_cal_note(r) if args.gyro_calibrated else ''}"
+              f"{_acc_cal_note(r) if args.acc_calibrated else ''}")  # fmt: skip
     for kind in kinds:
         sel = [r for r in rows if r["kind"] == kind]
         p99 = np.array([r["p99_motion_deg"] for r in sel], float)
@@ -347,6 +388,60 @@ def _stress_eval(args: argparse.Namespace) -> int:
 def _cal_note(r: Mapping[str, object]) -> str:
     err = r["gyro_cal_error"]
     return f"  gyro calibration: {r['gyro_cal_failed'] or f'error {err:.4f}'}"
+
+
+def _acc_cal_note(r: Mapping[str, object]) -> str:
+    off, m = r["acc_cal_offset_error_mg"], r["acc_cal_matrix_error"]
+    return f"  acc calibration: {r['acc_cal_failed'] or f'offset error {off:.2f} mg, P {m:.4f}'}"
+
+
+def _acc_calibrate(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from hoov_edge.fusion import acccal
+
+    if args.min_rests < 9:
+        print("error: --min-rests must be >= 9 (the fit has nine unknowns)", file=sys.stderr)
+        return 2
+    rests, used, failed = [], [], []
+    for f in args.files:
+        try:
+            r = acccal.file_rests(f)
+        except (ValueError, OSError) as exc:  # CalibrationFailed is a ValueError
+            failed.append(f"{exc}")
+            continue
+        if len(r) == 0:
+            failed.append(f"{f}: no rest of >= 1 s")
+            continue
+        rests.append(r)
+        used.append(f"{f.name} ({len(r)} rests)")
+    for msg in failed:
+        print(f"skipped: {msg}", file=sys.stderr)
+    if not rests:
+        print("error: no file has a rest", file=sys.stderr)
+        return 1
+    try:
+        cal = acccal.fit_rests(
+            np.concatenate(rests), min_rests=args.min_rests, sources=tuple(f.name for f in args.files)
+        )
+    except acccal.CalibrationFailed as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    if args.out is not None:
+        acccal.save(cal, args.out)
+    if args.json:
+        print(json.dumps({"calibration": cal.to_dict(), "files": used, "skipped": failed}, indent=2))
+        return 0
+    m, o = np.array(cal.matrix), np.array(cal.offset) * 1000.0 / acccal.G
+    print(f"accelerometer calibration f_c = P (a - o) from {cal.rests} rests: {', '.join(used)}")
+    print(f"offset o: x {o[0]:+.2f} y {o[1]:+.2f} z {o[2]:+.2f} mg; scale x {100 * (1 / m[0, 0] - 1):+.3f} "
+          f"y {100 * (1 / m[1, 1] - 1):+.3f} z {100 * (1 / m[2, 2] - 1):+.3f} %; cross xy {m[0, 1]:+.4f} "
+          f"xz {m[0, 2]:+.4f} yz {m[1, 2]:+.4f}")  # fmt: skip
+    print(f"std: P {cal.std_matrix:.4f}, offset {1000 * cal.std_offset / acccal.G:.2f} mg; residual "
+          f"{1000 * cal.residual / acccal.G:.2f} mg; spread {cal.spread:.3f} (1/3 at best)")  # fmt: skip
+    if args.out is not None:
+        print(f"written: {args.out}")
+    return 0
 
 
 def _gyro_calibrate(args: argparse.Namespace) -> int:

@@ -97,12 +97,14 @@ def evaluate_file(
     orientation_sigma_deg: float = 1.0,
     config: EKFConfig | None = None,
     gyro_correction: object = None,
+    acc_correction: object = None,
 ) -> tuple[broad.OrientationErrors, NDArray]:
     """A file's orientation errors; the EKF of a session file (``.mcap``, read once) has its rails at the
     full scale the session states (``fusion.pipeline.fuse_config_for``, on the meta with its updates:
     ``record`` writes the HELLO's scales as one), as every other offline path, and its gyro is read
-    through the calibration the session states; ``gyro_correction`` (a 3x3 P) replaces that one and
-    applies to every file."""
+    and accelerometer through the calibrations the session states; ``gyro_correction`` (a 3x3 P) and
+    ``acc_correction`` (``(P, offset)``, :mod:`hoov_edge.fusion.acccal`) replace those and apply to every
+    file."""
     if Path(path).suffix.lower() == ".mcap":
         from hoov_edge.data.session import orientation_eval_arrays, read_session
         from hoov_edge.fusion.pipeline import FusionConfig, fuse_config_for
@@ -114,12 +116,18 @@ def evaluate_file(
             config = fc.ekf
         if gyro_correction is None:
             gyro_correction = fc.gyro_correction
+        if acc_correction is None:
+            acc_correction = fc.acc_correction
     else:
         t, gyro, acc, gt, mask = broad.read_any(path)
     if gyro_correction is not None:
         from hoov_edge.fusion import gyrocal
 
         gyro = gyrocal.apply(gyrocal.check_matrix(gyro_correction), gyro)
+    if acc_correction is not None:
+        from hoov_edge.fusion import acccal
+
+        acc = acccal.apply(acccal.check_correction(acc_correction), acc)
     q = run_filter(filt, t, gyro, acc, gt, orientation_hz, orientation_sigma_deg, config=config)
     return broad.orientation_errors(q, gt, mask, t), q
 
@@ -142,6 +150,11 @@ class StressRow(TypedDict):
     gyro_cal_error: float
     gyro_cal_std: float
     gyro_cal_failed: str
+    # acc_calibrated: the fit's largest offset error (mg) and entry error of P against the sensor's
+    # true ones (NaN when not calibrated); the failure message when the fit refused
+    acc_cal_offset_error_mg: float
+    acc_cal_matrix_error: float
+    acc_cal_failed: str
 
 
 #: the calibration recording of a stress seed's sensor is simulated with this seed offset (other motion)
@@ -165,6 +178,7 @@ def stress_eval(
     settle: float = 2.0,
     ideal: bool = False,
     gyro_calibrated: bool = False,
+    acc_calibrated: bool = False,
 ) -> list[StressRow]:
     """Inclination error of a filter on simulated stress sessions (``hoov_edge.sim.stress``), per session:
     p99 during the bouts, the largest error at rest from ``settle`` s after a bout, and the
@@ -174,11 +188,15 @@ def stress_eval(
     ``gyro_calibrated``: each session's gyro is read through the calibration
     (:func:`hoov_edge.fusion.gyrocal.fit`) of a simulated calibration recording of the same sensor
     (:func:`hoov_edge.sim.stress.simulate_gyro_calibration`: 180 s of other motion, an optical reference);
-    where the fit refuses, the session runs uncalibrated and the row says why."""
-    from hoov_edge.fusion import gyrocal
+    where the fit refuses, the session runs uncalibrated and the row says why. ``acc_calibrated``: the
+    same for the accelerometer, fitted (:func:`hoov_edge.fusion.acccal.fit_rests`) on a simulated recording
+    of the sensor rested in 24 poses (:func:`hoov_edge.sim.stress.simulate_acc_calibration`); the
+    accelerometer floor is then that of the corrected accelerometer."""
+    from hoov_edge.fusion import acccal, gyrocal
     from hoov_edge.sim.stress import (
         StressConfig,
         motion_masks,
+        simulate_acc_calibration,
         simulate_gyro_calibration,
         simulate_stress,
         stress_device,
@@ -202,6 +220,19 @@ def stress_eval(
                     cal_err = float(np.max(np.abs(cal.array - rec.true_correction)))
                     cal_std = cal.std_max
                     gyro = gyrocal.apply(cal.array, gyro)
+            acc_off_err, acc_m_err, acc_failed = math.nan, math.nan, ""
+            if acc_calibrated:
+                arec = simulate_acc_calibration(seed + CAL_SEED_OFFSET, stress_device(seed, scfg))
+                a_s = arec.session.imu
+                try:
+                    acal = acccal.fit_rests(acccal.find_rests(a_s.t, a_s.acc, a_s.gyro)[0])
+                except acccal.CalibrationFailed as exc:
+                    acc_failed = str(exc)
+                else:
+                    acc_off_err = float(np.max(np.abs(np.array(acal.offset) - arec.true_offset)))
+                    acc_off_err *= 1000.0 / acccal.G
+                    acc_m_err = float(np.max(np.abs(np.array(acal.matrix) - arec.true_matrix)))
+                    acc = acccal.apply(acal.correction, acc)
             q = run_filter(filt, t, gyro, acc, config=config)
             e = g.quat_canonical(g.quat_mul(gt, g.quat_conj(q)))
             incl = np.degrees(2.0 * np.arccos(np.clip(np.sqrt(e[:, 0] ** 2 + e[:, 2] ** 2), 0.0, 1.0)))
@@ -225,6 +256,9 @@ def stress_eval(
                     "gyro_cal_error": cal_err,
                     "gyro_cal_std": cal_std,
                     "gyro_cal_failed": cal_failed,
+                    "acc_cal_offset_error_mg": acc_off_err,
+                    "acc_cal_matrix_error": acc_m_err,
+                    "acc_cal_failed": acc_failed,
                 }
             )
     return rows

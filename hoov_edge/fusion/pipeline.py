@@ -33,8 +33,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hoov_edge import geometry as g
+from hoov_edge.fusion import acccal, gyrocal
 from hoov_edge.fusion import features as F
-from hoov_edge.fusion import gyrocal
 from hoov_edge.fusion import native as _native
 from hoov_edge.fusion.ekf import DEG, GRAVITY, EKFConfig, OrientationEKF
 from hoov_edge.fusion.mount import NOMINAL_MOUNT, MountConfig, MountEstimator
@@ -73,9 +73,24 @@ class FusionConfig:
     # the sensor's gyro calibration P (3x3 rows, symmetric, near identity; hoov_edge.fusion.gyrocal):
     # every gyro sample is read as P w before anything else; None: as measured
     gyro_correction: gyrocal.Matrix3 | None = None
+    # the sensor's accelerometer calibration (P rows, offset m/s^2; hoov_edge.fusion.acccal): every
+    # accelerometer sample is read as P (a - offset) before anything else; None: as measured
+    acc_correction: acccal.AccCorrection | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
+
+    def with_corrections(
+        self, gyro: gyrocal.Matrix3 | None, acc: acccal.AccCorrection | None
+    ) -> FusionConfig:
+        """This config with the sensor calibrations ``gyro`` / ``acc`` where it has none of its own (a
+        calibration given for a run wins over the one a session or a band states; None adds nothing)."""
+        out = self
+        if gyro is not None and out.gyro_correction is None:
+            out = replace(out, gyro_correction=gyro)
+        if acc is not None and out.acc_correction is None:
+            out = replace(out, acc_correction=acc)
+        return out
 
     def with_imu_ranges(self, acc_fs_g: float | None, gyro_fs_dps: float | None) -> FusionConfig:
         """This config with the EKF's rails at a sensor's full scale (accelerometer +-g, gyro +-dps; None
@@ -98,6 +113,7 @@ class FusionConfig:
             fixed_mount=None if d.get("fixed_mount") is None else tuple(d.pop("fixed_mount")),
             nominal_mount=None if d.get("nominal_mount") is None else tuple(d.pop("nominal_mount")),
             gyro_correction=_matrix_or_none(d.pop("gyro_correction", None)),
+            acc_correction=_acc_or_none(d.pop("acc_correction", None)),
             **{k: v for k, v in d.items() if k not in ("fixed_mount", "nominal_mount")},
         )
 
@@ -105,6 +121,11 @@ class FusionConfig:
 def _matrix_or_none(m: object, what: str = "gyro_correction") -> gyrocal.Matrix3 | None:
     """A gyro correction as three row tuples (checked: :func:`gyrocal.check_matrix`), or None."""
     return None if m is None else gyrocal.rows(gyrocal.check_matrix(m, what))
+
+
+def _acc_or_none(c: object, what: str = "acc_correction") -> acccal.AccCorrection | None:
+    """An accelerometer correction as (P rows, offset) (checked: :func:`acccal.check_correction`), or None."""
+    return None if c is None else acccal.check_correction(c, what)
 
 
 IMU_RANGE_KEYS = ("acc_full_scale_g", "gyro_full_scale_dps")  # meta.device: the sensor's +-g / +-dps
@@ -129,14 +150,15 @@ def imu_ranges_of(meta: object) -> tuple[float | None, float | None]:
 def fuse_config_for(meta: object, config: FusionConfig | None = None) -> FusionConfig:
     """``config`` (default: the defaults) for a session with ``meta``: the EKF's rails at the full scale
     the session states (the live runtime takes them from the band's HELLO), unchanged where it states
-    none, and the gyro calibration it states (``meta.device.gyro_correction``) unless ``config`` has
-    one. Every offline path (training windows, evaluation, the replay reference) fuses with this."""
+    none, and the gyro and accelerometer calibrations it states (``meta.device.gyro_correction``,
+    ``meta.device.acc_correction``) where ``config`` has none of its own. Every offline path (training
+    windows, evaluation, the replay reference) fuses with this."""
     cfg = (config or FusionConfig()).with_imu_ranges(*imu_ranges_of(meta))
-    p = gyro_correction_of(meta)
-    return cfg if p is None or cfg.gyro_correction is not None else replace(cfg, gyro_correction=p)
+    return cfg.with_corrections(gyro_correction_of(meta), acc_correction_of(meta))
 
 
 GYRO_CORRECTION_KEY = "gyro_correction"  # meta.device: the sensor's gyro calibration P (3 rows of 3)
+ACC_CORRECTION_KEY = "acc_correction"  # meta.device: {"matrix": P (3 rows of 3), "offset_m_s2": [3]}
 
 
 def gyro_correction_of(meta: object) -> gyrocal.Matrix3 | None:
@@ -145,6 +167,14 @@ def gyro_correction_of(meta: object) -> gyrocal.Matrix3 | None:
     dev = meta.get("device") if isinstance(meta, dict) else None
     m = dev.get(GYRO_CORRECTION_KEY) if isinstance(dev, dict) else None
     return _matrix_or_none(m, f"meta.device.{GYRO_CORRECTION_KEY}")
+
+
+def acc_correction_of(meta: object) -> acccal.AccCorrection | None:
+    """The accelerometer calibration a session states in ``meta.device.acc_correction`` (None where it
+    states none); ValueError for one that is not plausible (:func:`acccal.check_correction`)."""
+    dev = meta.get("device") if isinstance(meta, dict) else None
+    c = dev.get(ACC_CORRECTION_KEY) if isinstance(dev, dict) else None
+    return _acc_or_none(c, f"meta.device.{ACC_CORRECTION_KEY}")
 
 
 @dataclass(slots=True)
@@ -172,8 +202,8 @@ class ImuBlock:
     per-sample all-six-finite flags, None when every sample is finite; ``haptic``: the wristband's
     actuator ran during these samples (its IMU batch flag ``HAPTIC_ACTIVE``): no pinch event fires on
     them (:attr:`PinchDetector.inhibit <hoov_edge.fusion.pinch.PinchDetector.inhibit>`); ``corrected``:
-    the gyro calibration (``FusionConfig.gyro_correction``) the gyro columns have been read through by
-    :meth:`StreamingFusion.push_block` (None: as measured)."""
+    the sensor calibrations (``FusionConfig.gyro_correction``, ``acc_correction``) the columns have been
+    read through by :meth:`StreamingFusion.push_block` (None: as measured)."""
 
     __slots__ = ("corrected", "finite", "haptic", "imu", "recv_wall", "start", "t")
 
@@ -190,7 +220,7 @@ class ImuBlock:
         self.recv_wall = recv_wall
         self.start = 0
         self.haptic = False
-        self.corrected: object = None  # the gyro calibration imu's gyro columns were read through
+        self.corrected: object = None  # the calibrations imu's columns were read through
         self.finite: list[bool] | None = None
         if not all_finite:
             fin = np.isfinite(imu).all(axis=1)
@@ -317,6 +347,9 @@ class StreamingFusion:
         self._delay = cfg.resample.delay
         self._gyro_p = _matrix_or_none(cfg.gyro_correction)
         self._gyro_p_arr = None if self._gyro_p is None else np.array(self._gyro_p, np.float64)
+        self._acc_c = _acc_or_none(cfg.acc_correction)
+        # what a block read through both is marked with (ImuBlock.corrected); None: nothing to read through
+        self._calib = None if self._gyro_p is None and self._acc_c is None else (self._gyro_p, self._acc_c)
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
         self._nominal = None if cfg.nominal_mount is None else g.lq_normalize(_t4(cfg.nominal_mount))
         self._q_mount: tuple = self._fixed or self._nominal or (1.0, 0.0, 0.0, 0.0)
@@ -464,6 +497,8 @@ class StreamingFusion:
         gyro_t = (float(gyro[0]), float(gyro[1]), float(gyro[2]))  # type: ignore[index]
         if self._gyro_p is not None:
             gyro_t = gyrocal.apply_one(self._gyro_p, *gyro_t)
+        if self._acc_c is not None:
+            acc_t = acccal.apply_one(self._acc_c, *acc_t)
         self.stats["imu_samples"] += 1
         if self._pending:
             self._apply_due(t)
@@ -504,7 +539,7 @@ class StreamingFusion:
         Afterwards :attr:`last` is the last sample's result (with ``x`` None)."""
         if i0 >= i1:
             return 0
-        if self._gyro_p is not None and blk.corrected is not self._gyro_p:
+        if self._calib is not None and blk.corrected is not self._calib:
             self._correct(blk)
         t = blk.t
         if self._pending:
@@ -538,12 +573,15 @@ class StreamingFusion:
         return n
 
     def _correct(self, blk: ImuBlock) -> None:
-        """The block's gyro read through the calibration, once: a new array (a recorder keeping the old
-        one keeps the measured values), the same floats as :meth:`push_imu` gives each sample."""
+        """The block read through the calibrations, once: a new array (a recorder keeping the old one
+        keeps the measured values), the same floats as :meth:`push_imu` gives each sample."""
         imu = blk.imu.copy()
-        imu[:, 3:6] = gyrocal.apply(self._gyro_p_arr, imu[:, 3:6])
+        if self._gyro_p_arr is not None:
+            imu[:, 3:6] = gyrocal.apply(self._gyro_p_arr, imu[:, 3:6])
+        if self._acc_c is not None:
+            imu[:, 0:3] = acccal.apply(self._acc_c, imu[:, 0:3])
         blk.imu = imu
-        blk.corrected = self._gyro_p
+        blk.corrected = self._calib
 
     @property
     def last(self) -> ImuResult | None:
@@ -775,7 +813,7 @@ def fuse_session(
     h = sf.history
     return FusedStream(
         t=ti,
-        acc=acc,
+        acc=acc if sf._acc_c is None else acccal.apply(sf._acc_c, acc),  # the accelerometer the fusion read
         gyro=gyro if sf._gyro_p is None else gyrocal.apply(sf._gyro_p, gyro),  # the gyro the fusion read
         ekf_quat=o_q,
         wrist_quat=o_w,

@@ -230,7 +230,24 @@ def simulate_stress(
     rng, pos, ang, labels, r0, dev = _draw(seed, cfg)
     if device is not None:
         dev = device
-    t_true, t_rep = imu.sample_times(rng, dev, 0.0, cfg.duration)
+    meta_cfg: dict[str, object] = {**asdict(cfg), "rest": list(cfg.rest)}
+    return _record(rng, pos, ang, labels, r0, dev, cfg.duration, "sim-stress", seed, meta_cfg)
+
+
+def _record(
+    rng: np.random.Generator,
+    pos: list[_Channel],
+    ang: list[_Channel],
+    labels: list[Label],
+    r0: F64,
+    dev: imu.ImuDevice,
+    duration: float,
+    source: str,
+    seed: int,
+    config: dict[str, object],
+) -> Session:
+    """The session of a planned motion: sampled, through the sensor's error model, with ground truth."""
+    t_true, t_rep = imu.sample_times(rng, dev, 0.0, duration)
     rm, w, f = stress_kinematics(pos, ang, r0, t_true)
     acc_m, gyro_m, raw_a, raw_g = imu.apply_errors(rng, t_true, f, w, dev)
     q = geo.quat_canonical(geo.matrix_to_quat(rm))
@@ -241,11 +258,11 @@ def simulate_stress(
     meta: dict[str, object] = {
         "format": "hoov-session",
         "format_version": FORMAT_VERSION,
-        "source": "sim-stress",
+        "source": source,
         "seed": seed,
-        "config": {**asdict(cfg), "rest": list(cfg.rest)},
+        "config": config,
         "device": {**dev.to_meta(), "mount_quat_wrist": [1.0, 0.0, 0.0, 0.0]},
-        "duration_s": cfg.duration,
+        "duration_s": duration,
         "clipped_samples": {"acc": clip_a, "gyro": clip_g},
         "peak_true": {
             "acc_m_s2": float(np.max(np.abs(f))) if len(f) else 0.0,
@@ -295,8 +312,58 @@ def simulate_gyro_calibration(
     body = geo.quat_from_rotvec(_unit(rng) * float(rng.uniform(0.0, math.pi)))
     noise = geo.quat_from_rotvec(rng.normal(0.0, math.radians(ref_noise_deg), (len(ft), 3)))
     ref = geo.quat_mul(geo.quat_mul(q, body), noise)
-    _, s_, vt = np.linalg.svd(np.linalg.inv(device.gyro_M))
-    return GyroCalibrationRecording(s.imu.t, s.imu.gyro, ft, ref, vt.T @ np.diag(s_) @ vt)
+    return GyroCalibrationRecording(s.imu.t, s.imu.gyro, ft, ref, polar_factor(device.gyro_M))
+
+
+def polar_factor(m: F64) -> F64:
+    """The symmetric factor ``P`` of ``m^-1 = U P`` (``U`` a rotation): what a calibration against
+    gravity or a reference of unknown frame can find."""
+    _, s_, vt = np.linalg.svd(np.linalg.inv(m))
+    return np.asarray(vt.T @ np.diag(s_) @ vt, np.float64)
+
+
+@dataclass
+class AccCalibrationRecording:
+    """A recording of one sensor rested in many poses, with what a fit should find."""
+
+    session: Session
+    true_matrix: F64  # the symmetric factor P of the accelerometer's M^-1
+    true_offset: F64  # its zero-g offset, m/s^2
+
+
+def simulate_acc_calibration(
+    seed: int,
+    device: imu.ImuDevice,
+    poses: int = 24,
+    hold: tuple[float, float] = (2.5, 4.0),
+    turn: tuple[float, float] = (0.8, 1.5),
+) -> AccCalibrationRecording:
+    """The band set down in ``poses`` orientations drawn uniformly over all of them, each held still for
+    ``hold`` s (uniform) after a minimum-jerk turn of ``turn`` s from the last, recorded by ``device``
+    (its offsets, scale and cross-axis errors, noise). ``meta.source`` is ``"sim-acc-calibration"``."""
+    seed = int(seed)
+    rng = np.random.default_rng(np.random.SeedSequence([seed & 0xFFFFFFFF, seed >> 32, 0xACCA1]))
+    pos = [_Channel() for _ in range(3)]
+    ang = [_Channel() for _ in range(3)]
+    cur = np.zeros(3)
+    t = float(rng.uniform(*hold))
+    labels: list[Label] = []
+    for _ in range(poses):
+        # uniform over rotations: R = Rx(a) Ry(b) Rz(c) with a, c uniform and sin(b) uniform
+        a, b = rng.uniform(-math.pi, math.pi), math.asin(rng.uniform(-1.0, 1.0))
+        tgt = np.array([a, b, rng.uniform(-math.pi, math.pi)])
+        d = (tgt - cur + math.pi) % (2.0 * math.pi) - math.pi
+        dur = float(rng.uniform(*turn))
+        for k in range(3):
+            ang[k].step(t, dur, float(d[k]))
+        cur = cur + d
+        t1 = t + dur + float(rng.uniform(*hold))
+        labels.append(Label("acc-calibration-pose", t + dur, t1, {}))
+        t = t1
+    duration = t + 0.5
+    r0 = np.eye(3)
+    s = _record(rng, pos, ang, labels, r0, device, duration, "sim-acc-calibration", seed, {"poses": poses})
+    return AccCalibrationRecording(s, polar_factor(device.acc_M), np.array(device.acc_bias, np.float64))
 
 
 def motion_masks(session: Session, settle: float = 2.0) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
