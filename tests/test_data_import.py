@@ -715,12 +715,12 @@ def test_imu_full_scale_is_stated_and_fuses_with_those_rails(tmp_path: Path, cap
         assert "--imu-full-scale" in capsys.readouterr().err and not bad_out.exists()
 
 
-def test_gyro_calibration_is_stated_and_the_fusion_reads_through_it(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
-    """``--gyro-calibration FILE`` states the IMU's gyro calibration in ``meta.device``; the offline
-    fusion of that recording reads the gyro through it (its orientation differs from the plain
-    import's and equals the plain one evaluated with the same calibration); a damaged file is one clear
-    error and writes nothing."""
-    from hoov_edge.fusion import gyrocal
+def test_imu_calibrations_are_stated_and_the_fusion_reads_through_them(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``--gyro-calibration FILE --acc-calibration FILE`` state the IMU's calibrations in ``meta.device``;
+    the offline fusion of that recording reads the IMU through them (its orientation differs from the
+    plain import's and equals the plain one evaluated with the same calibrations); a damaged file is one
+    clear error and writes nothing."""
+    from hoov_edge.fusion import acccal, gyrocal
     from hoov_edge.fusion.orient_eval import evaluate_file
 
     arrays = _broad_arrays()
@@ -729,18 +729,23 @@ def test_gyro_calibration_is_stated_and_the_fusion_reads_through_it(tmp_path: Pa
     cal = gyrocal.GyroCalibration(matrix=((1.01, 0.003, 0.0), (0.003, 0.99, 0.0), (0.0, 0.0, 1.0)))
     cal_file = tmp_path / "band.json"
     gyrocal.save(cal, cal_file)
-    out, plain = tmp_path / "cal.mcap", tmp_path / "plain.mcap"
-    assert (
-        _import("broad", str(p), "-o", str(out), "--user", "broad-10", "--gyro-calibration", str(cal_file))
-        == 0
+    acal = acccal.AccCalibration(
+        matrix=((1.0, 0.002, 0.0), (0.002, 1.0, 0.0), (0.0, 0.0, 1.0)), offset=(0.1, 0.0, -0.1)
     )
+    acc_file = tmp_path / "acc.json"
+    acccal.save(acal, acc_file)
+    out, plain = tmp_path / "cal.mcap", tmp_path / "plain.mcap"
+    argv = ["--user", "broad-10", "--gyro-calibration", str(cal_file), "--acc-calibration", str(acc_file)]
+    assert _import("broad", str(p), "-o", str(out), *argv) == 0
     assert _import("broad", str(p), "-o", str(plain), "--user", "broad-10") == 0
     dev = read_session(out).meta["device"]
     assert dev["gyro_correction"] == [list(r) for r in cal.matrix]
+    assert dev["acc_correction"] == acccal.to_meta(acal.correction)
     _, q1 = evaluate_file(out)
     _, q0 = evaluate_file(plain)
-    _, q2 = evaluate_file(plain, gyro_correction=cal.matrix)
-    assert not np.array_equal(q1, q0) and np.array_equal(q1, q2)
+    _, q2 = evaluate_file(plain, gyro_correction=cal.matrix, acc_correction=acal.correction)
+    _, q3 = evaluate_file(plain, gyro_correction=cal.matrix)
+    assert not np.array_equal(q1, q0) and np.array_equal(q1, q2) and not np.array_equal(q1, q3)
     bad = tmp_path / "bad.json"
     bad.write_text(
         '{"format": "hoov-edge.gyro-calibration/1", "matrix": [[1, 0.5, 0], [0.5, 1, 0], [0, 0, 1]]}'

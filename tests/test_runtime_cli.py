@@ -21,18 +21,24 @@ def model_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_record_then_run_on_the_recording(
     tmp_path: Path, model_dir: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """``record`` (with a gyro calibration, which it states in the meta), then ``run --replay`` on it."""
-    from hoov_edge.fusion import gyrocal
-    from hoov_edge.fusion.pipeline import gyro_correction_of
+    """``record`` (with gyro and accelerometer calibrations, which it states in the meta), then ``run
+    --replay`` on it."""
+    from hoov_edge.fusion import acccal, gyrocal
+    from hoov_edge.fusion.pipeline import acc_correction_of, gyro_correction_of
 
     cal = gyrocal.GyroCalibration(matrix=((1.004, 0.001, 0.0), (0.001, 0.997, 0.0), (0.0, 0.0, 1.002)))
     gyrocal.save(cal, tmp_path / "band.json")
     out = tmp_path / "rec.mcap"
     argv = ["record", "--out", str(out), "--simulate", "--duration", "4", "--port", "0", "--seed", "3"]
-    rc = main([*argv, "--gyro-calibration", str(tmp_path / "band.json")])
+    acal = acccal.AccCalibration(matrix=((1.002, 0.0, 0.0), (0.0, 0.998, 0.0), (0.0, 0.0, 1.0)),
+                                 offset=(0.12, -0.05, 0.2))  # fmt: skip
+    acccal.save(acal, tmp_path / "acc.json")
+    rc = main([*argv, "--gyro-calibration", str(tmp_path / "band.json"), "--acc-calibration",
+               str(tmp_path / "acc.json")])  # fmt: skip
     assert rc == 0
     s = read_session(out)
     assert gyro_correction_of(s.meta) == cal.matrix
+    assert acc_correction_of(s.meta) == acal.correction
     assert len(s.imu) > 0.9 * 4 * 427 and s.imu.raw_acc is not None and s.imu.t_host is not None
     assert len(s.head) > 0.9 * 4 * 70 and len(s.hand) == len(s.head)
     assert np.all(np.diff(s.imu.t) > 0)
@@ -60,7 +66,7 @@ def test_run_with_a_damaged_model_is_one_clear_error(tmp_path: Path, model_dir: 
 def test_run_on_a_damaged_recording_is_one_clear_error(tmp_path: Path, model_dir: Path) -> None:
     """A file that is no session, a session whose stated full scale is not a number or whose gyro
     calibration is not one, a missing file: ``run --replay`` names the file and the reason, no
-    traceback; so does a damaged ``--gyro-calibration`` file."""
+    traceback; so does a damaged ``--gyro-calibration`` or ``--acc-calibration`` file."""
     from hoov_edge.data.session import write_session
     from hoov_edge.sim.generator import SimConfig, simulate_session
 
@@ -83,6 +89,13 @@ def test_run_on_a_damaged_recording_is_one_clear_error(tmp_path: Path, model_dir
     with pytest.raises(SystemExit, match=r"band\.json: not a gyro calibration file"):
         main(["run", "--model", str(model_dir), "--replay", str(bad_fs), "--gyro-calibration",
               str(tmp_path / "band.json"), "--port", "0", "--quiet"])  # fmt: skip
+    (tmp_path / "acc.json").write_text(
+        '{"format": "hoov-edge.acc-calibration/1", "matrix": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], '
+        '"offset_m_s2": [3.0, 0, 0]}'
+    )
+    with pytest.raises(SystemExit, match=r"acc\.json: an offset is 3\.000 m/s\^2 .*implausible"):
+        main(["run", "--model", str(model_dir), "--replay", str(bad_fs), "--acc-calibration",
+              str(tmp_path / "acc.json"), "--port", "0", "--quiet"])  # fmt: skip
 
 
 def test_help_lists_runtime_commands(capsys: pytest.CaptureFixture[str]) -> None:

@@ -271,26 +271,34 @@ def test_the_fusion_takes_its_rails_from_the_hello_as_offline_from_the_meta(engi
     assert not np.array_equal(plain.ekf_quat, fused.ekf_quat)
 
 
-def test_a_replay_reads_the_gyro_through_the_calibration_its_session_states(
+def test_a_replay_reads_the_imu_through_the_calibrations_its_session_states(
     engine: StepEngine, tmp_path: Path
 ) -> None:
-    """A session stating a gyro calibration (``meta.device.gyro_correction``): the replay's fusion reads
-    the gyro through it and equals the offline evaluation, which reads the meta; without it both give
-    other poses. ``record`` writes the runtime's calibration into the recording's meta."""
+    """A session stating gyro and accelerometer calibrations (``meta.device.gyro_correction``,
+    ``acc_correction``): the replay's fusion reads the IMU through them and equals the offline
+    evaluation, which reads the meta; without them both give other poses. ``record`` writes the
+    runtime's calibrations into the recording's meta."""
     from dataclasses import replace
 
     from hoov_edge.data.session import read_session
-    from hoov_edge.fusion.pipeline import gyro_correction_of
+    from hoov_edge.fusion.pipeline import acc_correction_of, gyro_correction_of
     from hoov_edge.runtime.pipeline import Pipeline
     from hoov_edge.runtime.recorder import Recorder
     from hoov_edge.transport.replay import ReplayTransport
 
     p_cal = [[1.008, 0.004, -0.003], [0.004, 0.992, 0.002], [-0.003, 0.002, 0.995]]
     base = simulate_session(13, SimConfig(duration=8.0))
-    short = replace(base, meta=dict(base.meta, device=dict(base.meta["device"], gyro_correction=p_cal)))
+    a_cal = {
+        "matrix": [[0.996, 0.002, 0.0], [0.002, 1.003, 0.0], [0.0, 0.0, 1.001]],
+        "offset_m_s2": [0.1, -0.2, 0.05],
+    }
+    device = dict(base.meta["device"], gyro_correction=p_cal, acc_correction=a_cal)
+    short = replace(base, meta=dict(base.meta, device=device))
     res = asyncio.run(replay_through_runtime(short, engine, speed=None))
     p = res.pipeline
     assert p.tracker.fusion.config.gyro_correction == tuple(tuple(r) for r in p_cal)
+    a_exp = (tuple(tuple(r) for r in a_cal["matrix"]), tuple(a_cal["offset_m_s2"]))
+    assert p.tracker.fusion.config.acc_correction == a_exp
     fused = offline_fused(short)
     _assert_model_poses_equal(p, offline_poses(engine, fused))
     plain = offline_fused(base)
@@ -300,7 +308,9 @@ def test_a_replay_reads_the_gyro_through_the_calibration_its_session_states(
     Pipeline(transport, recorder=rec)
     rec.device(transport.hello)
     rec.close()
-    assert gyro_correction_of(read_session(tmp_path / "rec.mcap").meta) == tuple(tuple(r) for r in p_cal)
+    meta = read_session(tmp_path / "rec.mcap").meta
+    assert gyro_correction_of(meta) == tuple(tuple(r) for r in p_cal)
+    assert acc_correction_of(meta) == a_exp
 
 
 def test_a_band_that_ignores_the_full_scale_config_is_given_up_on(engine: StepEngine) -> None:

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from hoov_edge.data.importers.core import Block
     from hoov_edge.evaluate.runner import Predictor
+    from hoov_edge.fusion.acccal import AccCorrection
     from hoov_edge.fusion.gyrocal import Matrix3
 
 FORMAT_HELP = """formats:
@@ -123,6 +124,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="the IMU's gyro calibration (`hoov-edge gyro-calibrate`): stated in the session, the fusion "
         "reads the gyro through it",
     )
+    p.add_argument(
+        "--acc-calibration",
+        type=Path,
+        metavar="FILE",
+        help="the IMU's accelerometer calibration (`hoov-edge acc-calibrate`): stated in the session, the "
+        "fusion reads the accelerometer through it",
+    )
     p.add_argument("--json", action="store_true", help="print the import report as JSON")
     p.add_argument(
         "--foxglove-rate", type=float, default=30.0, help="Hz of the Foxglove pose channels (0: none)"
@@ -171,6 +179,18 @@ def _foxglove(args: argparse.Namespace) -> int:
         return 2
     print(f"foxglove: {args.out}: {n} Foxglove messages ({'with' if pred else 'without'} HOOV's prediction)")
     return 0
+
+
+def _acc_calibration(path: Path | None) -> AccCorrection | None:
+    if path is None:
+        return None
+    from hoov_edge.data.importers.core import ImportFailed
+    from hoov_edge.fusion import acccal
+
+    try:
+        return acccal.load(path).correction
+    except ValueError as exc:
+        raise ImportFailed(str(exc)) from None
 
 
 def _gyro_calibration(path: Path | None) -> Matrix3 | None:
@@ -273,6 +293,7 @@ def _import(args: argparse.Namespace) -> int:
             foxglove_rate=args.foxglove_rate,
             imu_full_scale=_full_scale(args.imu_full_scale),
             gyro_correction=_gyro_calibration(args.gyro_calibration),
+            acc_correction=_acc_calibration(args.acc_calibration),
         )
         if args.block_rows < 16:
             raise ImportFailed("--block-rows must be >= 16")

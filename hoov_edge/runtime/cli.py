@@ -17,6 +17,7 @@ from hoov_edge.runtime import loop as event_loop
 
 if TYPE_CHECKING:
     from hoov_edge.data.session import Session
+    from hoov_edge.fusion.acccal import AccCorrection
     from hoov_edge.fusion.gyrocal import Matrix3
     from hoov_edge.headset.server import HeadsetServer
     from hoov_edge.runtime.engine import StepEngine
@@ -58,6 +59,14 @@ def _add_source(p: argparse.ArgumentParser, replay: bool = True) -> None:
         metavar="FILE",
         help="read the band's gyro through this calibration (`hoov-edge gyro-calibrate`; recorded in the "
         "session's meta). Default: none, or for --replay the one the session states",
+    )
+    p.add_argument(
+        "--acc-calibration",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="read the band's accelerometer through this calibration (`hoov-edge acc-calibrate`: offsets, "
+        "scale; recorded in the session's meta). Default: none, or for --replay the one the session states",
     )
     p.add_argument(
         "--knock-shake",
@@ -267,6 +276,7 @@ async def _run_live(
     from hoov_edge.runtime.live import Runtime
 
     correction = _gyro_correction(args)
+    acc_correction = _acc_correction(args)
     transport, session, cleanup = _transport(args)
     server = make_server(args, say=lambda m: print(m, file=sys.stderr))
     rt = Runtime(
@@ -275,7 +285,10 @@ async def _run_live(
         server=server,
         recorder=recorder,
         config=pipeline_config(
-            getattr(args, "pinch_mode", None), getattr(args, "imu_full_scale", None), correction
+            getattr(args, "pinch_mode", None),
+            getattr(args, "imu_full_scale", None),
+            correction,
+            acc_correction,
         ),
     )
     try:
@@ -383,9 +396,10 @@ def pipeline_config(
     pinch_mode: str | None = None,
     imu_full_scale: tuple[int, int] | None = None,
     gyro_correction: Matrix3 | None = None,
+    acc_correction: AccCorrection | None = None,
 ) -> PipelineConfig:
-    """The runtime's configuration with the command line's pinch mode, full scales and gyro calibration
-    (None: the defaults)."""
+    """The runtime's configuration with the command line's pinch mode, full scales and gyro and
+    accelerometer calibrations (None: the defaults)."""
     from dataclasses import replace
 
     from hoov_edge.runtime.pipeline import PipelineConfig
@@ -394,8 +408,7 @@ def pipeline_config(
     if pinch_mode is not None:
         fusion = cfg.tracker.fusion
         cfg.tracker.fusion = replace(fusion, pinch=replace(fusion.pinch, mode=pinch_mode))
-    if gyro_correction is not None:
-        cfg.tracker.fusion = replace(cfg.tracker.fusion, gyro_correction=gyro_correction)
+    cfg.tracker.fusion = cfg.tracker.fusion.with_corrections(gyro_correction, acc_correction)
     return cfg
 
 
@@ -408,6 +421,19 @@ def _gyro_correction(args: argparse.Namespace) -> Matrix3 | None:
 
     try:
         return gyrocal.load(path).matrix
+    except ValueError as exc:
+        raise SystemExit(f"error: {exc}") from None
+
+
+def _acc_correction(args: argparse.Namespace) -> AccCorrection | None:
+    """``--acc-calibration FILE`` read (one clear error for a damaged file), or None."""
+    path = getattr(args, "acc_calibration", None)
+    if path is None:
+        return None
+    from hoov_edge.fusion import acccal
+
+    try:
+        return acccal.load(path).correction
     except ValueError as exc:
         raise SystemExit(f"error: {exc}") from None
 

@@ -202,12 +202,15 @@ class Pipeline:
         self._ingest_error: Exception | None = None  # raised while merging a directly delivered message
         self.resampler: ImuResampler | None = None
         fusion = self.config.tracker.fusion
-        stated = getattr(transport, "gyro_correction", None)  # a replay's (its session's), as offline
-        if fusion.gyro_correction is None and stated is not None:
-            tracker_cfg = replace(self.config.tracker, fusion=replace(fusion, gyro_correction=stated))
-            self.config = replace(self.config, tracker=tracker_cfg)
+        # the calibrations a replay states (its session's), as offline, unless configured with its own
+        stated = fusion.with_corrections(
+            getattr(transport, "gyro_correction", None), getattr(transport, "acc_correction", None)
+        )
+        if stated is not fusion:
+            self.config = replace(self.config, tracker=replace(self.config.tracker, fusion=stated))
         if self.recorder is not None:
             self.recorder.gyro_correction = self.config.tracker.fusion.gyro_correction
+            self.recorder.acc_correction = self.config.tracker.fusion.acc_correction
         make = tracker_factory or Tracker
         self.tracker = make(engine=engine, config=self.config.tracker)
         self.stats = PipelineStats()

@@ -21,6 +21,7 @@ from hoov_edge._types import F64
 from hoov_edge.data.session import SessionWriter
 
 if TYPE_CHECKING:
+    from hoov_edge.fusion.acccal import AccCorrection
     from hoov_edge.fusion.gyrocal import Matrix3
     from hoov_edge.headset.protocol import Frame
     from hoov_edge.transport.codec import DeviceHello
@@ -41,6 +42,8 @@ class Recorder:
         self._changes = 0
         # the gyro calibration the runtime reads the band through (meta.device.gyro_correction), or None
         self.gyro_correction: Matrix3 | None = None
+        # the accelerometer calibration it reads the band through (meta.device.acc_correction), or None
+        self.acc_correction: AccCorrection | None = None
 
     def device(
         self, hello: DeviceHello | None, ranges: tuple[float | None, float | None] | None = None
@@ -68,6 +71,10 @@ class Recorder:
                 device[key] = int(v) if float(v).is_integer() else float(v)
         if self.gyro_correction is not None:
             device["gyro_correction"] = [list(r) for r in self.gyro_correction]
+        if self.acc_correction is not None:
+            from hoov_edge.fusion.acccal import to_meta
+
+            device["acc_correction"] = to_meta(self.acc_correction)
         if self._device_written:
             self._changes += 1
             device["full_scale_changes"] = self._changes

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 from hoov_edge.transport.codec import Message
 
 if TYPE_CHECKING:
+    from hoov_edge.fusion.acccal import AccCorrection
     from hoov_edge.fusion.gyrocal import Matrix3
 
 
@@ -93,6 +94,8 @@ class Transport(ABC):
     #: The gyro calibration the stream states (a replay: the session's ``meta.device.gyro_correction``,
     #: ``fusion.pipeline.gyro_correction_of``); the runtime reads the gyro through it unless given its own.
     gyro_correction: Matrix3 | None = None
+    #: The accelerometer calibration the stream states (a replay: ``meta.device.acc_correction``), as above.
+    acc_correction: AccCorrection | None = None
 
     def __init__(self, max_queue: int = 4096) -> None:
         self.stats = TransportStats()

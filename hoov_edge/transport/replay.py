@@ -179,10 +179,11 @@ class ReplayTransport(Transport):
             self.source = "session"
         self.session = session
         self.speed = speed
-        from hoov_edge.fusion.pipeline import gyro_correction_of, imu_ranges_of
+        from hoov_edge.fusion.pipeline import acc_correction_of, gyro_correction_of, imu_ranges_of
 
         self.imu_ranges = imu_ranges_of(getattr(session, "meta", None))
         self.gyro_correction = gyro_correction_of(getattr(session, "meta", None))
+        self.acc_correction = acc_correction_of(getattr(session, "meta", None))
         self.hello, self.batches, self.stream_offset = session_to_wire(session, samples_per_frame)
         self.hello_every_s = hello_every_s
         self._task: asyncio.Task[None] | None = None

@@ -50,6 +50,7 @@ from hoov_edge.data.importers import frames as fr
 from hoov_edge.data.session import SessionWriter
 
 if TYPE_CHECKING:
+    from hoov_edge.fusion.acccal import AccCorrection
     from hoov_edge.fusion.gyrocal import Matrix3
 
 F64 = NDArray[np.float64]
@@ -108,6 +109,9 @@ class ImportOptions:
     imu_full_scale: tuple[float, float] | None = None
     # the IMU's gyro calibration P (3 rows of 3; hoov_edge.fusion.gyrocal): meta.device.gyro_correction
     gyro_correction: Matrix3 | None = None
+    # its accelerometer calibration (P rows, offset m/s^2; hoov_edge.fusion.acccal):
+    # meta.device.acc_correction
+    acc_correction: AccCorrection | None = None
     extra_meta: dict[str, object] = field(default_factory=dict)
 
 
@@ -651,6 +655,17 @@ def write_recording(
         device[GYRO_CORRECTION_KEY] = [[float(v) for v in r] for r in opts.gyro_correction]
         try:
             gyro_correction_of(session_meta)
+        except ValueError as exc:
+            raise ImportFailed(str(exc)) from None
+    if opts.acc_correction is not None:
+        from hoov_edge.fusion.acccal import to_meta
+        from hoov_edge.fusion.pipeline import ACC_CORRECTION_KEY, acc_correction_of
+
+        device = session_meta["device"]
+        assert isinstance(device, dict)
+        device[ACC_CORRECTION_KEY] = to_meta(opts.acc_correction)
+        try:
+            acc_correction_of(session_meta)
         except ValueError as exc:
             raise ImportFailed(str(exc)) from None
     if synth is not None:
