@@ -138,14 +138,15 @@ def find_rests(
     gyro: F64,
     window: float = 0.5,
     min_rest: float = 1.0,
-    acc_std_max: float = 0.05,
+    acc_std_max: float = 0.2,
     gyro_std_max: float = 0.02,
     gyro_max: float = 0.1,
     acc_range: float = 8.0 * G,
 ) -> tuple[F64, F64]:
     """The rests of a stream: (mean specific force (R, 3) m/s^2, duration (R,) s). A window of ``window`` s
     is still when each axis of the accelerometer varies by at most ``acc_std_max`` m/s^2 (1 sigma; the
-    LSM6DSOX's noise is ~0.015, a hand held still ~0.03) and of the gyro by ``gyro_std_max`` rad/s, its
+    LSM6DSOX's noise is ~0.015, BROAD's sensor's ~0.065 at rest) and of the gyro by ``gyro_std_max`` rad/s
+    (both ~0.002 at rest, >= 0.01 in a hand held still), its
     mean rate is below ``gyro_max`` rad/s (bias included), and it holds no sample that is non-finite or
     at 98 % of ``acc_range``; consecutive still windows form one rest, kept when at least ``min_rest`` s
     long."""
