@@ -1219,7 +1219,7 @@ static PyObject *x_row(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize
 }
 
 /* ==================================================================== the head-pose spline */
-#define KERNEL_ABI 7 /* hoov_edge.fusion.native.KERNEL_ABI */
+#define KERNEL_ABI 8 /* hoov_edge.fusion.native.KERNEL_ABI */
 #define HEAD_MAX 256 /* frames; ResampleConfig.buffer must not exceed it (checked at construction) */
 enum { H_OK = 0, H_EXTRAPOLATED = 1, H_HELD = 2, H_NONE = 3 };
 
@@ -1568,6 +1568,60 @@ static PyObject *x_rows(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssiz
     Py_RETURN_NONE;
 }
 
+/* read_through(src, dst, gyro_p, acc_c): the IMU rows of ``src`` (float64 (N, 6): acc | gyro) read through
+ * the sensor calibrations into ``dst`` (the same shape): gyro ``P w`` with ``gyro_p`` the 9 entries of P
+ * row by row, acc ``P (a - o)`` with ``acc_c`` the 9 entries of its P then the 3 offsets (m/s^2); None
+ * copies that half as it is. Each output is ((p_i0 v0 + p_i1 v1) + p_i2 v2), the order of
+ * gyrocal.apply / acccal.apply, so the floats are theirs. */
+static void affine3(const double *p, const double *o, const double *x, double *y)
+{
+    double v[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]};
+    for (int i = 0; i < 3; i++)
+        y[i] = (p[3 * i] * v[0] + p[3 * i + 1] * v[1]) + p[3 * i + 2] * v[2];
+}
+
+static PyObject *read_through(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize_t nargs)
+{
+    double gp[9], ac[12];
+    const double zero[3] = {0.0, 0.0, 0.0};
+    if (nargs_is(nargs, 4, "read_through") < 0)
+        return NULL;
+    int has_g = args[2] != Py_None, has_a = args[3] != Py_None;
+    if ((has_g && vec_arg(args[2], gp, 9, "read_through gyro_p") < 0) ||
+        (has_a && vec_arg(args[3], ac, 12, "read_through acc_c") < 0))
+        return NULL;
+    Py_buffer bs, bd;
+    if (PyObject_GetBuffer(args[0], &bs, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+        return NULL;
+    Py_ssize_t n = bs.len / (6 * (Py_ssize_t)sizeof(double));
+    if (bs.format == NULL || strcmp(bs.format, "d") != 0 || bs.len != n * 6 * (Py_ssize_t)sizeof(double)) {
+        PyErr_SetString(PyExc_ValueError, "read_through src: need contiguous float64 rows of 6");
+        PyBuffer_Release(&bs);
+        return NULL;
+    }
+    if (get_buf(args[1], &bd, 6 * n, "d", 1, "read_through dst") < 0) {
+        PyBuffer_Release(&bs);
+        return NULL;
+    }
+    const double *src = (const double *)bs.buf;
+    double *dst = (double *)bd.buf;
+    for (Py_ssize_t k = 0; k < n; k++) {
+        const double *a = src + 6 * k;
+        double *o = dst + 6 * k;
+        if (has_a)
+            affine3(ac, ac + 9, a, o);
+        else
+            memcpy(o, a, 3 * sizeof(double));
+        if (has_g)
+            affine3(gp, zero, a + 3, o + 3);
+        else
+            memcpy(o + 3, a + 3, 3 * sizeof(double));
+    }
+    PyBuffer_Release(&bs);
+    PyBuffer_Release(&bd);
+    Py_RETURN_NONE;
+}
+
 /* ===================================================================================== module */
 static PyObject *q_mul_py(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize_t nargs)
 {
@@ -1589,6 +1643,8 @@ static PyMethodDef module_methods[] = {
      "fuse_block(ekf, head, pinch, t, imu, out, i0, i1, q_mount, delay, due, hist, hn) -> (n, hn, events)"},
     {"x_rows", (PyCFunction)(void (*)(void))x_rows, METH_FASTCALL,
      "x_rows(origin, fr, imu, fused, i0, i1, x): X rows of fused samples i0..i1-1 into x (float32)"},
+    {"read_through", (PyCFunction)(void (*)(void))read_through, METH_FASTCALL,
+     "read_through(src, dst, gyro_p, acc_c): IMU rows through the gyro / accelerometer calibrations"},
     {NULL, NULL, 0, NULL},
 };
 

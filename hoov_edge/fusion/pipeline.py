@@ -350,6 +350,11 @@ class StreamingFusion:
         self._acc_c = _acc_or_none(cfg.acc_correction)
         # what a block read through both is marked with (ImuBlock.corrected); None: nothing to read through
         self._calib = None if self._gyro_p is None and self._acc_c is None else (self._gyro_p, self._acc_c)
+        # the compiled form of _correct (the same floats) and its flat arguments
+        self._read_through = None if mod is None else getattr(mod, "read_through", None)
+        self._gyro_flat = None if self._gyro_p is None else tuple(v for r in self._gyro_p for v in r)
+        c = self._acc_c
+        self._acc_flat = None if c is None else (*(v for r in c[0] for v in r), *c[1])
         self._fixed = None if cfg.fixed_mount is None else g.lq_normalize(_t4(cfg.fixed_mount))
         self._nominal = None if cfg.nominal_mount is None else g.lq_normalize(_t4(cfg.nominal_mount))
         self._q_mount: tuple = self._fixed or self._nominal or (1.0, 0.0, 0.0, 0.0)
@@ -575,11 +580,15 @@ class StreamingFusion:
     def _correct(self, blk: ImuBlock) -> None:
         """The block read through the calibrations, once: a new array (a recorder keeping the old one
         keeps the measured values), the same floats as :meth:`push_imu` gives each sample."""
-        imu = blk.imu.copy()
-        if self._gyro_p_arr is not None:
-            imu[:, 3:6] = gyrocal.apply(self._gyro_p_arr, imu[:, 3:6])
-        if self._acc_c is not None:
-            imu[:, 0:3] = acccal.apply(self._acc_c, imu[:, 0:3])
+        if self._read_through is not None:
+            imu = np.empty_like(blk.imu, order="C")
+            self._read_through(blk.imu, imu, self._gyro_flat, self._acc_flat)
+        else:
+            imu = blk.imu.copy()
+            if self._gyro_p_arr is not None:
+                imu[:, 3:6] = gyrocal.apply(self._gyro_p_arr, imu[:, 3:6])
+            if self._acc_c is not None:
+                imu[:, 0:3] = acccal.apply(self._acc_c, imu[:, 0:3])
         blk.imu = imu
         blk.corrected = self._calib
 
