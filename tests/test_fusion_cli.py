@@ -88,7 +88,8 @@ def test_bench_fusion_prints_figures(capsys: pytest.CaptureFixture[str]) -> None
     )
     out = json.loads(capsys.readouterr().out)
     for k in ("stream_ekf_us_per_sample", "stream_features_us_per_sample", "stream_pinch_us_per_sample",
-              "stream_total_pipeline_us_per_sample", "batch_ekf_samples_per_s"):  # fmt: skip
+              "stream_total_pipeline_us_per_sample", "stream_block_us_per_sample",
+              "stream_block_calibrated_us_per_sample", "batch_ekf_samples_per_s"):  # fmt: skip
         assert out[k] > 0
         if k.startswith("stream_"):  # the Python kernels are timed too, for comparison
             assert out[f"python_{k}"] > 0

@@ -16,7 +16,7 @@ from hoov_edge.fusion import features as F
 from hoov_edge.fusion import native
 from hoov_edge.fusion.ekf import OrientationEKF, run_batch
 from hoov_edge.fusion.pinch import PinchDetector
-from hoov_edge.fusion.pipeline import StreamingFusion
+from hoov_edge.fusion.pipeline import FUSED_COLS, FusionConfig, ImuBlock, StreamingFusion
 
 FS = 427.0
 
@@ -44,6 +44,7 @@ def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -
         if nat and native.kernels() is None:
             continue
         out.update(_stream_bench(prefix, nat, t, gyro, acc))
+        out.update(_block_bench(prefix, nat, t, gyro, acc))
     # batch EKF: B streams, one after the other (compiled where built)
     rng = np.random.default_rng(1)
     tb = np.tile(np.arange(batch_steps) / FS, (batch, 1))
@@ -56,6 +57,38 @@ def run_bench(samples: int = 20000, batch: int = 4096, batch_steps: int = 200) -
     out["batch_ekf_samples_per_s"] = batch * batch_steps / dt
     out.update(fuse_session_speed(duration=min(20.0, max(2.0, samples / FS))))
     return out
+
+
+# a gyro and an accelerometer calibration of the LSM6DSOX class (per-mille scale and cross-axis, 10-20 mg)
+_GYRO_P = ((1.006, 0.004, -0.002), (0.004, 0.993, 0.001), (-0.002, 0.001, 0.991))
+_ACC_C = (((0.995, 0.003, 0.0), (0.003, 1.004, -0.002), (0.0, -0.002, 1.001)), (0.15, -0.08, 0.19))
+
+
+def _block_bench(prefix: str, nat: bool, t: list, gyro: list, acc: list, rounds: int = 3) -> dict[str, float]:
+    """``push_block`` over 4-sample blocks (a wristband frame) without and with both sensor calibrations,
+    alternating ``rounds`` times, best of each: what reading the IMU through the calibrations costs."""
+    imu = np.concatenate([np.array(acc), np.array(gyro)], axis=1)
+    best = {"plain": math.inf, "calibrated": math.inf}
+    configs = {
+        "plain": FusionConfig(),
+        "calibrated": FusionConfig(gyro_correction=_GYRO_P, acc_correction=_ACC_C),
+    }
+    n = (len(t) // 4) * 4
+    for _ in range(rounds):
+        for name, cfg in configs.items():
+            sf = StreamingFusion(cfg, native=nat)
+            blocks = [ImuBlock(t[a : a + 4], imu[a : a + 4]) for a in range(0, n, 4)]
+            out = np.empty((4, FUSED_COLS))
+            t0 = _clock()
+            for b in blocks:
+                k = 0
+                while k < 4:
+                    k += sf.push_block(b, k, 4, out)
+            best[name] = min(best[name], (_clock() - t0) / n * 1e6)
+    return {
+        f"{prefix}_block_us_per_sample": best["plain"],
+        f"{prefix}_block_calibrated_us_per_sample": best["calibrated"],
+    }
 
 
 def _stream_bench(prefix: str, nat: bool, t: list, gyro: list, acc: list) -> dict[str, float]:
