@@ -109,6 +109,22 @@ def test_a_large_tilt_error_is_corrected_at_rest() -> None:
     assert incl < 0.2
 
 
+def test_the_fast_rest_detector_corrects_the_tilt_within_2_s_of_a_long_bout() -> None:
+    """Oscillation seed 27 (a 38 s bout that ends 2.8 deg off), both sensors calibrated: with the fast rest
+    detector (rest_fast_tau 0.25 s) the largest error from 2 s after the bout is below 1 deg; with both
+    detectors on the bias measurement's 0.5 s low-passes (the filter before it) it is above 2 deg. The p99
+    in motion is the same either way (the detector acts at rest only)."""
+    from dataclasses import replace
+
+    fast = stress_eval([27], ("oscillation",), 60.0, gyro_calibrated=True, acc_calibrated=True)[0]
+    slow_cfg = replace(EKFConfig(), rest_fast_tau=EKFConfig().rest_tau)
+    slow = stress_eval(
+        [27], ("oscillation",), 60.0, config=slow_cfg, gyro_calibrated=True, acc_calibrated=True
+    )[0]
+    assert fast["max_after_deg"] < 1.0 < 2.0 < slow["max_after_deg"]
+    assert abs(fast["p99_motion_deg"] - slow["p99_motion_deg"]) < 0.01
+
+
 def test_stress_eval_command(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["stress-eval", "--kinds", "flick", "--seeds", "3", "--duration", "20", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

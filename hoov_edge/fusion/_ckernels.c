@@ -201,7 +201,7 @@ static int vec_arg(PyObject *o, double *out, Py_ssize_t n, const char *what)
 enum {
     C_GYRO_NOISE, C_GYRO_SCALE_NOISE, C_ACC_NOISE, C_ACC_DYN_GAIN, C_ACC_RATE_GAIN, C_ACC_CLIP_GAIN,
     C_CLIP_HOLD, C_ACC_CLIP_IN, C_DYN_TAU, C_INNOV_GATE, C_ACC_TAU, C_ACC_TAU_REST, C_REST_FAST_T, C_ACC_NOISE_REST, C_BIAS_DYN_MAX,
-    C_BIAS_RATE_MAX, C_UPDATE_INTERVAL, C_REST_RATE, C_BIAS_WALK, C_BIAS_INIT_SIGMA, C_BIAS_CLIP, C_REST_GYRO_TH, C_REST_ACC_TH, C_REST_TAU, C_REST_MIN_T, C_REST_BIAS_SIGMA, C_ACC_RANGE,
+    C_BIAS_RATE_MAX, C_UPDATE_INTERVAL, C_REST_RATE, C_BIAS_WALK, C_BIAS_INIT_SIGMA, C_BIAS_CLIP, C_REST_GYRO_TH, C_REST_ACC_TH, C_REST_TAU, C_REST_FAST_TAU, C_REST_MIN_T, C_REST_BIAS_SIGMA, C_ACC_RANGE,
     C_GYRO_RANGE, C_MAX_DT, C_GAP_RATE_SIGMA, C_INIT_TILT_SIGMA, C_INIT_YAW_SIGMA, C_RESET_ANGLE,
     C_COS_HALF_RESET, C_NCFG
 };
@@ -215,6 +215,7 @@ enum {
 
 typedef struct {
     double q[4], b[3], p[36], sa[9], qa, sdt, glp[3], alp[3], awl[3], r[9], dlp, t, t_upd, wlp, clp, rest_t, t_clip;
+    double gfl[3], afl[3], rest_ft; /* the fast rest detector (ekf.EKFConfig.rest_fast_tau) */
     int init;
     long long st[S_NSTATS];
 } EkfState;
@@ -230,6 +231,7 @@ static void ekf_reset_state(EkfState *s)
     memset(s, 0, sizeof(*s));
     s->q[0] = 1.0;
     s->alp[1] = GRAVITY;
+    s->afl[1] = GRAVITY;
     s->awl[1] = GRAVITY;
     s->r[0] = 1.0;
     s->r[4] = 1.0;
@@ -427,7 +429,7 @@ static void measure(EkfState *s, const double *c)
     double an = op_max(sqrt(awl[0] * awl[0] + awl[1] * awl[1] + awl[2] * awl[2]), 1e-6);
     double r1 = awl[0] / an;
     double r2 = awl[2] / an;
-    double sig = s->rest_t >= c[C_REST_FAST_T] ? c[C_ACC_NOISE_REST] : c[C_ACC_NOISE];
+    double sig = s->rest_ft >= c[C_REST_FAST_T] ? c[C_ACC_NOISE_REST] : c[C_ACC_NOISE];
     sig = sig + c[C_ACC_DYN_GAIN] * (s->dlp / GRAVITY) + c[C_ACC_RATE_GAIN] * s->wlp +
           c[C_ACC_CLIP_GAIN] * s->clp;
     double var = sig * sig;
@@ -439,7 +441,7 @@ static void measure(EkfState *s, const double *c)
     double i12 = -s12 / det;
     double i22 = s11 / det;
     double d2 = r1 * (i11 * r1 + i12 * r2) + r2 * (i12 * r1 + i22 * r2);
-    if (d2 > c[C_INNOV_GATE] && s->rest_t < c[C_REST_FAST_T]) { /* innovation covariance scaled onto the gate: partial correction */
+    if (d2 > c[C_INNOV_GATE] && s->rest_ft < c[C_REST_FAST_T]) { /* innovation covariance scaled onto the gate: partial correction */
         s->st[S_ACC_INNOV_SCALED] += 1;
         double f = c[C_INNOV_GATE] / d2;
         i11 = i11 * f;
@@ -507,6 +509,8 @@ static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3]
         init_p(c, 0.0 * t, s->p);
         memcpy(s->glp, gyr, 3 * sizeof(double));
         memcpy(s->alp, acc, 3 * sizeof(double));
+        memcpy(s->gfl, gyr, 3 * sizeof(double));
+        memcpy(s->afl, acc, 3 * sizeof(double));
         memcpy(s->awl, aw0, sizeof(aw0));
         s->t_upd = t;
         s->t = t;
@@ -557,6 +561,26 @@ static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3]
                 dax * dax + day * day + daz * daz < c[C_REST_ACC_TH] * c[C_REST_ACC_TH] &&
                 fabs(glp[0]) < bc && fabs(glp[1]) < bc && fabs(glp[2]) < bc && !(gsat || asat || gap);
     s->rest_t = still ? s->rest_t + dt : 0.0;
+    /* the fast rest detector: the same test on low-passes of rest_fast_tau */
+    alpha = dt / (c[C_REST_FAST_TAU] + dt);
+    double gfl[3], afl[3];
+    gfl[0] = s->gfl[0] + alpha * (gx - s->gfl[0]);
+    gfl[1] = s->gfl[1] + alpha * (gy - s->gfl[1]);
+    gfl[2] = s->gfl[2] + alpha * (gz - s->gfl[2]);
+    afl[0] = s->afl[0] + alpha * (ax - s->afl[0]);
+    afl[1] = s->afl[1] + alpha * (ay - s->afl[1]);
+    afl[2] = s->afl[2] + alpha * (az - s->afl[2]);
+    dgx = gx - gfl[0];
+    dgy = gy - gfl[1];
+    dgz = gz - gfl[2];
+    dax = ax - afl[0];
+    day = ay - afl[1];
+    daz = az - afl[2];
+    int still_fast = was_init &&
+                     dgx * dgx + dgy * dgy + dgz * dgz < c[C_REST_GYRO_TH] * c[C_REST_GYRO_TH] &&
+                     dax * dax + day * day + daz * daz < c[C_REST_ACC_TH] * c[C_REST_ACC_TH] &&
+                     fabs(gfl[0]) < bc && fabs(gfl[1]) < bc && fabs(gfl[2]) < bc && !(gsat || asat || gap);
+    s->rest_ft = still_fast ? s->rest_ft + dt : 0.0;
     /* motion measures for the noise adaptation and the bias gating (low-passed over dyn_tau) */
     double an = sqrt(ax * ax + ay * ay + az * az);
     double dyn = asat ? c[C_ACC_RANGE] : fabs(an - GRAVITY);
@@ -565,7 +589,7 @@ static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3]
     s->wlp = s->wlp + gamma * (sqrt(wn2) - s->wlp);
     /* world-frame low-passed specific force: every sample, a clipped one at its measured value unless
      * acc_clip_in is 0 (ekf._step); clipped ones are also remembered in clp */
-    double tau = s->rest_t >= c[C_REST_FAST_T] ? c[C_ACC_TAU_REST] : c[C_ACC_TAU];
+    double tau = s->rest_ft >= c[C_REST_FAST_T] ? c[C_ACC_TAU_REST] : c[C_ACC_TAU];
     double beta = dt / (tau + dt);
     s->clp = s->clp + beta * ((asat ? 1.0 : 0.0) - s->clp);
     if (asat)
@@ -585,6 +609,8 @@ static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3]
     memcpy(s->r, rn, sizeof(rn));
     memcpy(s->glp, glp, sizeof(glp));
     memcpy(s->alp, alp, sizeof(alp));
+    memcpy(s->gfl, gfl, sizeof(gfl));
+    memcpy(s->afl, afl, sizeof(afl));
     s->t = t;
     s->init = 1;
     if (was_init && t - s->t_upd >= c[C_UPDATE_INTERVAL])
@@ -681,8 +707,9 @@ static PyObject *Ekf_ori_update(EkfObject *self, PyObject *const *args, Py_ssize
     Py_RETURN_NONE;
 }
 
-/* state as (floats, init, stats): q4 b3 p36 sa9 qa sdt glp3 alp3 awl3 r9 dlp t t_upd wlp clp rest_t t_clip */
-#define EKF_NFLOAT (4 + 3 + 36 + 9 + 2 + 3 + 3 + 3 + 9 + 7)
+/* state as (floats, init, stats): q4 b3 p36 sa9 qa sdt glp3 alp3 awl3 r9 dlp t t_upd wlp clp rest_t t_clip
+ * gfl3 afl3 rest_ft */
+#define EKF_NFLOAT (4 + 3 + 36 + 9 + 2 + 3 + 3 + 3 + 9 + 7 + 7)
 
 static void ekf_pack(const EkfState *s, double *f)
 {
@@ -704,6 +731,9 @@ static void ekf_pack(const EkfState *s, double *f)
     *o++ = s->clp;
     *o++ = s->rest_t;
     *o++ = s->t_clip;
+    memcpy(o, s->gfl, sizeof(s->gfl)), o += 3;
+    memcpy(o, s->afl, sizeof(s->afl)), o += 3;
+    *o++ = s->rest_ft;
 }
 
 static void ekf_unpack(EkfState *s, const double *f)
@@ -726,6 +756,9 @@ static void ekf_unpack(EkfState *s, const double *f)
     s->clp = *o++;
     s->rest_t = *o++;
     s->t_clip = *o++;
+    memcpy(s->gfl, o, sizeof(s->gfl)), o += 3;
+    memcpy(s->afl, o, sizeof(s->afl)), o += 3;
+    s->rest_ft = *o++;
 }
 
 static PyObject *Ekf_export(EkfObject *self, PyObject *Py_UNUSED(ignored))
@@ -1219,7 +1252,7 @@ static PyObject *x_row(PyObject *Py_UNUSED(mod), PyObject *const *args, Py_ssize
 }
 
 /* ==================================================================== the head-pose spline */
-#define KERNEL_ABI 8 /* hoov_edge.fusion.native.KERNEL_ABI */
+#define KERNEL_ABI 9 /* hoov_edge.fusion.native.KERNEL_ABI */
 #define HEAD_MAX 256 /* frames; ResampleConfig.buffer must not exceed it (checked at construction) */
 enum { H_OK = 0, H_EXTRAPOLATED = 1, H_HELD = 2, H_NONE = 3 };
 

@@ -22,13 +22,14 @@ db]`` with covariance ``P`` (6x6), ``q_true = exp(dtheta) * q``.
   (``acc_rate_gain``) and clipped share (``acc_clip_gain``). An innovation beyond the chi^2 gate
   (``innov_gate``, 2 dof) scales the innovation covariance until it sits on the gate: a partial
   correction, never a refusal, so no gate can lock the correction out. While the sensor is still
-  (rest detector, ``rest_fast_t``) the low-pass runs with ``acc_tau_rest``. The low-pass state is rotated
-  with every attitude correction.
+  (the fast rest detector: the rest test below on low-passes of ``rest_fast_tau``, for ``rest_fast_t``)
+  the low-pass runs with ``acc_tau_rest`` and the noise is ``acc_noise_rest``. The low-pass state is
+  rotated with every attitude correction.
 * Bias learning only where the motion allows it: at rest (below) and from gravity updates while the
   low-passed ``| |a| - g |`` and ``|w|`` stay below ``bias_dyn_max`` / ``bias_rate_max``; otherwise the
   gain's bias rows are zero (the covariance update is then the Joseph form's).
-* Rest detection (VQF-style: gyro and accel close to their low-passed values for ``rest_min_t``): the
-  low-passed gyro is a direct measurement of the bias (all three axes).
+* Rest detection (VQF-style: gyro and accel close to their low-passed values, over ``rest_tau``, for
+  ``rest_min_t``): the low-passed gyro is a direct measurement of the bias (all three axes).
 * ``update_orientation(q_meas, sigma)``: absolute orientation (the headset's hand orientation times the
   strap mount), makes yaw and every bias axis observable; residuals above ``reset_angle`` reset the
   attitude to the measurement.
@@ -87,6 +88,9 @@ class EKFConfig:
     rest_gyro_th: float = 2.0 * DEG  # rad/s, |w - lp(w)| below -> rest candidate
     rest_acc_th: float = 0.5  # m/s^2, |a - lp(a)| below -> rest candidate
     rest_tau: float = 0.5  # s, low-pass time constant of the rest detector
+    # s, the same of the fast rest detector: the one rest_fast_t counts on (the bias measurement keeps
+    # rest_tau's); with rest_tau's value both detectors are one
+    rest_fast_tau: float = 0.25
     rest_min_t: float = 1.5  # s of rest before the bias is measured
     rest_bias_sigma: float = 0.02 * DEG  # rad/s, noise of the rest bias measurement (per sample)
     acc_range: float = 8.0 * GRAVITY  # m/s^2 full scale; |a_i| >= 0.98 * range is saturation
@@ -130,8 +134,8 @@ class EKFState:
     """Filter state (Python floats and tuples; ``to_native`` / ``from_native``: the compiled layout)."""
 
     __slots__ = (
-        "alp", "awl", "b", "clp", "dlp", "glp", "init", "p", "q", "qa", "r", "rest_t", "sa", "sdt", "stats",
-        "t", "t_clip", "t_upd", "wlp",
+        "afl", "alp", "awl", "b", "clp", "dlp", "gfl", "glp", "init", "p", "q", "qa", "r", "rest_ft",
+        "rest_t", "sa", "sdt", "stats", "t", "t_clip", "t_upd", "wlp",
     )  # fmt: skip
 
     def __init__(self) -> None:
@@ -152,7 +156,10 @@ class EKFState:
         self.t: float = 0.0
         self.t_upd: float = 0.0
         self.init: bool = False
-        self.rest_t: float = 0.0
+        self.rest_t: float = 0.0  # s of stillness (rest detector: the bias measurement)
+        self.gfl: tuple = (0.0, 0.0, 0.0)  # fast rest detector: low-passed gyro (sensor frame)
+        self.afl: tuple = (0.0, GRAVITY, 0.0)  # fast rest detector: low-passed accel (sensor frame)
+        self.rest_ft: float = 0.0  # s of stillness by the fast rest detector (rest_fast_t)
         self.stats: dict[str, int] = dict.fromkeys(STAT_NAMES, 0)
 
     def copy(self) -> EKFState:
@@ -166,7 +173,7 @@ class EKFState:
     def to_native(self) -> tuple:
         floats = (*self.q, *self.b, *self.p, *self.sa, self.qa, self.sdt, *self.glp, *self.alp, *self.awl)
         floats = (*floats, *self.r, self.dlp, self.t, self.t_upd, self.wlp, self.clp, self.rest_t)
-        floats = (*floats, self.t_clip)
+        floats = (*floats, self.t_clip, *self.gfl, *self.afl, self.rest_ft)
         return floats, bool(self.init), tuple(int(self.stats[n]) for n in STAT_NAMES)
 
     @classmethod
@@ -178,6 +185,7 @@ class EKFState:
         s.glp, s.alp, s.awl, s.r = f[54:57], f[57:60], f[60:63], f[63:72]
         s.dlp, s.t, s.t_upd, s.wlp, s.clp, s.rest_t = f[72], f[73], f[74], f[75], f[76], f[77]
         s.t_clip = f[78]
+        s.gfl, s.afl, s.rest_ft = f[79:82], f[82:85], f[85]
         s.init = init
         s.stats = dict(zip(STAT_NAMES, stats, strict=True))
         return s
@@ -300,6 +308,8 @@ def _init_state(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -
     s.p = _init_p(cfg, 0.0)
     s.glp = gyr
     s.alp = acc
+    s.gfl = gyr
+    s.afl = acc
     s.awl = g.lm_apply(s.r, acc)
     s.t_upd = t
     s.t = t
@@ -374,6 +384,23 @@ def _step(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -> EKFS
         and not (gsat or asat or gap)
     )  # fmt: skip
     s.rest_t = s.rest_t + dt if still else 0.0
+    # the fast rest detector: the same test on low-passes of rest_fast_tau (the faster gravity correction
+    # after motion stops)
+    alpha = dt / (cfg.rest_fast_tau + dt)
+    gfl = s.gfl
+    afl = s.afl
+    gfl = (gfl[0] + alpha * (gx - gfl[0]), gfl[1] + alpha * (gy - gfl[1]), gfl[2] + alpha * (gz - gfl[2]))
+    afl = (afl[0] + alpha * (ax - afl[0]), afl[1] + alpha * (ay - afl[1]), afl[2] + alpha * (az - afl[2]))
+    dgx, dgy, dgz = gx - gfl[0], gy - gfl[1], gz - gfl[2]
+    dax, day, daz = ax - afl[0], ay - afl[1], az - afl[2]
+    still = (
+        was_init
+        and dgx * dgx + dgy * dgy + dgz * dgz < cfg.rest_gyro_th * cfg.rest_gyro_th
+        and dax * dax + day * day + daz * daz < cfg.rest_acc_th * cfg.rest_acc_th
+        and abs(gfl[0]) < bc and abs(gfl[1]) < bc and abs(gfl[2]) < bc
+        and not (gsat or asat or gap)
+    )  # fmt: skip
+    s.rest_ft = s.rest_ft + dt if still else 0.0
     # ---- motion measures for the noise adaptation and the bias gating (low-passed over dyn_tau)
     an = math.sqrt(ax * ax + ay * ay + az * az)
     dyn = cfg.acc_range if asat else abs(an - GRAVITY)  # a clipped sample: its true | |a| - g | is unknown
@@ -384,7 +411,7 @@ def _step(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -> EKFS
     # (linear acceleration averages out only if none is left out), a clipped one at its measured value
     # (acc_clip_in): leaving the clipped peaks out biases the average far more than their shortfall
     # does. With clip_hold the unclipped samples near a clipped one stay out.
-    tau = cfg.acc_tau_rest if s.rest_t >= cfg.rest_fast_t else cfg.acc_tau
+    tau = cfg.acc_tau_rest if s.rest_ft >= cfg.rest_fast_t else cfg.acc_tau
     beta = dt / (tau + dt)
     s.clp = s.clp + beta * ((1.0 if asat else 0.0) - s.clp)
     if asat:
@@ -401,7 +428,7 @@ def _step(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -> EKFS
             awl[1] + beta * (aw[1] - awl[1]),
             awl[2] + beta * (aw[2] - awl[2]),
         )
-    s.q, s.r, s.glp, s.alp = q, r, glp, alp
+    s.q, s.r, s.glp, s.alp, s.gfl, s.afl = q, r, glp, alp, gfl, afl
     s.t = t
     s.init = True
     if was_init and t - s.t_upd >= cfg.update_interval:
@@ -430,7 +457,7 @@ def _measure(s: EKFState, cfg: EKFConfig) -> None:
     an = mx(math.sqrt(awl[0] * awl[0] + awl[1] * awl[1] + awl[2] * awl[2]), 1e-6)
     r1 = awl[0] / an  # = dtheta_z
     r2 = awl[2] / an  # = -dtheta_x
-    sig = cfg.acc_noise_rest if s.rest_t >= cfg.rest_fast_t else cfg.acc_noise
+    sig = cfg.acc_noise_rest if s.rest_ft >= cfg.rest_fast_t else cfg.acc_noise
     sig = sig + cfg.acc_dyn_gain * (s.dlp / GRAVITY) + cfg.acc_rate_gain * s.wlp + cfg.acc_clip_gain * s.clp
     var = sig * sig
     s11 = p[14] + var
@@ -441,7 +468,7 @@ def _measure(s: EKFState, cfg: EKFConfig) -> None:
     i12 = -s12 / det
     i22 = s11 / det
     d2 = r1 * (i11 * r1 + i12 * r2) + r2 * (i12 * r1 + i22 * r2)
-    if d2 > cfg.innov_gate and s.rest_t < cfg.rest_fast_t:
+    if d2 > cfg.innov_gate and s.rest_ft < cfg.rest_fast_t:
         # an outlier for the model: the innovation covariance is scaled up until it sits on the gate, so
         # the correction is partial but never refused (no lock-out, bounded recovery); while still the
         # accelerometer is trusted as it is (a large innovation at rest is an attitude error)

@@ -21,7 +21,7 @@ from typing import Any
 
 from hoov_edge.compiled import CompiledExtension
 
-KERNEL_ABI = 8  # _ckernels.c KERNEL_ABI: bumped with every change of a kernel's state or config layout
+KERNEL_ABI = 9  # _ckernels.c KERNEL_ABI: bumped with every change of a kernel's state or config layout
 
 
 def kernels() -> ModuleType | None:

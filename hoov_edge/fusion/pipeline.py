@@ -53,7 +53,9 @@ from hoov_edge.fusion.resample import FLAG_NONE, CausalHeadResampler, ResampleCo
 #    (EKFConfig.acc_clip_in) instead of being left out.
 # 6: the EKF's rails (acc_range, gyro_range) follow the full scale a recording states in
 #    meta.device (fuse_config_for) as they follow the band's HELLO live, instead of always +-8 g / 2000 dps.
-FUSION_VERSION = 6
+# 7: the EKF's faster gravity correction at rest (rest_fast_t) counts on a second rest detector with
+#    0.25 s low-passes (EKFConfig.rest_fast_tau) instead of the bias measurement's 0.5 s ones.
+FUSION_VERSION = 7
 
 
 @dataclass(frozen=True)
