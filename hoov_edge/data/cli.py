@@ -181,26 +181,12 @@ def _foxglove(args: argparse.Namespace) -> int:
     return 0
 
 
-def _acc_calibration(path: Path | None) -> AccCorrection | None:
-    if path is None:
-        return None
+def _corrections(gyro: Path | None, acc: Path | None) -> tuple[Matrix3 | None, AccCorrection | None]:
     from hoov_edge.data.importers.core import ImportFailed
-    from hoov_edge.fusion import acccal
+    from hoov_edge.fusion.pipeline import load_corrections
 
     try:
-        return acccal.load(path).correction
-    except ValueError as exc:
-        raise ImportFailed(str(exc)) from None
-
-
-def _gyro_calibration(path: Path | None) -> Matrix3 | None:
-    if path is None:
-        return None
-    from hoov_edge.data.importers.core import ImportFailed
-    from hoov_edge.fusion import gyrocal
-
-    try:
-        return gyrocal.load(path).matrix
+        return load_corrections(gyro, acc)
     except ValueError as exc:
         raise ImportFailed(str(exc)) from None
 
@@ -273,6 +259,7 @@ def _import(args: argparse.Namespace) -> int:
             unit = unit or rec["length_unit"]
             streams = {"imu": imu, "gt": gt}
             meta = {"recording": rec}
+        gyro_c, acc_c = _corrections(args.gyro_calibration, args.acc_calibration)
         opts = ImportOptions(
             out=out_path(args.out),
             user=args.user or src.stem,
@@ -292,8 +279,8 @@ def _import(args: argparse.Namespace) -> int:
             schedule_seed=args.schedule_seed,
             foxglove_rate=args.foxglove_rate,
             imu_full_scale=_full_scale(args.imu_full_scale),
-            gyro_correction=_gyro_calibration(args.gyro_calibration),
-            acc_correction=_acc_calibration(args.acc_calibration),
+            gyro_correction=gyro_c,
+            acc_correction=acc_c,
         )
         if args.block_rows < 16:
             raise ImportFailed("--block-rows must be >= 16")

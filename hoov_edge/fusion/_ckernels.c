@@ -483,6 +483,24 @@ static void measure(EkfState *s, const double *c)
 }
 
 /* one sample (ekf._step) */
+/* one rest detector's step (ekf._rest_test): the low-passes lg / la moved by alpha towards the sample
+ * into og / oa, and whether the sample is still (within rest_gyro_th / rest_acc_th of them, the low-passed
+ * rate within bias_clip, and ok: initialised, nothing clipped, no gap) */
+static int rest_test(const double lg[3], const double la[3], const double *gyr, const double *acc, double alpha,
+                     int ok, const double *c, double og[3], double oa[3])
+{
+    for (int i = 0; i < 3; i++) {
+        og[i] = lg[i] + alpha * (gyr[i] - lg[i]);
+        oa[i] = la[i] + alpha * (acc[i] - la[i]);
+    }
+    double dgx = gyr[0] - og[0], dgy = gyr[1] - og[1], dgz = gyr[2] - og[2];
+    double dax = acc[0] - oa[0], day = acc[1] - oa[1], daz = acc[2] - oa[2];
+    double bc = c[C_BIAS_CLIP];
+    return ok && dgx * dgx + dgy * dgy + dgz * dgz < c[C_REST_GYRO_TH] * c[C_REST_GYRO_TH] &&
+           dax * dax + day * day + daz * daz < c[C_REST_ACC_TH] * c[C_REST_ACC_TH] && fabs(og[0]) < bc &&
+           fabs(og[1]) < bc && fabs(og[2]) < bc;
+}
+
 static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3], const double acc[3])
 {
     s->st[S_SAMPLES] += 1;
@@ -544,43 +562,14 @@ static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3]
         qa = qa + (0.1 * c[C_GYRO_RANGE] * dti) * (0.1 * c[C_GYRO_RANGE] * dti);
     s->qa = s->qa + qa;
     s->sdt = s->sdt + dt;
-    /* rest detector (sensor-frame low-passes) */
-    double alpha = dt / (c[C_REST_TAU] + dt);
-    double glp[3], alp[3];
-    glp[0] = s->glp[0] + alpha * (gx - s->glp[0]);
-    glp[1] = s->glp[1] + alpha * (gy - s->glp[1]);
-    glp[2] = s->glp[2] + alpha * (gz - s->glp[2]);
-    alp[0] = s->alp[0] + alpha * (ax - s->alp[0]);
-    alp[1] = s->alp[1] + alpha * (ay - s->alp[1]);
-    alp[2] = s->alp[2] + alpha * (az - s->alp[2]);
-    double dgx = gx - glp[0], dgy = gy - glp[1], dgz = gz - glp[2];
-    double dax = ax - alp[0], day = ay - alp[1], daz = az - alp[2];
-    double bc = c[C_BIAS_CLIP];
-    int still = was_init &&
-                dgx * dgx + dgy * dgy + dgz * dgz < c[C_REST_GYRO_TH] * c[C_REST_GYRO_TH] &&
-                dax * dax + day * day + daz * daz < c[C_REST_ACC_TH] * c[C_REST_ACC_TH] &&
-                fabs(glp[0]) < bc && fabs(glp[1]) < bc && fabs(glp[2]) < bc && !(gsat || asat || gap);
+    /* rest detectors (sensor-frame low-passes): the bias measurement's over rest_tau, the fast one over
+     * rest_fast_tau */
+    int ok = was_init && !(gsat || asat || gap);
+    double glp[3], alp[3], gfl[3], afl[3];
+    int still = rest_test(s->glp, s->alp, gyr, acc, dt / (c[C_REST_TAU] + dt), ok, c, glp, alp);
     s->rest_t = still ? s->rest_t + dt : 0.0;
-    /* the fast rest detector: the same test on low-passes of rest_fast_tau */
-    alpha = dt / (c[C_REST_FAST_TAU] + dt);
-    double gfl[3], afl[3];
-    gfl[0] = s->gfl[0] + alpha * (gx - s->gfl[0]);
-    gfl[1] = s->gfl[1] + alpha * (gy - s->gfl[1]);
-    gfl[2] = s->gfl[2] + alpha * (gz - s->gfl[2]);
-    afl[0] = s->afl[0] + alpha * (ax - s->afl[0]);
-    afl[1] = s->afl[1] + alpha * (ay - s->afl[1]);
-    afl[2] = s->afl[2] + alpha * (az - s->afl[2]);
-    dgx = gx - gfl[0];
-    dgy = gy - gfl[1];
-    dgz = gz - gfl[2];
-    dax = ax - afl[0];
-    day = ay - afl[1];
-    daz = az - afl[2];
-    int still_fast = was_init &&
-                     dgx * dgx + dgy * dgy + dgz * dgz < c[C_REST_GYRO_TH] * c[C_REST_GYRO_TH] &&
-                     dax * dax + day * day + daz * daz < c[C_REST_ACC_TH] * c[C_REST_ACC_TH] &&
-                     fabs(gfl[0]) < bc && fabs(gfl[1]) < bc && fabs(gfl[2]) < bc && !(gsat || asat || gap);
-    s->rest_ft = still_fast ? s->rest_ft + dt : 0.0;
+    still = rest_test(s->gfl, s->afl, gyr, acc, dt / (c[C_REST_FAST_TAU] + dt), ok, c, gfl, afl);
+    s->rest_ft = still ? s->rest_ft + dt : 0.0;
     /* motion measures for the noise adaptation and the bias gating (low-passed over dyn_tau) */
     double an = sqrt(ax * ax + ay * ay + az * az);
     double dyn = asat ? c[C_ACC_RANGE] : fabs(an - GRAVITY);

@@ -104,12 +104,7 @@ def to_meta(c: AccCorrection) -> dict[str, object]:
 def load(path: str | Path) -> AccCalibration:
     """A calibration file written by :func:`save` (``hoov-edge acc-calibrate``); ValueError if damaged."""
     p = Path(path)
-    try:
-        d = json.loads(p.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{p}: not an accelerometer calibration file ({exc})") from None
-    if not isinstance(d, dict) or d.get("format") != FORMAT:
-        raise ValueError(f"{p}: not an accelerometer calibration file (format must be {FORMAT!r})")
+    d = gyrocal.read_file(p, FORMAT, "an accelerometer calibration file")
     m, o = check_correction(d, str(p))
     return AccCalibration(matrix=m, offset=o, sources=tuple(str(s) for s in d.get("sources", [])))
 

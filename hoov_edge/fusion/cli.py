@@ -249,16 +249,10 @@ def _orientation_eval(args: argparse.Namespace) -> int:
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    correction, acc_correction = None, None
+    from hoov_edge.fusion.pipeline import load_corrections
+
     try:
-        if args.gyro_calibration is not None:
-            from hoov_edge.fusion import gyrocal
-
-            correction = gyrocal.load(args.gyro_calibration).matrix
-        if args.acc_calibration is not None:
-            from hoov_edge.fusion import acccal
-
-            acc_correction = acccal.load(args.acc_calibration).correction
+        correction, acc_correction = load_corrections(args.gyro_calibration, args.acc_calibration)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -315,6 +315,28 @@ def _init_state(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -
     s.t = t
 
 
+def _rest_test(
+    glp: tuple, alp: tuple, gyr: tuple, acc: tuple, alpha: float, ok: bool, cfg: EKFConfig
+) -> tuple[tuple, tuple, bool]:
+    """One rest detector's step: its gyro / accel low-passes moved by ``alpha`` towards the sample, and
+    whether the sample is still (gyro and accel within ``rest_gyro_th`` / ``rest_acc_th`` of them, the
+    low-passed rate within ``bias_clip``, and ``ok``: initialised, nothing clipped, no gap)."""
+    gx, gy, gz = gyr
+    ax, ay, az = acc
+    glp = (glp[0] + alpha * (gx - glp[0]), glp[1] + alpha * (gy - glp[1]), glp[2] + alpha * (gz - glp[2]))
+    alp = (alp[0] + alpha * (ax - alp[0]), alp[1] + alpha * (ay - alp[1]), alp[2] + alpha * (az - alp[2]))
+    dgx, dgy, dgz = gx - glp[0], gy - glp[1], gz - glp[2]
+    dax, day, daz = ax - alp[0], ay - alp[1], az - alp[2]
+    bc = cfg.bias_clip
+    still = (
+        ok
+        and dgx * dgx + dgy * dgy + dgz * dgz < cfg.rest_gyro_th * cfg.rest_gyro_th
+        and dax * dax + day * day + daz * daz < cfg.rest_acc_th * cfg.rest_acc_th
+        and abs(glp[0]) < bc and abs(glp[1]) < bc and abs(glp[2]) < bc
+    )  # fmt: skip
+    return glp, alp, still
+
+
 def _step(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -> EKFState:
     """One sample (the Python reference of ``_ckernels.c``'s ``ekf_step``; ``s`` is updated in place)."""
     st = s.stats
@@ -367,39 +389,12 @@ def _step(s: EKFState, t: float, gyr: tuple, acc: tuple, cfg: EKFConfig) -> EKFS
         qa = qa + (0.1 * cfg.gyro_range * dti) * (0.1 * cfg.gyro_range * dti)
     s.qa = s.qa + qa
     s.sdt = s.sdt + dt
-    # ---- rest detector (sensor-frame low-passes)
-    alpha = dt / (cfg.rest_tau + dt)
-    glp = s.glp
-    alp = s.alp
-    glp = (glp[0] + alpha * (gx - glp[0]), glp[1] + alpha * (gy - glp[1]), glp[2] + alpha * (gz - glp[2]))
-    alp = (alp[0] + alpha * (ax - alp[0]), alp[1] + alpha * (ay - alp[1]), alp[2] + alpha * (az - alp[2]))
-    dgx, dgy, dgz = gx - glp[0], gy - glp[1], gz - glp[2]
-    dax, day, daz = ax - alp[0], ay - alp[1], az - alp[2]
-    bc = cfg.bias_clip
-    still = (
-        was_init
-        and dgx * dgx + dgy * dgy + dgz * dgz < cfg.rest_gyro_th * cfg.rest_gyro_th
-        and dax * dax + day * day + daz * daz < cfg.rest_acc_th * cfg.rest_acc_th
-        and abs(glp[0]) < bc and abs(glp[1]) < bc and abs(glp[2]) < bc
-        and not (gsat or asat or gap)
-    )  # fmt: skip
+    # ---- rest detectors (sensor-frame low-passes): the bias measurement's over rest_tau, and the fast
+    # one over rest_fast_tau (the faster gravity correction after motion stops)
+    ok = was_init and not (gsat or asat or gap)
+    glp, alp, still = _rest_test(s.glp, s.alp, gyr, acc, dt / (cfg.rest_tau + dt), ok, cfg)
     s.rest_t = s.rest_t + dt if still else 0.0
-    # the fast rest detector: the same test on low-passes of rest_fast_tau (the faster gravity correction
-    # after motion stops)
-    alpha = dt / (cfg.rest_fast_tau + dt)
-    gfl = s.gfl
-    afl = s.afl
-    gfl = (gfl[0] + alpha * (gx - gfl[0]), gfl[1] + alpha * (gy - gfl[1]), gfl[2] + alpha * (gz - gfl[2]))
-    afl = (afl[0] + alpha * (ax - afl[0]), afl[1] + alpha * (ay - afl[1]), afl[2] + alpha * (az - afl[2]))
-    dgx, dgy, dgz = gx - gfl[0], gy - gfl[1], gz - gfl[2]
-    dax, day, daz = ax - afl[0], ay - afl[1], az - afl[2]
-    still = (
-        was_init
-        and dgx * dgx + dgy * dgy + dgz * dgz < cfg.rest_gyro_th * cfg.rest_gyro_th
-        and dax * dax + day * day + daz * daz < cfg.rest_acc_th * cfg.rest_acc_th
-        and abs(gfl[0]) < bc and abs(gfl[1]) < bc and abs(gfl[2]) < bc
-        and not (gsat or asat or gap)
-    )  # fmt: skip
+    gfl, afl, still = _rest_test(s.gfl, s.afl, gyr, acc, dt / (cfg.rest_fast_tau + dt), ok, cfg)
     s.rest_ft = s.rest_ft + dt if still else 0.0
     # ---- motion measures for the noise adaptation and the bias gating (low-passed over dyn_tau)
     an = math.sqrt(ax * ax + ay * ay + az * az)

@@ -109,14 +109,21 @@ def check_matrix(m: object, what: str = "gyro correction", max_dev: float = 0.05
 def load(path: str | Path) -> GyroCalibration:
     """A calibration file written by :func:`save` (``hoov-edge gyro-calibrate``); ValueError if damaged."""
     p = Path(path)
-    try:
-        d = json.loads(p.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{p}: not a gyro calibration file ({exc})") from None
-    if not isinstance(d, dict) or d.get("format") != FORMAT:
-        raise ValueError(f"{p}: not a gyro calibration file (format must be {FORMAT!r})")
+    d = read_file(p, FORMAT, "a gyro calibration file")
     a = check_matrix(d.get("matrix"), f"{p}: matrix")
     return GyroCalibration(matrix=rows(a), sources=tuple(str(s) for s in d.get("sources", [])))
+
+
+def read_file(path: Path, fmt: str, what: str) -> dict:
+    """The JSON object of a calibration file whose ``format`` is ``fmt`` (this module's and
+    :mod:`hoov_edge.fusion.acccal`'s); ValueError "PATH: not WHAT (why)" otherwise."""
+    try:
+        d = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path}: not {what} ({exc})") from None
+    if not isinstance(d, dict) or d.get("format") != fmt:
+        raise ValueError(f"{path}: not {what} (format must be {fmt!r})")
+    return d
 
 
 def save(cal: GyroCalibration, path: str | Path) -> None:

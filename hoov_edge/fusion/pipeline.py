@@ -27,6 +27,7 @@ import bisect
 import heapq
 import math
 from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -157,6 +158,16 @@ def fuse_config_for(meta: object, config: FusionConfig | None = None) -> FusionC
     windows, evaluation, the replay reference) fuses with this."""
     cfg = (config or FusionConfig()).with_imu_ranges(*imu_ranges_of(meta))
     return cfg.with_corrections(gyro_correction_of(meta), acc_correction_of(meta))
+
+
+def load_corrections(
+    gyro_file: str | Path | None, acc_file: str | Path | None
+) -> tuple[gyrocal.Matrix3 | None, acccal.AccCorrection | None]:
+    """The corrections of a gyro and an accelerometer calibration file (``gyro-calibrate`` /
+    ``acc-calibrate``; None for no file); ValueError naming the file for a damaged one."""
+    gyro = None if gyro_file is None else gyrocal.load(gyro_file).matrix
+    acc = None if acc_file is None else acccal.load(acc_file).correction
+    return gyro, acc
 
 
 GYRO_CORRECTION_KEY = "gyro_correction"  # meta.device: the sensor's gyro calibration P (3 rows of 3)

@@ -275,8 +275,7 @@ async def _run_live(
     from hoov_edge.runtime.engine import ModelMismatchError
     from hoov_edge.runtime.live import Runtime
 
-    correction = _gyro_correction(args)
-    acc_correction = _acc_correction(args)
+    correction, acc_correction = _corrections(args)
     transport, session, cleanup = _transport(args)
     server = make_server(args, say=lambda m: print(m, file=sys.stderr))
     rt = Runtime(
@@ -412,28 +411,14 @@ def pipeline_config(
     return cfg
 
 
-def _gyro_correction(args: argparse.Namespace) -> Matrix3 | None:
-    """``--gyro-calibration FILE`` read (one clear error for a damaged file), or None."""
-    path = getattr(args, "gyro_calibration", None)
-    if path is None:
-        return None
-    from hoov_edge.fusion import gyrocal
+def _corrections(args: argparse.Namespace) -> tuple[Matrix3 | None, AccCorrection | None]:
+    """``--gyro-calibration FILE`` / ``--acc-calibration FILE`` read (one clear error for a damaged file)."""
+    from hoov_edge.fusion.pipeline import load_corrections
 
     try:
-        return gyrocal.load(path).matrix
-    except ValueError as exc:
-        raise SystemExit(f"error: {exc}") from None
-
-
-def _acc_correction(args: argparse.Namespace) -> AccCorrection | None:
-    """``--acc-calibration FILE`` read (one clear error for a damaged file), or None."""
-    path = getattr(args, "acc_calibration", None)
-    if path is None:
-        return None
-    from hoov_edge.fusion import acccal
-
-    try:
-        return acccal.load(path).correction
+        return load_corrections(
+            getattr(args, "gyro_calibration", None), getattr(args, "acc_calibration", None)
+        )
     except ValueError as exc:
         raise SystemExit(f"error: {exc}") from None
 
