@@ -482,7 +482,6 @@ static void measure(EkfState *s, const double *c)
     s->t_upd = s->t;
 }
 
-/* one sample (ekf._step) */
 /* one rest detector's step (ekf._rest_test): the low-passes lg / la moved by alpha towards the sample
  * into og / oa, and whether the sample is still (within rest_gyro_th / rest_acc_th of them, the low-passed
  * rate within bias_clip, and ok: initialised, nothing clipped, no gap) */
@@ -501,6 +500,7 @@ static int rest_test(const double lg[3], const double la[3], const double *gyr, 
            fabs(og[1]) < bc && fabs(og[2]) < bc;
 }
 
+/* one sample (ekf._step) */
 static void ekf_step(EkfState *s, const double *c, double t, const double gyr[3], const double acc[3])
 {
     s->st[S_SAMPLES] += 1;

@@ -209,9 +209,11 @@ def stress_eval(
             s = simulate_stress(seed, scfg)
             assert s.gt is not None and s.gt.imu_quat is not None
             t, gyro, acc, gt = s.imu.t, s.imu.gyro, s.imu.acc, s.gt.imu_quat
+            # the session's sensor, for its calibration recordings
+            dev = stress_device(seed, scfg) if gyro_calibrated or acc_calibrated else None
             cal_err, cal_std, cal_failed = math.nan, math.nan, ""
-            if gyro_calibrated:
-                rec = simulate_gyro_calibration(seed + CAL_SEED_OFFSET, stress_device(seed, scfg))
+            if dev is not None and gyro_calibrated:
+                rec = simulate_gyro_calibration(seed + CAL_SEED_OFFSET, dev)
                 try:
                     cal = gyrocal.fit(rec.imu_t, rec.gyro, rec.ref_t, rec.ref_quat)
                 except gyrocal.CalibrationFailed as exc:
@@ -221,8 +223,8 @@ def stress_eval(
                     cal_std = cal.std_max
                     gyro = gyrocal.apply(cal.array, gyro)
             acc_off_err, acc_m_err, acc_failed = math.nan, math.nan, ""
-            if acc_calibrated:
-                arec = simulate_acc_calibration(seed + CAL_SEED_OFFSET, stress_device(seed, scfg))
+            if dev is not None and acc_calibrated:
+                arec = simulate_acc_calibration(seed + CAL_SEED_OFFSET, dev)
                 a_s = arec.session.imu
                 try:
                     acal = acccal.fit_rests(acccal.find_rests(a_s.t, a_s.acc, a_s.gyro)[0])

@@ -174,6 +174,17 @@ GYRO_CORRECTION_KEY = "gyro_correction"  # meta.device: the sensor's gyro calibr
 ACC_CORRECTION_KEY = "acc_correction"  # meta.device: {"matrix": P (3 rows of 3), "offset_m_s2": [3]}
 
 
+def correction_meta(gyro: gyrocal.Matrix3 | None, acc: acccal.AccCorrection | None) -> dict[str, object]:
+    """The ``meta.device`` entries that state these calibrations (none for None): what
+    :func:`gyro_correction_of` / :func:`acc_correction_of` read back."""
+    out: dict[str, object] = {}
+    if gyro is not None:
+        out[GYRO_CORRECTION_KEY] = [[float(v) for v in r] for r in gyro]
+    if acc is not None:
+        out[ACC_CORRECTION_KEY] = acccal.to_meta(acc)
+    return out
+
+
 def gyro_correction_of(meta: object) -> gyrocal.Matrix3 | None:
     """The gyro calibration a session states in ``meta.device.gyro_correction`` (None where it states
     none); ValueError for one that is not a plausible calibration (:func:`gyrocal.check_matrix`)."""
@@ -359,7 +370,6 @@ class StreamingFusion:
         self._x_rows_c = None if mod is None else mod.x_rows
         self._delay = cfg.resample.delay
         self._gyro_p = _matrix_or_none(cfg.gyro_correction)
-        self._gyro_p_arr = None if self._gyro_p is None else np.array(self._gyro_p, np.float64)
         self._acc_c = _acc_or_none(cfg.acc_correction)
         # what a block read through both is marked with (ImuBlock.corrected); None: nothing to read through
         self._calib = None if self._gyro_p is None and self._acc_c is None else (self._gyro_p, self._acc_c)
@@ -598,8 +608,8 @@ class StreamingFusion:
             self._read_through(blk.imu, imu, self._gyro_flat, self._acc_flat)
         else:
             imu = blk.imu.copy()
-            if self._gyro_p_arr is not None:
-                imu[:, 3:6] = gyrocal.apply(self._gyro_p_arr, imu[:, 3:6])
+            if self._gyro_p is not None:
+                imu[:, 3:6] = gyrocal.apply(self._gyro_p, imu[:, 3:6])
             if self._acc_c is not None:
                 imu[:, 0:3] = acccal.apply(self._acc_c, imu[:, 0:3])
         blk.imu = imu

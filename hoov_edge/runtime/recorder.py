@@ -69,12 +69,10 @@ class Recorder:
         for key, v in zip(("acc_full_scale_g", "gyro_full_scale_dps"), ranges, strict=True):
             if v is not None:
                 device[key] = int(v) if float(v).is_integer() else float(v)
-        if self.gyro_correction is not None:
-            device["gyro_correction"] = [list(r) for r in self.gyro_correction]
-        if self.acc_correction is not None:
-            from hoov_edge.fusion.acccal import to_meta
+        if self.gyro_correction is not None or self.acc_correction is not None:
+            from hoov_edge.fusion.pipeline import correction_meta
 
-            device["acc_correction"] = to_meta(self.acc_correction)
+            device.update(correction_meta(self.gyro_correction, self.acc_correction))
         if self._device_written:
             self._changes += 1
             device["full_scale_changes"] = self._changes

@@ -647,24 +647,14 @@ def write_recording(
             imu_ranges_of(session_meta)  # the fusion's own check of a stated full scale
         except ValueError as exc:
             raise ImportFailed(f"IMU full scale {opts.imu_full_scale}: {exc}") from None
-    if opts.gyro_correction is not None:
-        from hoov_edge.fusion.pipeline import GYRO_CORRECTION_KEY, gyro_correction_of
+    if opts.gyro_correction is not None or opts.acc_correction is not None:
+        from hoov_edge.fusion.pipeline import acc_correction_of, correction_meta, gyro_correction_of
 
         device = session_meta["device"]
         assert isinstance(device, dict)
-        device[GYRO_CORRECTION_KEY] = [[float(v) for v in r] for r in opts.gyro_correction]
-        try:
+        device.update(correction_meta(opts.gyro_correction, opts.acc_correction))
+        try:  # the fusion's own checks of what it will read back
             gyro_correction_of(session_meta)
-        except ValueError as exc:
-            raise ImportFailed(str(exc)) from None
-    if opts.acc_correction is not None:
-        from hoov_edge.fusion.acccal import to_meta
-        from hoov_edge.fusion.pipeline import ACC_CORRECTION_KEY, acc_correction_of
-
-        device = session_meta["device"]
-        assert isinstance(device, dict)
-        device[ACC_CORRECTION_KEY] = to_meta(opts.acc_correction)
-        try:
             acc_correction_of(session_meta)
         except ValueError as exc:
             raise ImportFailed(str(exc)) from None
