@@ -175,7 +175,7 @@ def test_sim_realtime_pty_haptic_and_commands(host_build: Path, tmp_path: Path) 
                 ser.write(plan.pop(0)[1])
             try:
                 data = ser.read(max(1, ser.in_waiting))
-            except serial.SerialException:
+            except OSError:  # the simulator closed its end: SerialException from read, EIO from in_waiting
                 proc.wait(timeout=5)
                 data = b""
             msgs += [(now, m) for m in dec.feed(data)]
