@@ -237,7 +237,7 @@ def sim_check(
         while True:
             try:
                 data = ser.read(max(1, ser.in_waiting))
-            except serial.SerialException:
+            except OSError:  # the pty closed: SerialException from read, a bare EIO from in_waiting
                 try:
                     proc.wait(timeout=2.0)
                 except subprocess.TimeoutExpired:
