@@ -1,4 +1,5 @@
-"""Predictor wrappers of ``evaluate``: input ablation (``--ablate``) and hand-off guards (``--guard``)."""
+"""Predictor wrappers of ``evaluate``: input ablation (``--ablate``), hand-off guards (``--guard``) and the
+hand-off filter (``--handoff-filter``)."""
 
 from __future__ import annotations
 
@@ -138,3 +139,38 @@ def test_cli_ablate(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert "GROUP:MODE" in capsys.readouterr().err
     assert _run(["evaluate", "--baselines-only", *common[:-1], "--ablate", "acc:zero"]) == 2
     assert "--ablate needs" in capsys.readouterr().err
+
+
+def test_cli_handoff_filter_scores_what_the_runtime_publishes(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--handoff-filter on`` (the default) scores each model behind the hand-off filter under its own
+    name, ``off`` its raw output, ``both`` both."""
+    torch.manual_seed(2)
+    ck = tmp_path / "tiny.safetensors"
+    save_checkpoint(ck, build_network(HoovConfig.tiny("reference")), provenance={}, scores={})
+    common = ["--simulate", "1", "--sim-seed", "9", "--sim-duration", "10", "--fov", "full", "--no-baselines"]
+    got = {}
+    for mode in ("on", "off", "both"):
+        assert _run(["evaluate", "--checkpoint", str(ck), *common, "--json", "--handoff-filter", mode]) == 0
+        got[mode] = json.loads(capsys.readouterr().out)["fovs"]["full"]["results"]
+    (name,) = got["on"]
+    assert list(got["off"]) == [name] and sorted(got["both"]) == sorted([name, f"{name} + filter"])
+    on, off = got["on"][name]["pos_mean_cm"], got["off"][name]["pos_mean_cm"]
+    assert on != off
+    assert got["both"][name]["pos_mean_cm"] == off and got["both"][f"{name} + filter"]["pos_mean_cm"] == on
+    with pytest.raises(SystemExit):
+        _run(["evaluate", "--checkpoint", str(ck), *common, "--handoff-filter", "maybe"])
+    assert "invalid choice: 'maybe'" in capsys.readouterr().err
+
+
+def test_filtered_wrapper_keeps_rotations_and_moves_positions(windows) -> None:  # type: ignore[no-untyped-def]
+    from hoov_edge.evaluate.runner import Filtered
+
+    inner = _ReadsX()
+    raw, filt = predict_all(inner, windows), predict_all(Filtered(inner), windows)
+    assert len(raw) == len(filt) == len(windows)
+    for r, f in zip(raw, filt, strict=True):
+        assert r.shape == f.shape
+        np.testing.assert_array_equal(r[:, 3:], f[:, 3:])
+    assert max(float(np.abs(r[:, :3] - f[:, :3]).max()) for r, f in zip(raw, filt, strict=True)) > 1e-3

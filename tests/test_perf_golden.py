@@ -9,10 +9,12 @@ the tracked-frame history, stats, the X/S features of each out-of-view segment);
 stream (``StreamingFusion.push_imu`` with frames pushed in time order, X rows from
 ``begin_out_of_view``); a synthetic stream with the EKF's and the pinch detector's edge cases (rest,
 NaN/inf samples, duplicate and backwards timestamps, a gap, saturation, impacts); and a full
-``replay_through_runtime`` with the fixture model (every pose, pinch and counter).
+``replay_through_runtime`` with the fixture model (every pose, pinch and counter; the raw model positions,
+and ``replay_filtered_pos``, the positions the runtime publishes through the hand-off filter).
 
 Regenerate ONLY from code whose outputs are known to be the reference:
-``python3 tests/test_perf_golden.py --regenerate``.
+``python3 tests/test_perf_golden.py --regenerate`` (from the stored inputs; ``--resimulate`` simulates
+them again, which on another CPU may differ in the last bit).
 """
 
 from __future__ import annotations
@@ -38,7 +40,9 @@ INPUT_KEYS = (
     "in_hand_t", "in_hand_pos", "in_hand_quat", "in_hand_tracked",
 )  # fmt: skip
 # replay outputs computed from the fixture graph's (onnxruntime) float32 results
-MODEL_KEYS = ("replay_step_pose", "replay_pose_pos", "replay_pose_pinch", "replay_pinch_point")
+MODEL_KEYS = (
+    "replay_step_pose", "replay_pose_pos", "replay_pose_pinch", "replay_pinch_point", "replay_filtered_pos",
+)  # fmt: skip
 
 
 def _simulated_inputs() -> dict[str, np.ndarray]:
@@ -199,9 +203,13 @@ def _edge(session: Any) -> dict[str, np.ndarray]:
 def _replay(session: Any, model_dir: Path) -> dict[str, np.ndarray]:
     from hoov_edge.runtime.demo import replay_through_runtime
     from hoov_edge.runtime.engine import StepEngine
+    from hoov_edge.runtime.pipeline import PipelineConfig
 
     engine = StepEngine.from_dir(model_dir)
-    res = asyncio.run(replay_through_runtime(session, engine, speed=None))
+    raw = PipelineConfig(keep_outputs=True)
+    raw.tracker.handoff_filter = None  # the golden's replay keys were stored before the hand-off filter
+    res = asyncio.run(replay_through_runtime(session, engine, speed=None, config=raw))
+    filtered = asyncio.run(replay_through_runtime(session, StepEngine.from_dir(model_dir), speed=None))
     probe = StepEngine.from_dir(model_dir)  # the graph on fixed inputs: is this onnxruntime the reference's?
     rng = np.random.default_rng(0)
     probe.reset(rng.standard_normal((5, 18)).astype(np.float32))
@@ -213,6 +221,8 @@ def _replay(session: Any, model_dir: Path) -> dict[str, np.ndarray]:
         "replay_pose_t": np.array([o.t for o in poses], np.float64),
         "replay_pose_src": np.array([o.source == "hoov" for o in poses], bool),
         "replay_pose_pos": np.array([o.pos for o in poses], np.float64).reshape(-1, 3),
+        # the runtime's default: the positions published through the hand-off filter
+        "replay_filtered_pos": np.array([o.pos for o in filtered.pipeline.poses], np.float64).reshape(-1, 3),
         "replay_pose_quat": np.array([o.quat for o in poses], np.float64).reshape(-1, 4),
         "replay_pose_pinch": np.array([o.pinch_point for o in poses], np.float64).reshape(-1, 3),
         "replay_pose_since": np.array(
@@ -345,8 +355,13 @@ if __name__ == "__main__" and "--regenerate" in sys.argv:
 
     from hoov_edge.testing.testmodel import build_test_model
 
+    if "--resimulate" in sys.argv or not GOLDEN.exists():
+        inputs = _simulated_inputs()
+    else:
+        with np.load(GOLDEN) as z:
+            inputs = {k: z[k] for k in INPUT_KEYS}
     with tempfile.TemporaryDirectory() as td:
-        computed_all = compute_all(build_test_model(td), _simulated_inputs())
+        computed_all = compute_all(build_test_model(td), inputs)
         arrs = {k: v for k, v in computed_all.items() if k not in STREAM_AS_BATCH}
     GOLDEN.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(GOLDEN, **arrs)

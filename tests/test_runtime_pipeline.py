@@ -86,6 +86,36 @@ def test_runtime_equals_offline_evaluation(engine: StepEngine, session, replayed
     assert all(np.all(np.isfinite(o.pos)) and np.all(np.isfinite(o.quat)) for o in p.poses)
 
 
+def test_runtime_publishes_the_filtered_position_the_evaluation_scores(  # type: ignore[no-untyped-def]
+    engine: StepEngine, session, replayed
+) -> None:
+    """At each step the runtime publishes the hand-off filter's position (not the raw step output):
+    the same positions as ``HandoffFilter.run`` over the offline windows, which ``evaluate`` scores."""
+    from hoov_edge.fusion.handoff_filter import HandoffFilter
+    from hoov_edge.fusion.pipeline import segment_features
+
+    fused = offline_fused(session)
+    p = replayed.pipeline
+    got: dict[int, list[tuple]] = {}
+    for o in p.poses:
+        if o.model_pose is not None:
+            got.setdefault(o.segment, []).append(o.pos)
+    hf = HandoffFilter()
+    moved = 0.0
+    segs, raws = offline_segments(fused), offline_poses(engine, fused)
+    for k, ((start, end), raw) in enumerate(zip(segs, raws, strict=True)):
+        if len(raw) == 0:
+            continue
+        frame, x, s = segment_features(fused, start, end)
+        filt = hf.run(x, s, raw)
+        lanes = frame_rotation(frame)
+        ref = np.array([model_position(lanes, f) for f in filt])
+        np.testing.assert_allclose(np.array(got[k]), ref, rtol=0, atol=1e-9)
+        raw_w = np.array([model_position(lanes, r) for r in raw])
+        moved = max(moved, float(np.abs(ref - raw_w).max()))
+    assert moved > 1e-3  # the filter changed what is published
+
+
 def test_uvloop_gives_the_same_outputs(engine: StepEngine, session, replayed, monkeypatch) -> None:  # type: ignore[no-untyped-def]
     """The runtime on uvloop (its default where installed) emits what it emits on asyncio's loop."""
     monkeypatch.setenv("HOOV_EDGE_LOOP", "uvloop")

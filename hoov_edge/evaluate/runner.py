@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 from hoov_edge._types import F32, F64
 from hoov_edge.data.dataset import STEP, WindowSet
 from hoov_edge.evaluate import metrics as M
+from hoov_edge.fusion.handoff_filter import HandoffFilter, HandoffFilterConfig
 
 if TYPE_CHECKING:
     import torch
@@ -48,6 +49,26 @@ def predict_all(pred: Predictor, ws: WindowSet) -> list[NDArray[np.float64]]:
             xs, xe = int(ws.x_off[i]), int(ws.x_off[i + 1])
             out.append(np.asarray(pred(ws.x[xs:xe], ws.s[i]), np.float64))
     return out
+
+
+class Filtered:
+    """A predictor behind the hand-off filter (:mod:`hoov_edge.fusion.handoff_filter`), as the runtime
+    publishes it: the same ``HandoffFilter.step`` over each window's steps."""
+
+    def __init__(self, inner: Predictor, config: HandoffFilterConfig | None = None, name: str | None = None):
+        self.inner = inner
+        self.filter = HandoffFilter(config)
+        self.name = name or f"{getattr(inner, 'name', 'model')} + hand-off filter"
+
+    def __call__(self, x: F32, s: F32) -> F64:
+        return self.filter.run(x, s, self.inner(x, s))
+
+    def predict_many(self, ws: WindowSet) -> list[NDArray[np.float64]]:
+        out = []
+        for i, p in enumerate(predict_all(self.inner, ws)):
+            xs, xe = int(ws.x_off[i]), int(ws.x_off[i + 1])
+            out.append(self.filter.run(ws.x[xs:xe], ws.s[i], p))
+        return out
 
 
 # ------------------------------------------------------------------------------------------ torch

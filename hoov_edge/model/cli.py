@@ -481,6 +481,13 @@ def _register_evaluate(subparsers: argparse._SubParsersAction) -> None:
         help="also score each model behind a hand-off guard: clamp:GAIN,FLOOR or energy:E0 (repeatable)",
     )
     p.add_argument(
+        "--handoff-filter",
+        choices=("on", "off", "both"),
+        default="on",
+        help="score each model behind the hand-off filter as the runtime publishes it (on, default), "
+        "its raw output (off), or both",
+    )
+    p.add_argument(
         "--ablate",
         action="append",
         default=None,
@@ -558,6 +565,15 @@ def _evaluate(args: argparse.Namespace) -> int:
                 predictors[name] = (
                     OnnxFullPredictor(d, name) if args.graph == "full" else OnnxStepPredictor(d, name)
                 )
+        if args.handoff_filter != "off":
+            from hoov_edge.evaluate.runner import Filtered
+
+            raw = dict(predictors)
+            if args.handoff_filter == "on":
+                predictors.clear()
+            for name, pred in raw.items():
+                fp = Filtered(pred, name=name if args.handoff_filter == "on" else f"{name} + filter")
+                predictors[fp.name] = fp
         models = dict(predictors)
         if args.guard:
             from hoov_edge.evaluate.guard import HandoffGuard

@@ -110,6 +110,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=None,
         help="pinch detector (default transient; gated for a wristband below 200 Hz: docs/fusion.md)",
     )
+    _add_handoff_filter(run)
     run.set_defaults(func=_cmd_run)
 
     rec = subparsers.add_parser("record", help="record raw wristband + headset streams to a session file")
@@ -135,7 +136,18 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     demo.add_argument("--port", type=int, default=8765, help="--view: the viewer's port (default 8765)")
     demo.add_argument("--no-browser", action="store_true", help="--view: print the URL, do not open it")
+    _add_handoff_filter(demo)
     demo.set_defaults(func=_cmd_demo)
+
+
+def _add_handoff_filter(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--handoff-filter",
+        choices=("on", "off"),
+        default="on",
+        help="out of view, publish the model's position fused with the IMU's double integration (on, "
+        "default) or the raw model output (off): docs/runtime.md",
+    )
 
 
 # ----------------------------------------------------------------------------------------------- helpers
@@ -288,6 +300,7 @@ async def _run_live(
             getattr(args, "imu_full_scale", None),
             correction,
             acc_correction,
+            handoff_filter=getattr(args, "handoff_filter", "on") == "on",
         ),
     )
     try:
@@ -396,9 +409,10 @@ def pipeline_config(
     imu_full_scale: tuple[int, int] | None = None,
     gyro_correction: Matrix3 | None = None,
     acc_correction: AccCorrection | None = None,
+    handoff_filter: bool = True,
 ) -> PipelineConfig:
-    """The runtime's configuration with the command line's pinch mode, full scales and gyro and
-    accelerometer calibrations (None: the defaults)."""
+    """The runtime's configuration with the command line's pinch mode, full scales, gyro and
+    accelerometer calibrations (None: the defaults) and the hand-off filter (off: the raw positions)."""
     from dataclasses import replace
 
     from hoov_edge.runtime.pipeline import PipelineConfig
@@ -408,6 +422,8 @@ def pipeline_config(
         fusion = cfg.tracker.fusion
         cfg.tracker.fusion = replace(fusion, pinch=replace(fusion.pinch, mode=pinch_mode))
     cfg.tracker.fusion = cfg.tracker.fusion.with_corrections(gyro_correction, acc_correction)
+    if not handoff_filter:
+        cfg.tracker.handoff_filter = None
     return cfg
 
 
@@ -477,6 +493,8 @@ def _cmd_demo(args: argparse.Namespace) -> int:
                     break
                 await asyncio.sleep(0.1)
 
+    cfg = pipeline_config(handoff_filter=args.handoff_filter == "on")
+    cfg.keep_outputs = True  # the scores read the poses
     res = event_loop.run(
         replay_through_runtime(
             session,
@@ -486,6 +504,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
             port=args.port if args.view else 0,
             on_server=on_server,
             truth=args.view,
+            config=cfg,
         )
     )
     sys.stderr.write("\n")

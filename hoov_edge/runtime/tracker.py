@@ -12,7 +12,9 @@ model. States:
   the init graph the state; the X rows (of the hand-off sample, then one per sample) go to the step
   graph every ``STEP_SAMPLES`` rows. Between steps a pose goes out every ``pose_every``
   samples with the last model position and the EKF wrist orientation (before the first step: the last
-  tracked position).
+  tracked position). The published position is the step's output through the hand-off filter
+  (``hoov_edge.fusion.handoff_filter``; ``TrackerConfig.handoff_filter = None``: the raw output), which
+  the evaluation applies the same way; ``PoseOut.model_pose`` stays the raw output.
 * ``LOST`` - out of view but not trackable (no model, a NaN/inf sample, a long stream gap, a non-finite
   model output): no HOOV poses until the headset sees the hand again.
 * ``HEADSET_GONE`` - the streaming headset left (``headset_gone()``: closed, ``end`` live, silent): no
@@ -35,6 +37,7 @@ from numpy.typing import NDArray
 from hoov_edge import geometry as geo
 from hoov_edge.data.segments import may_hand_off, out_of_view_segments
 from hoov_edge.fusion import features as F
+from hoov_edge.fusion.handoff_filter import HandoffFilter, HandoffFilterConfig
 from hoov_edge.fusion.pipeline import (
     COL_HEAD_FLAG,
     COL_HEAD_P,
@@ -72,6 +75,8 @@ class TrackerConfig:
     max_gap_s: float = 0.25  # a stream gap longer than this while out of view -> LOST
     rate_tolerance: float = 0.10  # stream vs model rate mismatch that is an error (below: resampled)
     fusion: FusionConfig = field(default_factory=FusionConfig)
+    # the published position: the model's fused with the IMU's double integration (None: the model's)
+    handoff_filter: HandoffFilterConfig | None = field(default_factory=HandoffFilterConfig)
 
 
 @dataclass
@@ -132,6 +137,8 @@ class Tracker:
         self._frame: F.HandoffFrame | None = None
         self._frame_lanes: tuple = ((0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0))
         self._blend_from: tuple[tuple, tuple, float] | None = None
+        hf = self.config.handoff_filter
+        self._hf = HandoffFilter(hf) if hf is not None else None
         if engine is not None:
             engine.info.check_stream(F.FEATURE_LAYOUT_VERSION, None, STEP_SAMPLES)
 
@@ -302,7 +309,12 @@ class Tracker:
             self._lose()
             return None
         self.stats.steps += 1
-        self._model_pos = model_position(self._frame_lanes, pose9)
+        if self._hf is None:
+            self._model_pos = model_position(self._frame_lanes, pose9)
+        else:
+            pf = pose9.copy()
+            pf[:3] = self._hf.step(self._x8[:, F.X_SLICES["acc"]], pose9[:3])
+            self._model_pos = model_position(self._frame_lanes, pf)
         self._n_since_pose = 0
         if self._blend_from is not None:  # a tracked frame is already out: do not publish HOOV over it
             return None
@@ -334,6 +346,8 @@ class Tracker:
             self._lose()
             return
         self.engine.reset(s)
+        if self._hf is not None:
+            self._hf.start(s)
         self.state = OUT_OF_VIEW
 
     def _reacquire(self) -> None:
