@@ -153,7 +153,10 @@ def test_cli_handoff_filter_scores_what_the_runtime_publishes(
     got = {}
     for mode in ("on", "off", "both"):
         assert _run(["evaluate", "--checkpoint", str(ck), *common, "--json", "--handoff-filter", mode]) == 0
-        got[mode] = json.loads(capsys.readouterr().out)["fovs"]["full"]["results"]
+        rep = json.loads(capsys.readouterr().out)
+        got[mode] = rep["fovs"]["full"]["results"]
+        assert rep["handoff_filter"]["mode"] == mode  # the report says which outputs it scored
+        assert (rep["handoff_filter"]["config"] is None) == (mode == "off")
     (name,) = got["on"]
     assert list(got["off"]) == [name] and sorted(got["both"]) == sorted([name, f"{name} + filter"])
     on, off = got["on"][name]["pos_mean_cm"], got["off"][name]["pos_mean_cm"]

@@ -671,6 +671,15 @@ def _evaluate(args: argparse.Namespace) -> int:
             "split": split,
             "sessions": n_sessions,
         }
+        if models:  # which outputs the models' rows score
+            from dataclasses import asdict
+
+            from hoov_edge.fusion.handoff_filter import HandoffFilterConfig
+
+            report["handoff_filter"] = {
+                "mode": args.handoff_filter,
+                "config": asdict(HandoffFilterConfig()) if args.handoff_filter != "off" else None,
+            }
     except ImportError:
         raise
     except Exception as exc:  # every known failure becomes one clear line and exit code 2
