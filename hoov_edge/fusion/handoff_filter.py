@@ -33,11 +33,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from hoov_edge._types import F64
 from hoov_edge.fusion.features import S_LEN, S_SLICES, X_SLICES
 
-F64 = NDArray[np.float64]
 STEP = 8  # IMU samples per model step
 
 

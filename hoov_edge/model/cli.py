@@ -565,14 +565,18 @@ def _evaluate(args: argparse.Namespace) -> int:
                 predictors[name] = (
                     OnnxFullPredictor(d, name) if args.graph == "full" else OnnxStepPredictor(d, name)
                 )
-        if args.handoff_filter != "off":
+        from hoov_edge.fusion.handoff_filter import HandoffFilterConfig
+
+        hf_config = HandoffFilterConfig() if args.handoff_filter != "off" else None
+        if hf_config is not None:
             from hoov_edge.evaluate.runner import Filtered
 
             raw = dict(predictors)
             if args.handoff_filter == "on":
                 predictors.clear()
             for name, pred in raw.items():
-                fp = Filtered(pred, name=name if args.handoff_filter == "on" else f"{name} + filter")
+                label = name if args.handoff_filter == "on" else f"{name} + filter"
+                fp = Filtered(pred, hf_config, name=label)
                 predictors[fp.name] = fp
         models = dict(predictors)
         if args.guard:
@@ -674,11 +678,9 @@ def _evaluate(args: argparse.Namespace) -> int:
         if models:  # which outputs the models' rows score
             from dataclasses import asdict
 
-            from hoov_edge.fusion.handoff_filter import HandoffFilterConfig
-
             report["handoff_filter"] = {
                 "mode": args.handoff_filter,
-                "config": asdict(HandoffFilterConfig()) if args.handoff_filter != "off" else None,
+                "config": asdict(hf_config) if hf_config is not None else None,
             }
     except ImportError:
         raise

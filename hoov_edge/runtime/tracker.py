@@ -309,12 +309,9 @@ class Tracker:
             self._lose()
             return None
         self.stats.steps += 1
-        if self._hf is None:
-            self._model_pos = model_position(self._frame_lanes, pose9)
-        else:
-            pf = pose9.copy()
-            pf[:3] = self._hf.step(self._x8[:, F.X_SLICES["acc"]], pose9[:3])
-            self._model_pos = model_position(self._frame_lanes, pf)
+        # model_position reads the position only: the filter's (3,) output or the step's own
+        p = pose9 if self._hf is None else self._hf.step(self._x8[:, _ACC], pose9[:3])
+        self._model_pos = model_position(self._frame_lanes, p)
         self._n_since_pose = 0
         if self._blend_from is not None:  # a tracked frame is already out: do not publish HOOV over it
             return None
@@ -426,13 +423,14 @@ def frame_rotation(frame: F.HandoffFrame) -> tuple:
 def model_position(frame_lanes: tuple, pose9: NDArray[np.float64]) -> tuple:
     """World wrist position of a step output: the position part of ``features.decode_pose`` on lane
     forms (origin + R_L p; ~1 us instead of ~100 us; a test checks it against ``decode_pose``).
-    ``frame_lanes`` comes from :func:`frame_rotation`."""
+    ``frame_lanes`` comes from :func:`frame_rotation`. Only ``pose9[:3]`` is read (a (3,) position does)."""
     origin, rl = frame_lanes
     pw = geo.lm_apply(rl, (float(pose9[0]), float(pose9[1]), float(pose9[2])))
     return (pw[0] + origin[0], pw[1] + origin[1], pw[2] + origin[2])
 
 
 _PINCH_OFFSET = tuple(float(v) for v in F.DEFAULT_PINCH_OFFSET)
+_ACC = F.X_SLICES["acc"]
 
 
 def pinch_point_lanes(p: tuple, q: tuple) -> tuple:
